@@ -1,0 +1,3 @@
+from biped_slope_env.envs.biped_slope_v0 import BipedSlopeEnv
+
+__all__ = ["BipedSlopeEnv"]

@@ -1,0 +1,1 @@
+"""The jobs behind the ``biped-slope`` sub-commands (the scripts in agents/ call these)."""

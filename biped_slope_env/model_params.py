@@ -1,0 +1,106 @@
+"""The robot's parameters for the analytic model, read from the MJCF (one source of truth).
+
+Pure Python (``xml.etree``): no mujoco import, so :mod:`biped_slope_env.control` can use it on hardware
+or in tests. Symbols follow the paper's Table 1 (Appendix A, Fig. A1):
+
+    m_B, I_B   mass [kg] and frontal moment of inertia [kg m^2] of the body (hip structure)
+    m_L, I_L   mass and frontal moment of inertia of one leg
+    m_F        mass of one foot (fixed to the ground in double support; not a link of the model)
+    L          leg length, hip axis to ankle axis [m]
+    l          length from the ankle axis to the leg's CoM [m] (the paper's "from ground": its ankle
+               axes lie on the ground)
+    l_B        half the hip spacing [m]
+    h_B        height of the body's CoM above the hip axes [m]
+    x_f        half the ankle spacing [m] (equal to l_B: the legs are parallel)
+    l_f        lateral distance from the ankle axis to a sole-edge load cell [m] (eq. (D.2))
+    l_x        fore-aft distance from the ankle axis to a load cell [m]
+    h_a        height of the ankle axis above the sole [m]
+"""
+
+from __future__ import annotations
+
+import functools
+import xml.etree.ElementTree as ET
+from dataclasses import dataclass
+
+import numpy as np
+
+from biped_slope_env import constants as C
+
+
+@dataclass(frozen=True)
+class RobotParams:
+    m_B: float
+    I_B: float
+    m_L: float
+    I_L: float
+    m_F: float
+    L: float
+    l: float
+    l_B: float
+    h_B: float
+    x_f: float
+    l_f: float
+    l_x: float
+    h_a: float
+    g: float = C.GRAVITY
+    # Load-cell positions relative to the ankle-axis midpoint, in the slope frame with the robot in its
+    # home posture [m], shape (8, 2) as (x forward, y left), LOAD_CELLS order.
+    load_cell_xy: np.ndarray = None  # type: ignore[assignment]
+
+    @property
+    def total_mass(self) -> float:
+        return self.m_B + 2 * self.m_L + 2 * self.m_F
+
+
+def _vec(s: str | None, n: int = 3) -> np.ndarray:
+    return np.zeros(n) if s is None else np.array([float(v) for v in s.split()])
+
+
+@functools.cache
+def robot_params(xml_path: str = C.ROBOT_XML) -> RobotParams:
+    """Read :class:`RobotParams` from the robot MJCF."""
+    root = ET.parse(xml_path).getroot()
+    bodies = {b.get("name"): b for b in root.iter("body")}
+    missing = [n for n in C.BODIES if n not in bodies]
+    if missing:
+        raise ValueError(f"{xml_path} lacks bodies {missing}; expected {C.BODIES}")
+
+    def inertial(name: str) -> tuple[float, np.ndarray, np.ndarray]:
+        el = bodies[name].find("inertial")
+        if el is None:
+            raise ValueError(f"body {name!r} in {xml_path} needs an explicit <inertial>")
+        return float(el.get("mass")), _vec(el.get("pos")), _vec(el.get("diaginertia"))
+
+    m_B, com_B, I_Bd = inertial(C.TORSO)
+    m_L, com_L, I_Ld = inertial(C.LEG_L)
+    m_F, _, _ = inertial(C.FOOT_L)
+    hip_L = _vec(bodies[C.LEG_L].get("pos"))
+    hip_R = _vec(bodies[C.LEG_R].get("pos"))
+    ankle = _vec(bodies[C.FOOT_L].get("pos"))
+    L = float(-ankle[2])
+    sites = {s.get("name"): _vec(s.get("pos")) for s in root.iter("site")}
+    sole = sites[C.SOLE_L]
+    cells = np.array([sites[n] for n in C.LOAD_CELLS])
+    # Each cell relative to the midpoint of the ankle axes: the feet sit under the hips.
+    offsets = np.array([hip_L if n.startswith("load_L") else hip_R for n in C.LOAD_CELLS])
+    load_cell_xy = (cells + offsets)[:, :2]
+    l_B = float(hip_L[1])
+    if not np.isclose(hip_L[1], -hip_R[1]):
+        raise ValueError("the model assumes hips symmetric about the body's sagittal plane")
+    return RobotParams(
+        m_B=m_B,
+        I_B=float(I_Bd[0]),
+        m_L=m_L,
+        I_L=float(I_Ld[0]),
+        m_F=m_F,
+        L=L,
+        l=L + float(com_L[2]),
+        l_B=l_B,
+        h_B=float(com_B[2]),
+        x_f=l_B,
+        l_f=float(abs(cells[0, 1])),
+        l_x=float(abs(cells[0, 0])),
+        h_a=float(-sole[2]),
+        load_cell_xy=load_cell_xy,
+    )

@@ -1,0 +1,53 @@
+"""Observation-only policies with the Stable-Baselines3 ``predict`` interface."""
+
+from __future__ import annotations
+
+import gymnasium as gym
+import numpy as np
+
+from biped_slope_env import constants as C
+from biped_slope_env import motor
+
+
+def torque_limits() -> np.ndarray:
+    """Peak torque of each actuator [N m], action order (the normalisation of the action)."""
+    hip, ap, ar = motor.HIP.torque_limit, motor.ANKLE_PITCH.torque_limit, motor.ANKLE_ROLL.torque_limit
+    return np.array([hip, hip, ap, ar, ap, ar])
+
+
+class HoldPolicy:
+    """PD hold of the motor encoders at the angles read at episode start (a joint hold).
+
+    ``tau = K_p (q_0 - q) - K_d dq`` per motor axis, normalised by the torque limits. Used for the
+    standing checks and as the demo's reference behaviour; it has no balance feedback.
+    """
+
+    def __init__(
+        self,
+        env: gym.Env | None = None,
+        kp: float | np.ndarray = (40.0, 40.0, 10.0, 20.0, 10.0, 20.0),
+        kd: float | np.ndarray = 0.2,
+    ):
+        self.kp = np.broadcast_to(np.asarray(kp, dtype=float), (C.N_ACTUATORS,)).copy()
+        self.kd = np.broadcast_to(np.asarray(kd, dtype=float), (C.N_ACTUATORS,)).copy()
+        self._scale = 1.0 / torque_limits()
+        self._q0: np.ndarray | None = None
+
+    def predict(self, observation, state=None, episode_start=None, deterministic: bool = True):
+        obs = np.asarray(observation, dtype=float)
+        single = obs.ndim == 1
+        obs2 = np.atleast_2d(obs)
+        q, dq = obs2[:, C.OBS_ENCODER_POS], obs2[:, C.OBS_ENCODER_VEL]
+        starts = (
+            np.ones(len(obs2), bool)
+            if episode_start is None and self._q0 is None
+            else np.zeros(len(obs2), bool)
+            if episode_start is None
+            else np.atleast_1d(np.asarray(episode_start, bool))
+        )
+        if self._q0 is None or self._q0.shape != q.shape:
+            self._q0 = q.copy()
+        self._q0[starts] = q[starts]
+        tau = self.kp * (self._q0 - q) - self.kd * dq
+        action = np.clip(tau * self._scale, -1.0, 1.0).astype(np.float32)
+        return (action[0] if single else action), state
