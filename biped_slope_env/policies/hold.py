@@ -1,4 +1,4 @@
-"""Observation-only policies with the Stable-Baselines3 ``predict`` interface."""
+"""Joint hold: a PD on the motor encoders (the standing reference, no balance feedback)."""
 
 from __future__ import annotations
 
