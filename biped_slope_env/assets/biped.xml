@@ -185,18 +185,20 @@
   </actuator>
 
   <sensor>
-    <actuatorpos name="enc_hip_differential" actuator="hip_differential"/>
-    <actuatorpos name="enc_hip_sway" actuator="hip_sway"/>
-    <actuatorpos name="enc_ankle_pitch_L" actuator="ankle_pitch_L"/>
-    <actuatorpos name="enc_ankle_roll_L" actuator="ankle_roll_L"/>
-    <actuatorpos name="enc_ankle_pitch_R" actuator="ankle_pitch_R"/>
-    <actuatorpos name="enc_ankle_roll_R" actuator="ankle_roll_R"/>
-    <actuatorvel name="encvel_hip_differential" actuator="hip_differential"/>
-    <actuatorvel name="encvel_hip_sway" actuator="hip_sway"/>
-    <actuatorvel name="encvel_ankle_pitch_L" actuator="ankle_pitch_L"/>
-    <actuatorvel name="encvel_ankle_roll_L" actuator="ankle_roll_L"/>
-    <actuatorvel name="encvel_ankle_pitch_R" actuator="ankle_pitch_R"/>
-    <actuatorvel name="encvel_ankle_roll_R" actuator="ankle_roll_R"/>
+    <!-- Encoders read the motor axes (joint side of the gears): the two hip tendons and the ankles.
+         (actuatorpos would read gear x angle, since a motor's gear here is its torque limit.) -->
+    <tendonpos name="enc_hip_differential" tendon="hip_differential"/>
+    <tendonpos name="enc_hip_sway" tendon="hip_sway"/>
+    <jointpos name="enc_ankle_pitch_L" joint="ankle_pitch_L"/>
+    <jointpos name="enc_ankle_roll_L" joint="ankle_roll_L"/>
+    <jointpos name="enc_ankle_pitch_R" joint="ankle_pitch_R"/>
+    <jointpos name="enc_ankle_roll_R" joint="ankle_roll_R"/>
+    <tendonvel name="encvel_hip_differential" tendon="hip_differential"/>
+    <tendonvel name="encvel_hip_sway" tendon="hip_sway"/>
+    <jointvel name="encvel_ankle_pitch_L" joint="ankle_pitch_L"/>
+    <jointvel name="encvel_ankle_roll_L" joint="ankle_roll_L"/>
+    <jointvel name="encvel_ankle_pitch_R" joint="ankle_pitch_R"/>
+    <jointvel name="encvel_ankle_roll_R" joint="ankle_roll_R"/>
     <touch name="load_L_front_outer" site="load_L_front_outer"/>
     <touch name="load_L_front_inner" site="load_L_front_inner"/>
     <touch name="load_L_rear_outer" site="load_L_rear_outer"/>
