@@ -1,0 +1,127 @@
+"""Randomisation terms: validation, sampling, model application, sensor and action pipelines."""
+
+import math
+
+import mujoco
+import numpy as np
+import pytest
+
+from biped_slope_env import constants as C
+from biped_slope_env.randomization import (
+    DEFAULT_RANGES,
+    PRIVILEGED_DIM,
+    ActionPipeline,
+    ModelRandomizer,
+    Randomization,
+    SensorPipeline,
+    push_vector,
+    sample,
+)
+
+
+def test_off_by_default_and_draws_nothing():
+    cfg = Randomization()
+    assert not cfg.active
+    rng = np.random.default_rng(0)
+    state = rng.bit_generator.state
+    s = sample(cfg, rng, 0.9, 0.0, 0.0)
+    assert rng.bit_generator.state == state
+    assert s.friction == 0.9 and s.push_time == math.inf and not s.friction_insufficient
+    assert s.vector().shape == (PRIVILEGED_DIM,)
+
+
+@pytest.mark.parametrize(
+    "kwargs, match",
+    [
+        ({"friction": (1.0, 0.5)}, "friction must have low <= high"),
+        ({"friction": (-0.1, 0.5)}, "friction must lie within"),
+        ({"mass_scale": 1.0}, "mass_scale must be a pair"),
+        ({"com_offset": -0.01}, "com_offset must lie within"),
+        ({"load_cell_noise": float("nan")}, "load_cell_noise"),
+        ({"action_latency": (0, 1.5)}, "action_latency must be whole"),
+        ({"action_latency": (0, 9)}, "action_latency must lie within"),
+        ({"push_direction": "up"}, "push_direction"),
+        ({"push_impulse": (0, 50)}, "push_impulse must lie within"),
+    ],
+)
+def test_bad_ranges_name_the_term(kwargs, match):
+    with pytest.raises(ValueError, match=match):
+        Randomization(**kwargs)
+
+
+def test_from_any():
+    assert Randomization.from_any(None) == Randomization()
+    full = Randomization.from_any("default")
+    assert all(getattr(full, k) is not None for k in DEFAULT_RANGES)
+    assert Randomization.from_any({"friction": [0.4, 0.6]}).friction == (0.4, 0.6)
+    with pytest.raises(ValueError, match="unknown randomization terms \\['frction'\\]"):
+        Randomization.from_any({"frction": [0.4, 0.6]})
+    with pytest.raises(ValueError, match="'default'"):
+        Randomization.from_any("everything")
+    with pytest.raises(ValueError, match="unknown randomization term"):
+        Randomization.single("gravity")
+
+
+def test_sample_is_seeded_and_in_range():
+    cfg = Randomization(**DEFAULT_RANGES)
+    a = sample(cfg, np.random.default_rng(3), 0.9, 0.05, 0.0)
+    b = sample(cfg, np.random.default_rng(3), 0.9, 0.05, 0.0)
+    np.testing.assert_array_equal(a.vector(), b.vector())
+    assert 0.5 <= a.friction <= 1.2
+    assert np.all((a.mass_scale >= 0.85) & (a.mass_scale <= 1.15))
+    assert 0 <= a.action_latency <= 2 and 0 <= a.obs_delay <= 1
+    assert 2.0 <= a.push_time <= 10.0 and 0 <= np.linalg.norm(a.push_impulse) <= 0.4
+
+
+def test_friction_flag():
+    cfg = Randomization(friction=(0.2, 0.2))
+    assert sample(cfg, np.random.default_rng(0), 0.9, math.radians(15), 0.0).friction_insufficient
+    assert not sample(cfg, np.random.default_rng(0), 0.9, math.radians(5), 0.0).friction_insufficient
+
+
+@pytest.mark.parametrize("direction, axis", [("lateral", 1), ("fore_aft", 0)])
+def test_push_vector(direction, axis):
+    v = push_vector(0.3, direction, np.random.default_rng(0))
+    assert abs(v[axis]) == pytest.approx(0.3) and np.count_nonzero(v) == 1
+    assert np.linalg.norm(push_vector(0.3, "any", np.random.default_rng(1))) == pytest.approx(0.3)
+
+
+def test_model_randomizer_applies_and_restores():
+    m = mujoco.MjModel.from_xml_path(C.SCENE_XML)
+    bodies = np.array([m.body(n).id for n in C.BODIES])
+    geoms = np.array([m.geom(C.FLOOR).id] + [m.geom(n).id for n in C.PADS])
+    dofs = np.array([m.joint(n).dofadr[0] for n in C.JOINTS])
+    r = ModelRandomizer(m, bodies, geoms, dofs)
+    nominal_mass = m.body_mass.copy()
+    s = sample(Randomization(**DEFAULT_RANGES), np.random.default_rng(0), r.nominal_friction, 0.0, 0.0)
+    r.apply(s)
+    np.testing.assert_allclose(m.body_mass[bodies], nominal_mass[bodies] * s.mass_scale)
+    assert m.geom_friction[geoms[0], 0] == s.friction
+    np.testing.assert_allclose(m.actuator_gear[:, 0], r.gear * s.motor_strength)
+    r.apply(sample(Randomization(), np.random.default_rng(0), r.nominal_friction, 0.0, 0.0))
+    np.testing.assert_array_equal(m.body_mass, nominal_mass)
+    np.testing.assert_array_equal(m.actuator_gear[:, 0], r.gear)
+
+
+def test_sensor_pipeline_lowpass_bias_delay():
+    cfg = Randomization(load_cell_bias=0.5, load_cell_lowpass_hz=5.0, obs_delay=(1, 1))
+    pipe = SensorPipeline(cfg, 0.01, C.OBS_LOAD_CELLS, C.OBS_ENCODER_POS, C.OBS_ENCODER_VEL)
+    s = sample(cfg, np.random.default_rng(0), 0.9, 0.0, 0.0)
+    pipe.reset(s, np.random.default_rng(0))
+    obs = np.zeros(C.OBS_SENSOR_DIM)
+    first = pipe(obs)
+    np.testing.assert_allclose(first[C.OBS_LOAD_CELLS], s.load_cell_bias)
+    step = obs.copy()
+    step[C.OBS_LOAD_CELLS] = 10.0
+    delayed = pipe(step)  # one step of delay: still the first reading
+    np.testing.assert_allclose(delayed[C.OBS_LOAD_CELLS], s.load_cell_bias)
+    after = pipe(step)  # the filtered step: 1 - exp(-2 pi 5 0.01) of the way
+    alpha = 1 - math.exp(-2 * math.pi * 5 * 0.01)
+    np.testing.assert_allclose(after[C.OBS_LOAD_CELLS], s.load_cell_bias + alpha * 10.0)
+
+
+def test_action_latency():
+    pipe = ActionPipeline()
+    pipe.reset(2, 6)
+    outs = [pipe(np.full(6, float(k)))[0] for k in range(1, 5)]
+    assert outs == [0.0, 0.0, 1.0, 2.0]
