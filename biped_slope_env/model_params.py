@@ -15,6 +15,14 @@ or in tests. Symbols follow the paper's Table 1 (Appendix A, Fig. A1):
     l_f        lateral distance from the ankle axis to a sole-edge load cell [m] (eq. (D.2))
     l_x        fore-aft distance from the ankle axis to a load cell [m]
     h_a        height of the ankle axis above the sole [m]
+    d_F        depth of a foot's CoM below its ankle axis [m] (its weight acts on the load cells)
+
+and the joints' motor terms as the simulator applies them (the MJCF's default classes, per joint, so
+a hip motor's armature and damping appear halved, once on each of the two coupled joints):
+
+    armature_hip, damping_hip                  reflected rotor inertia [kg m^2], back-EMF damping
+    armature_ankle_roll, damping_ankle_roll    [N m s/rad] of each hip-roll / ankle-roll / ankle-pitch
+    armature_ankle_pitch, damping_ankle_pitch  joint
 """
 
 from __future__ import annotations
@@ -47,6 +55,13 @@ class RobotParams:
     # Load-cell positions relative to the ankle-axis midpoint, in the slope frame with the robot in its
     # home posture [m], shape (8, 2) as (x forward, y left), LOAD_CELLS order.
     load_cell_xy: np.ndarray = None  # type: ignore[assignment]
+    d_F: float = 0.0
+    armature_hip: float = 0.0
+    damping_hip: float = 0.0
+    armature_ankle_roll: float = 0.0
+    damping_ankle_roll: float = 0.0
+    armature_ankle_pitch: float = 0.0
+    damping_ankle_pitch: float = 0.0
 
     @property
     def total_mass(self) -> float:
@@ -55,6 +70,49 @@ class RobotParams:
 
 def _vec(s: str | None, n: int = 3) -> np.ndarray:
     return np.zeros(n) if s is None else np.array([float(v) for v in s.split()])
+
+
+def _joint_attribute(root: ET.Element, joint_name: str, attribute: str) -> float:
+    """A joint's ``attribute`` as MuJoCo resolves it: the joint's own value, else its default class
+    (its ``class``, else the nearest enclosing body's ``childclass``), else that class's ancestors;
+    0 when no class sets it (MuJoCo's default for armature and damping)."""
+    parents: dict[str, str | None] = {}
+    joint_defaults: dict[str, ET.Element | None] = {}
+
+    def walk(el: ET.Element, parent: str | None) -> None:
+        for d in el.findall("default"):
+            name = d.get("class", "main")
+            parents[name], joint_defaults[name] = parent, d.find("joint")
+            walk(d, name)
+
+    walk(root, None)
+    body_of: dict[str, tuple[ET.Element, list[ET.Element]]] = {}
+
+    def find(el: ET.Element, chain: list[ET.Element]) -> None:
+        for child in el:
+            if child.tag == "joint" and child.get("name") == joint_name:
+                body_of[joint_name] = (child, chain)
+            if child.tag == "body":
+                find(child, [*chain, child])
+
+    wb = root.find("worldbody")
+    if wb is not None:
+        find(wb, [])
+    if joint_name not in body_of:
+        raise ValueError(f"the MJCF has no joint named {joint_name!r}")
+    joint, chain = body_of[joint_name]
+    if joint.get(attribute) is not None:
+        return float(joint.get(attribute))
+    cls = joint.get("class") or next(
+        (b.get("childclass") for b in reversed(chain) if b.get("childclass")), None
+    )
+    cls = cls or "main"
+    while cls is not None:
+        d = joint_defaults.get(cls)
+        if d is not None and d.get(attribute) is not None:
+            return float(d.get(attribute))
+        cls = parents.get(cls)
+    return 0.0
 
 
 @functools.cache
@@ -74,7 +132,7 @@ def robot_params(xml_path: str = C.ROBOT_XML) -> RobotParams:
 
     m_B, com_B, I_Bd = inertial(C.TORSO)
     m_L, com_L, I_Ld = inertial(C.LEG_L)
-    m_F, _, _ = inertial(C.FOOT_L)
+    m_F, com_F, _ = inertial(C.FOOT_L)
     hip_L = _vec(bodies[C.LEG_L].get("pos"))
     hip_R = _vec(bodies[C.LEG_R].get("pos"))
     ankle = _vec(bodies[C.FOOT_L].get("pos"))
@@ -103,4 +161,11 @@ def robot_params(xml_path: str = C.ROBOT_XML) -> RobotParams:
         l_x=float(abs(cells[0, 0])),
         h_a=float(-sole[2]),
         load_cell_xy=load_cell_xy,
+        d_F=float(-com_F[2]),
+        armature_hip=_joint_attribute(root, C.HIP_ROLL_L, "armature"),
+        damping_hip=_joint_attribute(root, C.HIP_ROLL_L, "damping"),
+        armature_ankle_roll=_joint_attribute(root, C.ANKLE_ROLL_L, "armature"),
+        damping_ankle_roll=_joint_attribute(root, C.ANKLE_ROLL_L, "damping"),
+        armature_ankle_pitch=_joint_attribute(root, C.ANKLE_PITCH_L, "armature"),
+        damping_ankle_pitch=_joint_attribute(root, C.ANKLE_PITCH_L, "damping"),
     )

@@ -60,6 +60,8 @@ class CoPBalanceController:
     Call ``act(obs, P_d)`` once per control step of length ``dt``; ``P_d`` is the desired lateral CoP
     [m], positive towards the right foot (the paper's convention; ``-P_d`` is ``info["cop"][1]``).
     Before ``t_start`` [s] it holds every joint at the initial posture (the paper starts control 2 s in).
+    With ``bumpless=True`` the integrator ``tau_CoP`` starts where eq. (2) continues the hold's last
+    frontal torque (off by default: the paper's integrator starts at zero).
     """
 
     def __init__(
@@ -69,9 +71,13 @@ class CoPBalanceController:
         hold: HoldGains | None = None,
         params: RobotParams | None = None,
         t_start: float = 0.0,
+        bumpless: bool = False,
     ):
         if not (math.isfinite(dt) and dt > 0):
             raise ValueError(f"dt must be a positive number of seconds, got {dt!r}")
+        if not t_start >= 0:  # math.inf: hold for ever
+            raise ValueError(f"t_start must be a number of seconds >= 0 (inf: never), got {t_start!r}")
+        self.bumpless = bool(bumpless)
         self.dt = dt
         self.gains = gains or CoPGains()
         self.hold = hold or HoldGains()
@@ -87,6 +93,7 @@ class CoPBalanceController:
         """Restart the clock, the integrator, the filter and the held posture (episode start)."""
         self.t = 0.0
         self.q_ref: np.ndarray | None = None
+        self._law_started = False
         self.law.reset()
         if self._lowpass is not None:
             self._lowpass.reset()
@@ -103,6 +110,10 @@ class CoPBalanceController:
         if self.t >= self.t_start:
             theta = np.array([q[I_AR_R], 0.5 * math.pi - q[I_SWAY], 0.5 * math.pi + q[I_SWAY], -q[I_AR_L]])
             dtheta = np.array([dq[I_AR_R], -dq[I_SWAY], dq[I_SWAY], -dq[I_AR_L]])
+            if self.bumpless and not self._law_started:
+                # The hold's frontal torques along phi by virtual work: d(sway)/dphi = 1, d(roll)/dphi = -1.
+                self.law.preset(theta, dtheta, tau[I_SWAY] - tau[I_AR_L] - tau[I_AR_R], P_d)
+            self._law_started = True
             tau_theta = self.law.update(theta, dtheta, load_cell_sides(f), P_d)
             tau[I_SWAY], tau[I_AR_L], tau[I_AR_R] = motor_torques_frontal(tau_theta)
         self.t += self.dt

@@ -102,6 +102,13 @@ class CoPGains:
     K_d [N m s/rad], K_p [N m/rad], K_cop [N m / (m s)], phi_d [rad]. ``tau_cop_limit`` [N m] bounds
     ``|K_cop tau_CoP|`` (anti-windup of the integral (7)); ``lowpass_hz`` is the cut-off of the optional
     first-order low-pass on the load cells (the paper's 5 Hz of Section 4.2; None = unfiltered).
+
+    ``sway_feedforward`` (not in the paper, off by default): use as ``phi_d`` the sway angle at which the
+    robot at rest on flat ground has its CoP at ``P_d`` (:func:`phi_of_cop`, the stationary-state
+    relation of Section 3.2.2), plus the constant ``phi_d``. The law then tracks the moving stationary
+    state instead of pulling towards ``phi_d``; the integrator takes up what the slope changes. Its rate
+    is not fed forward through ``K_d``: at a kink of ``P_d`` that would be a torque step, and the CoP
+    answers a torque step in the wrong direction first (``P(theta) < 0``, eq. (D.12)).
     """
 
     K_d: float = 0.0005
@@ -111,23 +118,59 @@ class CoPGains:
     gravity_compensation: bool = True
     tau_cop_limit: float = 8.0
     lowpass_hz: float | None = None
+    sway_feedforward: bool = False
 
     def __post_init__(self):
         for name in ("K_d", "K_p", "K_cop", "tau_cop_limit"):
             v = getattr(self, name)
-            if not (isinstance(v, int | float) and math.isfinite(v) and v >= 0):
+            if isinstance(v, bool) or not (isinstance(v, int | float) and math.isfinite(v) and v >= 0):
                 raise ValueError(f"CoPGains.{name} must be a finite number >= 0, got {v!r}")
-        if not math.isfinite(self.phi_d):
-            raise ValueError(f"CoPGains.phi_d must be finite, got {self.phi_d!r}")
-        if self.lowpass_hz is not None and not (math.isfinite(self.lowpass_hz) and self.lowpass_hz > 0):
-            raise ValueError(f"CoPGains.lowpass_hz must be None or > 0 Hz, got {self.lowpass_hz!r}")
+        if isinstance(self.phi_d, bool) or not (
+            isinstance(self.phi_d, int | float) and math.isfinite(self.phi_d)
+        ):
+            raise ValueError(f"CoPGains.phi_d must be a finite number [rad], got {self.phi_d!r}")
+        if self.lowpass_hz is not None and not (
+            isinstance(self.lowpass_hz, int | float)
+            and math.isfinite(self.lowpass_hz)
+            and self.lowpass_hz > 0
+        ):
+            raise ValueError(
+                f"CoPGains.lowpass_hz must be None or a number > 0 [Hz], got {self.lowpass_hz!r}"
+            )
+        for name in ("gravity_compensation", "sway_feedforward"):
+            if not isinstance(getattr(self, name), bool):
+                raise ValueError(f"CoPGains.{name} must be True or False, got {getattr(self, name)!r}")
 
 
-def tau_phi_law(phi: float, dphi: float, tau_cop: float, G: float, gains: CoPGains) -> float:
-    """Eq. (2): ``tau_phi = -K_d dphi + K_p (phi_d - phi) + K_CoP tau_CoP + G`` [N m]."""
+def phi_of_cop(P: float, p: RobotParams) -> float:
+    """The sway angle [rad] at which the robot at rest on flat ground has its CoP at ``P`` [m].
+
+    At rest the CoP is the ground projection of the CoM of all masses; the feet (at ``+-x_f``) and the
+    body's CoM height do not move it, so ``P = (m_B L + 2 m_L l) sin(phi) / m_total`` (eqs. (B.2), (B.4)
+    and (15), with ``tau_phi = G``) and ``phi = asin(P m_total / (m_B L + 2 m_L l))``. Clipped to the
+    reachable range.
+    """
+    k = (p.m_B * p.L + 2.0 * p.m_L * p.l) / p.total_mass
+    return math.asin(min(max(P / k, -1.0), 1.0))
+
+
+def tau_phi_law(
+    phi: float,
+    dphi: float,
+    tau_cop: float,
+    G: float,
+    gains: CoPGains,
+    phi_d: float | None = None,
+    dphi_d: float = 0.0,
+) -> float:
+    """Eq. (2): ``tau_phi = -K_d (dphi - dphi_d) + K_p (phi_d - phi) + K_CoP tau_CoP + G`` [N m].
+
+    ``phi_d`` defaults to ``gains.phi_d``; ``dphi_d`` (0 in the paper) to 0.
+    """
+    phi_d = gains.phi_d if phi_d is None else phi_d
     return (
-        -gains.K_d * dphi
-        + gains.K_p * (gains.phi_d - phi)
+        -gains.K_d * (dphi - dphi_d)
+        + gains.K_p * (phi_d - phi)
         + gains.K_cop * tau_cop
         + (G if gains.gravity_compensation else 0.0)
     )
@@ -142,7 +185,10 @@ def joint_torques(J: np.ndarray, tau_phi: float) -> np.ndarray:
 
 
 def motor_torques_frontal(tau: np.ndarray) -> tuple[float, float, float]:
-    """``(tau_sway, tau_ankle_roll_L, tau_ankle_roll_R)`` [N m] from the paper's joint torques (virtual work)."""
+    """``(tau_sway, tau_ankle_roll_L, tau_ankle_roll_R)`` [N m] from the paper's joint torques ``tau``.
+
+    By virtual work, with the encoder mapping of the module docstring.
+    """
     return float(tau[2] - tau[1]), float(-tau[3]), float(tau[0])
 
 
@@ -184,19 +230,42 @@ class FrontalCoPLaw:
 
     ``update(theta, dtheta, forces, P_d)`` integrates ``tau_CoP`` by one step ``dt`` (eq. (8), explicit
     Euler, clamped for anti-windup) and returns the paper's joint torques ``tau`` (4,) [N m].
-    ``forces = (F_RO, F_RI, F_LI, F_LO)`` [N].
+    ``forces = (F_RO, F_RI, F_LI, F_LO)`` [N]. With ``gains.sway_feedforward`` the reference sway
+    ``phi_d`` follows ``P_d`` (see :class:`CoPGains`).
     """
 
     def __init__(self, params: RobotParams, gains: CoPGains, dt: float):
         if not dt > 0:
             raise ValueError(f"dt must be > 0, got {dt}")
         self.p, self.gains, self.dt = params, gains, dt
-        self.state = FrontalState()
+        self.reset()
 
     def reset(self) -> None:
         self.state = FrontalState()
 
+    def reference(self, P_d: float) -> tuple[float, float]:
+        """``(phi_d, dphi_d)`` of eq. (2) for this step: the constant ``phi_d``, plus with
+        ``sway_feedforward`` the stationary sway for ``P_d``; ``dphi_d`` is 0 (see :class:`CoPGains`)."""
+        g = self.gains
+        if not g.sway_feedforward:
+            return g.phi_d, 0.0
+        return g.phi_d + phi_of_cop(P_d, self.p), 0.0
+
+    def preset(self, theta: np.ndarray, dtheta: np.ndarray, tau_phi: float, P_d: float) -> None:
+        """Set ``tau_CoP`` so that eq. (2) gives ``tau_phi`` [N m] now (a bumpless switch-over from
+        another controller, e.g. the joint hold before control starts); clamped like the integral."""
+        g = self.gains
+        if g.K_cop <= 0:
+            return
+        phi_d, _ = self.reference(P_d)
+        G = gravity_term(theta, self.p)
+        rest = tau_phi_law(phi_of_theta(theta), dphi_of_dtheta(dtheta), 0.0, G, g, phi_d, 0.0)
+        lim = g.tau_cop_limit / g.K_cop
+        self.state.tau_cop = min(max((tau_phi - rest) / g.K_cop, -lim), lim)
+
     def update(self, theta: np.ndarray, dtheta: np.ndarray, forces, P_d: float) -> np.ndarray:
+        if not math.isfinite(P_d):
+            raise ValueError(f"P_d must be a finite CoP position [m], got {P_d!r}")
         g, s = self.gains, self.state
         P = cop_lateral(*forces, self.p)
         if math.isfinite(P):  # no update of the integral without load (a lifted robot)
@@ -206,5 +275,7 @@ class FrontalCoPLaw:
                 s.tau_cop = min(max(s.tau_cop, -lim), lim)
         s.phi, s.dphi, s.P_cop = phi_of_theta(theta), dphi_of_dtheta(dtheta), P
         s.G = gravity_term(theta, self.p)
-        s.tau_phi = tau_phi_law(s.phi, s.dphi, s.tau_cop, s.G, g)  # Eq. (2)
+        phi_d, dphi_d = self.reference(P_d)
+        s.extra["phi_d"] = phi_d
+        s.tau_phi = tau_phi_law(s.phi, s.dphi, s.tau_cop, s.G, g, phi_d, dphi_d)  # Eq. (2)
         return joint_torques(jacobian(theta, self.p), s.tau_phi)  # Eq. (4)
