@@ -28,7 +28,7 @@ def _model_report(args: argparse.Namespace) -> int:
 
 
 def _evaluate(args: argparse.Namespace) -> int:
-    from biped_slope_env.experiments.evaluate import evaluate
+    from biped_slope_env.experiments.evaluate import UsageError, evaluate
 
     try:
         evaluate(
@@ -42,8 +42,11 @@ def _evaluate(args: argparse.Namespace) -> int:
             md_path=args.md,
             success_distance=args.success_distance,
             workers=args.workers,
+            randomization=args.randomization,
+            backend=args.backend,
+            address=args.address,
         )
-    except ValueError as e:  # bad arguments or config: the message names the problem
+    except UsageError as e:  # a bad argument: the message names it
         print(f"biped-slope evaluate: error: {e}", file=sys.stderr)
         return 2
     return 0
@@ -70,10 +73,12 @@ def _train(args: argparse.Namespace) -> int:
 
 def _benchmark(args: argparse.Namespace) -> int:
     from biped_slope_env.experiments.benchmark import benchmark
+    from biped_slope_env.experiments.evaluate import UsageError
 
     try:
         benchmark(
             quick=args.quick,
+            full=args.full,
             out=args.out,
             policies=args.policies,
             residual=args.residual,
@@ -85,11 +90,128 @@ def _benchmark(args: argparse.Namespace) -> int:
             seed=args.seed,
             success_distance=args.success_distance,
             workers=args.workers,
+            push=not args.no_push,
+            robustness=not args.no_robustness,
+            backend=args.backend,
+            address=args.address,
         )
-    except ValueError as e:  # bad arguments or config: the message names the problem
+    except UsageError as e:  # a bad argument: the message names it
         print(f"biped-slope benchmark: error: {e}", file=sys.stderr)
         return 2
     return 0
+
+
+def _push_recovery(args: argparse.Namespace) -> int:
+    from biped_slope_env.experiments.evaluate import UsageError
+    from biped_slope_env.experiments.push_recovery import push_recovery
+
+    try:
+        push_recovery(
+            policies=args.policies,
+            residual=args.residual,
+            scratch=args.scratch,
+            full=args.full,
+            out=args.out,
+            workers=args.workers,
+            backend=args.backend,
+            address=args.address,
+            slopes=args.slopes,
+            phases=args.phases,
+            directions=args.directions,
+            iterations=args.iterations,
+            max_impulse=args.max_impulse,
+            window_s=args.window,
+            seed=args.seed,
+        )
+    except UsageError as e:  # a bad argument: the message names it
+        print(f"biped-slope push-recovery: error: {e}", file=sys.stderr)
+        return 2
+    return 0
+
+
+def _robustness(args: argparse.Namespace) -> int:
+    from biped_slope_env.experiments.evaluate import UsageError
+    from biped_slope_env.experiments.robustness import robustness
+
+    try:
+        robustness(
+            policies=args.policies,
+            residual=args.residual,
+            scratch=args.scratch,
+            full=args.full,
+            out=args.out,
+            workers=args.workers,
+            backend=args.backend,
+            address=args.address,
+            slopes=args.slopes,
+            seeds=args.seeds,
+            seconds=args.seconds,
+            seed=args.seed,
+            terms=args.terms,
+        )
+    except UsageError as e:  # a bad argument: the message names it
+        print(f"biped-slope robustness: error: {e}", file=sys.stderr)
+        return 2
+    return 0
+
+
+def _soak(args: argparse.Namespace) -> int:
+    from biped_slope_env.experiments.evaluate import UsageError
+    from biped_slope_env.experiments.soak import soak
+
+    try:
+        res = soak(
+            steps=args.steps,
+            policy=args.policy,
+            report_every=args.report_every,
+            seed=args.seed,
+            randomization=args.randomization,
+            json_path=args.json,
+        )
+    except UsageError as e:  # a bad argument: the message names it
+        print(f"biped-slope soak: error: {e}", file=sys.stderr)
+        return 2
+    return 0 if res["ok"] else 1
+
+
+def _sweep(args: argparse.Namespace) -> int:
+    from biped_slope_env.config import ConfigError
+    from biped_slope_env.experiments.sweep import sweep
+
+    try:
+        sweep(args.config, address=args.address, workers=args.workers)
+    except (ConfigError, ImportError) as e:  # a bad sweep config, or Ray missing: the message says what
+        print(f"biped-slope sweep: error: {e}", file=sys.stderr)
+        return 2
+    return 0
+
+
+def _add_sharding(p: argparse.ArgumentParser, workers: int) -> None:
+    p.add_argument(
+        "--workers",
+        type=int,
+        default=workers,
+        help=f"parallel workers (default {workers}; episodes are independent)",
+    )
+    p.add_argument(
+        "--backend",
+        default="auto",
+        choices=["auto", "serial", "process", "ray"],
+        help="where the episodes run: auto = local processes, or Ray when an address is given",
+    )
+    p.add_argument(
+        "--address", default=None, help="Ray cluster address (default: RAY_ADDRESS; none: this machine)"
+    )
+
+
+def _add_policies(p: argparse.ArgumentParser) -> None:
+    p.add_argument(
+        "--policies",
+        default="cop,residual,scratch",
+        help="comma-separated: cop, residual, scratch, hold, zero, or model folders",
+    )
+    p.add_argument("--residual", default="models/residual", help="folder of the shipped residual model")
+    p.add_argument("--scratch", default="models/scratch", help="folder of the shipped from-scratch model")
 
 
 def _bench_speed(args: argparse.Namespace) -> int:
@@ -123,6 +245,34 @@ def _reproduce(args: argparse.Namespace) -> int:
         return 2
     for f in res["findings"]:
         print(f"[{'shown' if f['shown'] else 'not shown'}] {f['finding']}: {f['measure']}")
+    return 0
+
+
+def _video(args: argparse.Namespace) -> int:
+    from biped_slope_env.experiments.video import record_video
+
+    try:
+        r = record_video(
+            args.out,
+            policy=args.policy,
+            slope_deg=args.slope,
+            cross_slope_deg=args.cross_slope,
+            seconds=args.seconds,
+            gif=True if args.gif else None,
+            fps=args.fps,
+            speed=args.speed,
+            width=args.width,
+            height=args.height,
+            seed=args.seed,
+        )
+    except ValueError as e:  # a bad argument: the message names it
+        print(f"biped-slope video: error: {e}", file=sys.stderr)
+        return 2
+    print(
+        f"{r['out']}: {r['frames']} frames, {r['bytes'] / 1e6:.2f} MB; {r['policy']} on "
+        f"{r['slope_deg']:+g} deg (cross {r['cross_slope_deg']:+g}): {r['distance_m']:.3f} m in "
+        f"{r['simulated_s']:.1f} s, {r['end_reason']}"
+    )
     return 0
 
 
@@ -168,7 +318,14 @@ def build_parser() -> argparse.ArgumentParser:
         default=None,
         help="distance [m] a successful episode covers (default 0.6 m per 60 s, scaled with --seconds)",
     )
-    p.add_argument("--workers", type=int, default=1, help="parallel processes (episodes are independent)")
+    p.add_argument(
+        "--randomization",
+        nargs="+",
+        default=None,
+        metavar="TERM",
+        help="domain randomisation: default (every term) or term names, each at its default range",
+    )
+    _add_sharding(p, workers=1)
     p.add_argument("--json", default=None, help="write episodes and summary to this JSON file")
     p.add_argument("--md", default=None, help="write the summary table to this markdown file")
     p.set_defaults(func=_evaluate)
@@ -185,25 +342,90 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser(
         "benchmark", help="analytic controller vs shipped residual vs PPO from scratch on one grid of slopes"
     )
-    p.add_argument("--quick", action="store_true", help="small grid, short episodes (a few minutes)")
+    size = p.add_mutually_exclusive_group()
+    size.add_argument("--quick", action="store_true", help="the small grid and sections (the default)")
+    size.add_argument("--full", action="store_true", help="the full grid and sections (about an hour)")
     p.add_argument("--out", default="docs/results/benchmark", help="folder for JSON, markdown and PNG")
-    p.add_argument(
-        "--policies",
-        default="cop,residual,scratch",
-        help="comma-separated: cop, residual, scratch, hold, zero, or model folders",
-    )
-    p.add_argument("--residual", default="models/residual", help="folder of the shipped residual model")
-    p.add_argument("--scratch", default="models/scratch", help="folder of the shipped from-scratch model")
+    _add_policies(p)
     p.add_argument("--slopes", type=float, nargs="+", default=None, help="override the slope sweep [deg]")
     p.add_argument(
         "--cross-slopes", type=float, nargs="+", default=None, help="override the cross-slope sweep [deg]"
     )
-    p.add_argument("--seeds", type=int, default=None, help="seeds per cell (default 5, quick 2)")
-    p.add_argument("--seconds", type=float, default=None, help="episode length [s] (default 60, quick 20)")
+    p.add_argument("--seeds", type=int, default=None, help="seeds per cell (default 3, full 5)")
+    p.add_argument("--seconds", type=float, default=None, help="episode length [s] (default 20, full 60)")
     p.add_argument("--seed", type=int, default=0, help="first seed")
     p.add_argument("--success-distance", type=float, default=None, help="as for evaluate")
-    p.add_argument("--workers", type=int, default=2, help="parallel processes")
+    p.add_argument("--no-push", action="store_true", help="leave out the push-recovery section")
+    p.add_argument("--no-robustness", action="store_true", help="leave out the randomisation section")
+    _add_sharding(p, workers=2)
     p.set_defaults(func=_benchmark)
+
+    p = sub.add_parser(
+        "push-recovery", help="largest lateral and fore-aft push each policy survives at three gait phases"
+    )
+    p.add_argument("--full", action="store_true", help="slopes -5, 0, 5 and 8 halvings (default: flat, 5)")
+    p.add_argument("--out", default="docs/results/push_recovery", help="folder for JSON and markdown")
+    _add_policies(p)
+    p.add_argument("--slopes", type=float, nargs="+", default=None, help="slopes along the walk [deg]")
+    p.add_argument(
+        "--phases",
+        nargs="+",
+        default=None,
+        choices=["double_support", "early_single", "late_single"],
+        help="gait phases to push at (default: all three)",
+    )
+    p.add_argument(
+        "--directions",
+        nargs="+",
+        default=None,
+        choices=["left", "right", "forward", "backward"],
+        help="push directions in the slope frame (default: all four)",
+    )
+    p.add_argument("--iterations", type=int, default=None, help="halvings of the bisection (5, full 8)")
+    p.add_argument("--max-impulse", type=float, default=None, help="top of the search [N s] (default 3)")
+    p.add_argument("--window", type=float, default=None, help="survive = no fall this long after [s] (5)")
+    p.add_argument("--seed", type=int, default=None, help="episode seed (default 0)")
+    _add_sharding(p, workers=2)
+    p.set_defaults(func=_push_recovery)
+
+    p = sub.add_parser(
+        "robustness", help="success with each randomisation term alone and all together, per policy"
+    )
+    p.add_argument("--full", action="store_true", help="5 slopes x 8 seeds x 20 s (default 3 x 2 x 12 s)")
+    p.add_argument("--out", default="docs/results/robustness", help="folder for JSON and markdown")
+    _add_policies(p)
+    p.add_argument("--terms", nargs="+", default=None, help="randomisation terms (default: every one)")
+    p.add_argument("--slopes", type=float, nargs="+", default=None, help="slopes along the walk [deg]")
+    p.add_argument("--seeds", type=int, default=None, help="seeds per slope and row")
+    p.add_argument("--seconds", type=float, default=None, help="episode length [s]")
+    p.add_argument("--seed", type=int, default=None, help="first seed (default 0)")
+    _add_sharding(p, workers=2)
+    p.set_defaults(func=_robustness)
+
+    p = sub.add_parser(
+        "soak", help="long run with random resets and randomisation: steps/s and memory over time (not CI)"
+    )
+    p.add_argument("--steps", type=int, default=1_000_000, help="env steps in all")
+    p.add_argument("--policy", default="random", choices=["random", "cop"], help="random actions or the gait")
+    p.add_argument("--report-every", type=int, default=50_000, help="steps per measurement block")
+    p.add_argument("--seed", type=int, default=0, help="seed of the run's generator (resets, actions)")
+    p.add_argument(
+        "--randomization",
+        nargs="+",
+        default=["default"],
+        metavar="TERM",
+        help="default (every term), none, or term names",
+    )
+    p.add_argument("--json", default=None, help="write the blocks and the verdict to this JSON file")
+    p.set_defaults(func=_soak)
+
+    p = sub.add_parser("sweep", help="seeds x hyperparameters of a training config, as Ray tasks; one table")
+    p.add_argument("--config", required=True, help="sweep config, e.g. configs/sweep_residual.yaml")
+    p.add_argument("--address", default=None, help="Ray cluster address (default: RAY_ADDRESS; none: local)")
+    p.add_argument(
+        "--workers", type=int, default=None, help="trials at once on a local Ray (default: config)"
+    )
+    p.set_defaults(func=_sweep)
 
     p = sub.add_parser(
         "bench-speed",
@@ -251,6 +473,24 @@ def build_parser() -> argparse.ArgumentParser:
         help="fig5: the paper's gains, or LQR-designed gains with the sway feedforward",
     )
     p.set_defaults(func=_reproduce)
+
+    p = sub.add_parser("video", help="film a policy walking on a slope from the side (MP4 or GIF, headless)")
+    p.add_argument(
+        "--policy", default="cop", help="cop (the CoP-feedback gait), hold, zero, or a saved model folder"
+    )
+    p.add_argument("--slope", type=float, default=5.0, help="slope along the walk [deg] (positive uphill)")
+    p.add_argument(
+        "--cross-slope", type=float, default=0.0, help="slope across it [deg] (positive: left higher)"
+    )
+    p.add_argument("--seconds", type=float, default=20.0, help="simulated time [s]")
+    p.add_argument("--out", default="walk.mp4", help="output file (.mp4, or .gif)")
+    p.add_argument("--gif", action="store_true", help="write a GIF (the suffix becomes .gif)")
+    p.add_argument("--fps", type=float, default=20.0, help="frames per second of the clip")
+    p.add_argument("--speed", type=float, default=1.0, help="playback speed relative to real time")
+    p.add_argument("--width", type=int, default=480, help="frame width [px]")
+    p.add_argument("--height", type=int, default=300, help="frame height [px]")
+    p.add_argument("--seed", type=int, default=0, help="episode seed")
+    p.set_defaults(func=_video)
     return parser
 
 

@@ -365,6 +365,8 @@ class SensorPipeline:
 class ActionPipeline:
     """Action latency: the action applied is the one commanded ``latency`` control steps earlier."""
 
+    latency = 0
+
     def reset(self, latency: int, n_act: int) -> None:
         self._queue: deque = deque([np.zeros(n_act)] * latency, maxlen=latency + 1)
         self.latency = latency

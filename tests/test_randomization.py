@@ -125,3 +125,97 @@ def test_action_latency():
     pipe.reset(2, 6)
     outs = [pipe(np.full(6, float(k)))[0] for k in range(1, 5)]
     assert outs == [0.0, 0.0, 1.0, 2.0]
+
+
+# --- in the env ----------------------------------------------------------------------------------------
+import gymnasium as gym  # noqa: E402
+
+import biped_slope_env  # noqa: E402, F401
+from biped_slope_env import BipedSlopeEnv  # noqa: E402
+
+
+def test_env_resamples_every_episode_and_reports_it():
+    env = BipedSlopeEnv(randomization="default")
+    _, a = env.reset(seed=1)
+    m1 = env.model.body_mass.copy()
+    _, b = env.reset(seed=2)
+    assert a["randomization"]["friction"] != b["randomization"]["friction"]
+    assert not np.array_equal(m1, env.model.body_mass)
+    assert env.model.geom_friction[env.index.floor, 0] == b["randomization"]["friction"]
+    _, c = env.reset(seed=1)  # the seed fixes the draw
+    assert c["randomization"] == a["randomization"]
+    np.testing.assert_array_equal(m1, env.model.body_mass)
+    env.close()
+
+
+def test_env_off_by_default_reports_none():
+    _, info = BipedSlopeEnv().reset(seed=0)
+    assert info["randomization"] is None and info["friction_insufficient"] is False
+
+
+def test_observe_randomization_appends_privileged_vector():
+    env = gym.make("BipedSlope-v0", randomization={"friction": (0.6, 0.6)}, observe_randomization=True)
+    obs, info = env.reset(seed=0)
+    assert obs.shape == (C.OBS_SENSOR_DIM + PRIVILEGED_DIM,)
+    assert obs[C.OBS_SENSOR_DIM] == pytest.approx(0.6)
+    assert env.observation_space.contains(obs)
+    env.close()
+
+
+def test_push_delivers_the_impulse():
+    """A lateral push changes the robot's momentum by the impulse (gravity and contacts aside: a short one)."""
+    env = BipedSlopeEnv()
+    env.reset(seed=0, options={"slope_deg": 0.0})
+    m = env.model.body_subtreemass[env.index.torso]
+
+    def momentum_y():
+        mujoco.mj_subtreeVel(env.model, env.data)
+        return m * env.data.subtree_linvel[env.index.torso][1]
+
+    p0 = momentum_y()
+    env.push([0.0, 0.3, 0.0], duration=0.01)
+    *_, info = env.step(np.zeros(6))
+    assert info["push_active"]
+    # Ground friction takes some of it during the 10 ms; most of the 0.3 N s arrives.
+    assert 0.15 < momentum_y() - p0 <= 0.3 + 1e-6
+    *_, info = env.step(np.zeros(6))
+    assert not info["push_active"] and not env.data.xfrc_applied.any()
+
+
+@pytest.mark.parametrize("impulse, match", [([0, 1], "3 numbers"), ([0, np.nan, 0], "finite"), ([0, 99, 0], "20")])
+def test_push_rejects_bad_impulse(impulse, match):
+    env = BipedSlopeEnv()
+    env.reset(seed=0)
+    with pytest.raises(ValueError, match=match):
+        env.push(impulse)
+
+
+def test_action_latency_in_env():
+    env = BipedSlopeEnv(randomization={"action_latency": (2, 2)})
+    env.reset(seed=0)
+    env.step(np.full(6, 0.5))
+    assert not env.data.ctrl.any()  # two steps late
+    env.step(np.zeros(6))
+    env.step(np.zeros(6))
+    np.testing.assert_array_equal(env.data.ctrl, np.full(6, 0.5))
+
+
+def test_bad_randomization_kwargs_name_the_term():
+    with pytest.raises(ValueError, match="unknown randomization terms"):
+        BipedSlopeEnv(randomization={"gravity": (9, 10)})
+    with pytest.raises(ValueError, match="friction must have low <= high"):
+        BipedSlopeEnv(randomization={"friction": (1.0, 0.5)})
+    with pytest.raises(ValueError, match="observe_randomization"):
+        BipedSlopeEnv(observe_randomization="yes")
+
+
+def test_all_randomisation_steps_without_warnings():
+    env = BipedSlopeEnv(randomization={**DEFAULT_RANGES, "push_time": (0.1, 0.3)})
+    rng = np.random.default_rng(0)
+    for ep in range(3):
+        obs, _ = env.reset(seed=ep)
+        for _ in range(60):
+            obs, _, term, trunc, info = env.step(rng.uniform(-0.3, 0.3, 6))
+            assert env.observation_space.contains(obs) and info["truncation_reason"] is None
+            if term:
+                break

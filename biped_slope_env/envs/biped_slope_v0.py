@@ -12,9 +12,27 @@ from gymnasium import spaces, utils
 from gymnasium.envs.mujoco.mujoco_env import MujocoEnv
 
 from biped_slope_env import constants as C
-from biped_slope_env.sim.accessors import BipedIndex, slope_rotation
+from biped_slope_env.randomization import (
+    PRIVILEGED_DIM,
+    ActionPipeline,
+    ModelRandomizer,
+    Randomization,
+    SensorPipeline,
+    sample,
+)
+from biped_slope_env.sim.accessors import BipedIndex, cop_xy, dot3, slope_rotation
+
+try:  # the ufunc behind np.clip, without np.clip's Python-level argument handling (~3 us a call)
+    from numpy._core.umath import clip as _clip
+except ImportError:  # NumPy < 2
+    try:
+        from numpy.core.umath import clip as _clip
+    except ImportError:
+        _clip = np.clip
 
 MAX_SLOPE_DEG = 30.0  # the largest |gradient| the model supports (joint ranges, contact geometry)
+MAX_PUSH_IMPULSE = 20.0  # [N s]: 5 m/s for the 4.12 kg robot, far past any survivable push
+PRIVILEGED_BOUND = 20.0  # bound of every entry of the privileged vector (randomization.Sample.vector)
 RESET_OPTIONS = frozenset({"slope_deg", "cross_slope_deg"})
 
 # Physical bounds of the sensors (the observation is clipped to them): encoder angles, encoder
@@ -139,7 +157,18 @@ class BipedSlopeEnv(MujocoEnv, utils.EzPickle):
     ## Info
     `slope_deg`, `cross_slope_deg`, `cop` (measured CoP from the load cells, eq. (D.2) in 2-D,
     `[x_forward, y_left]` in m in the slope frame at the ankle midpoint; NaN without load), `distance`
-    (m along the slope), the reward terms, `termination_reason`, `truncation_reason`.
+    (m along the slope), the reward terms, `termination_reason`, `truncation_reason`, `push_active`.
+    At reset also `randomization` (the values sampled for the episode, or None when it is off) and
+    `friction_insufficient` (the sampled friction cannot hold the floor's steepest gradient:
+    mu < tan(gradient) + margin).
+
+    ## Randomisation
+    `randomization=None | "default" | {term: range}` (see `biped_slope_env.randomization`, every term off
+    by default): floor friction, link masses and CoM offsets, motor strength, joint damping, load-cell
+    noise, bias and a 5 Hz low-pass, encoder noise, action latency, observation delay and a push at a
+    random time. Sampled at every reset from the episode's seed. `observe_randomization=True` appends the
+    sampled values (46, `Sample.vector`) to the observation, for a privileged critic. `push(impulse,
+    duration)` pushes the hip structure now (impulse in N s in the slope frame).
 
     ## Arguments
     | Argument                 | Default   | Meaning                                                    |
@@ -155,6 +184,8 @@ class BipedSlopeEnv(MujocoEnv, utils.EzPickle):
     | `max_tilt_deg`           | 40.0      | fall threshold on the hip structure's tilt                 |
     | `min_height`             | 0.15      | fall threshold on the hip height above the floor [m]       |
     | `reset_noise_scale`      | 0.01      | half-width of the initial root-velocity noise              |
+    | `randomization`          | None      | domain randomisation: None, "default" or a dict of ranges  |
+    | `observe_randomization`  | False     | append the sampled values to the observation               |
 
     ## Version History
     * v0: initial version.
@@ -175,6 +206,8 @@ class BipedSlopeEnv(MujocoEnv, utils.EzPickle):
         max_tilt_deg: float = 40.0,
         min_height: float = 0.15,
         reset_noise_scale: float = 0.01,
+        randomization: Randomization | dict | str | None = None,
+        observe_randomization: bool = False,
         render_mode: str | None = None,
         width: int = 480,
         height: int = 360,
@@ -195,6 +228,8 @@ class BipedSlopeEnv(MujocoEnv, utils.EzPickle):
             max_tilt_deg,
             min_height,
             reset_noise_scale,
+            randomization,
+            observe_randomization,
             render_mode,
             width,
             height,
@@ -219,8 +254,18 @@ class BipedSlopeEnv(MujocoEnv, utils.EzPickle):
         self._min_height = _check_positive("min_height", min_height)
         self._reset_noise_scale = _check_positive("reset_noise_scale", reset_noise_scale)
         self._cos_max_tilt = math.cos(math.radians(self._max_tilt_deg))
+        self._rand = Randomization.from_any(randomization)
+        if not isinstance(observe_randomization, bool | np.bool_):
+            raise ValueError(f"observe_randomization must be True or False, got {observe_randomization!r}")
+        self._observe_rand = bool(observe_randomization)
 
-        high = np.concatenate([OBS_HIGH, [math.radians(MAX_SLOPE_DEG)] * 2 if self._observe_slope else []])
+        high = np.concatenate(
+            [
+                OBS_HIGH,
+                [math.radians(MAX_SLOPE_DEG)] * 2 if self._observe_slope else [],
+                [PRIVILEGED_BOUND] * PRIVILEGED_DIM if self._observe_rand else [],
+            ]
+        )
         low = -high
         low[C.OBS_LOAD_CELLS] = 0.0
         self._obs_low, self._obs_high = low, high
@@ -246,13 +291,32 @@ class BipedSlopeEnv(MujocoEnv, utils.EzPickle):
         key = mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_KEY, C.KEYFRAME_HOME)
         self._home_qpos = self.model.key_qpos[key].copy()
         self._ctrl = np.zeros(self.model.nu)
-        self._slope = 0.0
-        self._cross_slope = 0.0
-        self._r_slope = np.eye(3)
-        self._walk_dir = np.array([1.0, 0.0, 0.0])
+        self._ctrl_low, self._ctrl_high = np.full(self.model.nu, -1.0), np.full(self.model.nu, 1.0)
+        self._dt = self.dt  # read again at every reset (self.dt costs an MjOption wrapper per call)
+        self._obs_buf_dim = len(high)
+        self._set_slope(0.0, 0.0)
         self._com0 = np.zeros(3)
+        self._com0_list = [0.0, 0.0, 0.0]
         self._distance = 0.0
         self._warnings = 0
+        self._bind_views()
+
+        # Randomisation: the model's nominal values, the sensor and actuator pipelines, the push state.
+        self._model_rand = ModelRandomizer(
+            self.model,
+            np.array([self.model.body(n).id for n in C.BODIES]),
+            np.concatenate([[self.index.floor], self.index.pads]),
+            self.index.joint_dof,
+        )
+        self._sensors = SensorPipeline(
+            self._rand, self._dt, C.OBS_LOAD_CELLS, C.OBS_ENCODER_POS, C.OBS_ENCODER_VEL
+        )
+        self._actions = ActionPipeline()
+        self._sample = None
+        self._friction_insufficient = False
+        self._perturbed = False  # latency or a push: step() takes its slower branch
+        self._extra_obs = self._observe_slope or self._observe_rand or self._sensors.active
+        self._clear_push()
 
     # --- properties -------------------------------------------------------------------------------
     @property
@@ -279,42 +343,75 @@ class BipedSlopeEnv(MujocoEnv, utils.EzPickle):
         super(MujocoEnv, self).reset(seed=seed)
         slope = self._option_angle(options, "slope_deg", self._slope_range_deg)
         cross = self._option_angle(options, "cross_slope_deg", self._cross_slope_range_deg)
+        if self._views.data is not self.data:
+            self._bind_views()
         mujoco.mj_resetData(self.model, self.data)
+        self._randomize(slope, cross)
         obs = self._reset_on_slope(slope, cross)
         if self.render_mode == "human":
             self.render()
         return obs, self._info(reset=True)
 
     def step(self, action):
-        ctrl = self._checked_action(action)
-        d_prev = self._distance
-        self._step_mujoco_simulation(ctrl, self.frame_skip)
-
-        truncation_reason = self._divergence()
-        if truncation_reason is None:
-            self._distance = float(self._walk_dir @ (self.data.subtree_com[self.index.torso] - self._com0))
-            termination_reason = self._fall()
+        # The hot path of every user, written for speed (measured by `biped-slope bench-speed`): the
+        # MjData views are bound once (self._views), each is read once per step with tolist(), and the
+        # 3- to 8-vector arithmetic is done on Python floats, in the evaluation order of the NumPy/BLAS
+        # expressions it replaces (bit-identical: tests/test_speed_identity.py), because NumPy's cost
+        # per call dwarfs the arithmetic at these sizes. Few calls, since after mj_step each one costs
+        # cache misses. Actions that are not a float array of shape (6,) go through _checked_action.
+        views = self._views
+        if type(action) is np.ndarray and action.shape == (C.N_ACTUATORS,) and action.dtype.kind == "f":
+            if not all(map(math.isfinite, action.tolist())):
+                raise ValueError(f"action must be finite (no NaN or inf), got {action}")
+            ctrl = _clip(action, self._ctrl_low, self._ctrl_high, out=views.ctrl)  # into MjData.ctrl
         else:
-            termination_reason = None
-        terms = {
-            "reward_forward": self.reward_forward(d_prev, self._distance),
-            "reward_healthy": self.reward_healthy(),
-            "reward_ctrl": self.reward_ctrl(ctrl),
+            ctrl = views.ctrl
+            ctrl[:] = self._checked_action(action)
+        # Before the step: MuJoCo zeroes ctrl when it resets MjData on a bad state.
+        reward_ctrl = self.reward_ctrl(ctrl)
+        if self._perturbed:
+            self._perturb(ctrl)
+        d_prev = self._distance
+        # The sensors (accelerometer, touch) are computed inside mj_step; no extra rnePostConstraint.
+        mujoco.mj_step(self.model, self.data, nstep=self.frame_skip)
+
+        sensors, xpos = views.sensordata.tolist(), views.xpos.tolist()
+        termination_reason, truncation_reason = self._check(sensors, xpos)
+        reward_forward = self.reward_forward(d_prev, self._distance)
+        reward_healthy = self.reward_healthy()
+        reward = reward_forward + reward_healthy - reward_ctrl
+        cop = cop_xy(
+            sensors[C.OBS_LOAD_CELLS],
+            views.load_cells_of(views.site_xpos.tolist()),
+            views.ankles_of(xpos),
+            self._r_list,
+        )
+        info = {
+            "slope_deg": self._slope_deg,
+            "cross_slope_deg": self._cross_slope_deg,
+            "cop": np.array(cop),
+            "distance": self._distance,
+            "reward_forward": reward_forward,
+            "reward_healthy": reward_healthy,
+            "reward_ctrl": reward_ctrl,
+            "termination_reason": termination_reason,
+            "truncation_reason": truncation_reason,
+            "push_active": self._push_left > 0,
         }
-        reward = terms["reward_forward"] + terms["reward_healthy"] - terms["reward_ctrl"]
-        info = self._info()
-        info.update(terms)
-        info["termination_reason"] = termination_reason
-        info["truncation_reason"] = truncation_reason
         if self.render_mode == "human":
             self.render()
-        obs = self._get_obs() if truncation_reason is None else self._safe_obs()
+        if truncation_reason is not None:
+            obs = self._safe_obs()
+        elif self._extra_obs:
+            obs = self._get_obs()
+        else:
+            obs = _clip(views.obs, self._obs_low, self._obs_high)  # = self._get_obs()
         return obs, reward, termination_reason is not None, truncation_reason is not None, info
 
     # --- reward terms -----------------------------------------------------------------------------
     def reward_forward(self, d_prev: float, d_now: float) -> float:
         """Progress along the slope's walking direction: w_f * (d_t - d_{t-1}) / dt."""
-        return self._forward_reward_weight * (d_now - d_prev) / self.dt
+        return self._forward_reward_weight * (d_now - d_prev) / self._dt
 
     def reward_healthy(self) -> float:
         """Alive bonus, paid every step."""
@@ -322,7 +419,71 @@ class BipedSlopeEnv(MujocoEnv, utils.EzPickle):
 
     def reward_ctrl(self, ctrl: np.ndarray) -> float:
         """Control cost: w_c * sum(a^2) of the (clipped) normalised action."""
-        return self._ctrl_cost_weight * float(ctrl @ ctrl)
+        sum_sq = 0.0
+        for a in ctrl.tolist():  # = float(ctrl @ ctrl), in BLAS ddot's order (accessors.dot3)
+            sum_sq += a * a
+        return self._ctrl_cost_weight * sum_sq
+
+    # --- perturbations ----------------------------------------------------------------------------
+    def push(self, impulse, duration: float = 0.05) -> None:
+        """Push the hip structure from the next step on: ``impulse`` (3,) [N s] in the slope frame.
+
+        Applied as a constant force ``impulse / T`` on the hip structure's CoM for ``T = n dt``, the whole
+        control steps nearest to ``duration`` [s] (at least one), so the impulse is exact.
+        """
+        try:
+            j = np.asarray(impulse, dtype=np.float64).reshape(3)
+        except (TypeError, ValueError):
+            raise ValueError(f"push impulse must be 3 numbers [N s] (slope frame), got {impulse!r}") from None
+        if not np.isfinite(j).all() or np.linalg.norm(j) > MAX_PUSH_IMPULSE:
+            raise ValueError(f"push impulse must be finite with |J| <= {MAX_PUSH_IMPULSE} N s, got {j}")
+        try:
+            duration = float(duration)
+        except (TypeError, ValueError):
+            raise ValueError(f"push duration must be a number of seconds, got {duration!r}") from None
+        if not (math.isfinite(duration) and 0 < duration <= 1.0):
+            raise ValueError(f"push duration must lie in (0, 1] s, got {duration}")
+        n = max(1, round(duration / self._dt))
+        self._push_force = self._r_slope @ j / (n * self._dt)
+        self._push_at, self._push_n = self._k, n
+        self._perturbed = True
+
+    def _clear_push(self) -> None:
+        self._k = 0  # control steps since reset
+        self._push_at, self._push_n, self._push_left = -1, 0, 0
+        self._push_force = np.zeros(3)
+
+    def _randomize(self, slope: float, cross: float) -> None:
+        """Sample this episode's randomisation (nothing is drawn for terms that are off) and apply it."""
+        self._clear_push()
+        cfg = self._rand
+        s = sample(cfg, self.np_random, self._model_rand.nominal_friction, slope, cross)
+        self._friction_insufficient = s.friction_insufficient
+        if not cfg.active:
+            self._sample, self._perturbed = None, False
+            return
+        self._model_rand.apply(s)
+        self._sensors.reset(s, self.np_random)
+        self._actions.reset(s.action_latency, self.model.nu)
+        self._sample = s
+        if math.isfinite(s.push_time):
+            self._push_n = max(1, round(cfg.push_duration / self._dt))
+            self._push_force = slope_rotation(slope, cross) @ s.push_impulse / (self._push_n * self._dt)
+            self._push_at = round(s.push_time / self._dt)
+        self._perturbed = s.action_latency > 0 or self._push_at >= 0
+
+    def _perturb(self, ctrl: np.ndarray) -> None:
+        """Before a step: the delayed action into MjData.ctrl, and the push force if one is due."""
+        if self._actions.latency:
+            self._views.ctrl[:] = self._actions(ctrl.copy())
+        k, start = self._k, self._push_at
+        if start >= 0 and start <= k < start + self._push_n:
+            self.data.xfrc_applied[self.index.torso, :3] = self._push_force
+            self._push_left = start + self._push_n - k
+        elif self._push_left:
+            self.data.xfrc_applied[self.index.torso, :3] = 0.0
+            self._push_left = 0
+        self._k = k + 1
 
     # --- internals --------------------------------------------------------------------------------
     def _option_angle(self, options: Mapping[str, Any], key: str, rng: tuple[float, float]) -> float:
@@ -339,12 +500,28 @@ class BipedSlopeEnv(MujocoEnv, utils.EzPickle):
             deg = float(self.np_random.uniform(*rng)) if rng[0] < rng[1] else rng[0]
         return math.radians(deg)
 
-    def _reset_on_slope(self, slope: float, cross: float) -> np.ndarray:
-        """Tilt the floor and stand the robot on it, feet flat and legs vertical."""
+    def _bind_views(self) -> None:
+        """Bind the per-step numpy views of self.data (again if self.data was replaced)."""
+        self._views = self.index.views(self.data)
+
+    def _set_slope(self, slope: float, cross: float) -> None:
+        """The episode's slope and everything derived from it that the step reads."""
         self._slope, self._cross_slope = slope, cross
+        self._slope_deg, self._cross_slope_deg = math.degrees(slope), math.degrees(cross)
         r = slope_rotation(slope, cross)
         self._r_slope = r
+        self._r_list = r.ravel().tolist()
+        self._normal_list = r[:, 2].tolist()
         self._walk_dir = r[:, 0].copy()
+        self._walk_dir_list = self._walk_dir.tolist()
+        self._obs_buf = np.empty(self._obs_buf_dim)
+        if self._observe_slope:
+            self._obs_buf[C.OBS_SLOPE] = (slope, cross)
+
+    def _reset_on_slope(self, slope: float, cross: float) -> np.ndarray:
+        """Tilt the floor and stand the robot on it, feet flat and legs vertical."""
+        self._set_slope(slope, cross)
+        r = self._r_slope
         mujoco.mju_mat2Quat(self.data.mocap_quat[self.index.floor_mocap], r.ravel())
 
         # Hip structure rolled parallel to the line between the ankles (tan a = tan c / cos s),
@@ -368,6 +545,8 @@ class BipedSlopeEnv(MujocoEnv, utils.EzPickle):
             qvel[0:6] = self.np_random.uniform(-s, s, size=6)
         self.set_state(qpos, qvel)
         self._com0 = self.data.subtree_com[self.index.torso].copy()
+        self._com0_list = self._com0.tolist()
+        self._dt = self.dt
         self._distance = 0.0
         self._warnings = 0
         return self._get_obs()
@@ -380,57 +559,81 @@ class BipedSlopeEnv(MujocoEnv, utils.EzPickle):
                 raise ValueError(f"action must be numeric, got {type(action).__name__}") from None
         if action.shape != (C.N_ACTUATORS,):
             raise ValueError(f"action must have shape ({C.N_ACTUATORS},), got {action.shape}")
-        if not np.isfinite(action).all():
+        if not all(map(math.isfinite, action.tolist())):  # six scalars: cheaper than np.isfinite
             raise ValueError(f"action must be finite (no NaN or inf), got {action}")
-        ctrl = self._ctrl
-        np.minimum(action, 1.0, out=ctrl)
-        np.maximum(ctrl, -1.0, out=ctrl)
-        return ctrl
+        return _clip(action, self._ctrl_low, self._ctrl_high, out=self._ctrl)
 
     def _step_mujoco_simulation(self, ctrl, n_frames):
-        # The sensors (accelerometer, touch) are computed inside mj_step; no extra rnePostConstraint.
-        self.data.ctrl[:] = ctrl
+        # MujocoEnv.do_simulation's hook; step() inlines the same two lines. The sensors (accelerometer,
+        # touch) are computed inside mj_step; no extra rnePostConstraint.
+        self._views.ctrl[:] = ctrl
         mujoco.mj_step(self.model, self.data, nstep=n_frames)
 
-    def _divergence(self) -> str | None:
+    def _check(self, sensors: list[float], xpos: list[float]) -> tuple[str | None, str | None]:
+        """After a step: update the distance; return (termination_reason, truncation_reason).
+
+        ``sensors`` and ``xpos`` are this step's ``sensordata.tolist()`` and flat ``xpos.tolist()``.
+        """
+        views = self._views
         # MuJoCo warns and resets MjData when it meets a bad qpos/qvel/qacc; other warnings (contact
         # or constraint buffers full) also mean the step cannot be trusted.
-        number = self.data.warning.number
-        n = int(number.sum())
+        number = views.warning_number.tolist()
+        n = sum(number)
         if n > self._warnings:
             self._warnings = n
-            return "mujoco_warning:" + ",".join(mujoco.mjtWarning(i).name for i, w in enumerate(number) if w)
-        if not np.isfinite(self.data.qvel).all():
-            return "diverged"
-        return None
-
-    def _fall(self) -> str | None:
-        torso = self.index.torso
-        if self.data.xmat[torso, 8] < self._cos_max_tilt:
-            return "tilt"
-        if self._r_slope[:, 2] @ self.data.xpos[torso] < self._min_height:
-            return "height"
-        if self.index.non_sole_contact(self.data):
-            return "contact"
-        return None
+            names = ",".join(mujoco.mjtWarning(i).name for i, w in enumerate(number) if w)
+            return None, "mujoco_warning:" + names
+        if not all(map(math.isfinite, views.qvel.tolist())):
+            return None, "diverged"
+        # Distance of the CoM along the walking direction since reset [m], w . (c - c_0), in the order
+        # of np.dot (accessors.dot3).
+        c, c0, w = views.torso_com.tolist(), self._com0_list, self._walk_dir_list
+        self._distance = ((0.0 + w[0] * (c[0] - c0[0])) + w[1] * (c[1] - c0[1])) + w[2] * (c[2] - c0[2])
+        # Falls
+        if views.torso_xmat[8] < self._cos_max_tilt:
+            return "tilt", None
+        if dot3(self._normal_list, views.torso_xpos_of(xpos)) < self._min_height:
+            return "height", None
+        if any(sensors[C.SENSOR_FALL_CONTACTS]):  # = self.index.non_sole_contact(self.data)
+            return "contact", None
+        return None, None
 
     def _get_obs(self) -> np.ndarray:
-        obs = self.data.sensordata[: C.OBS_SENSOR_DIM]
-        if self._observe_slope:
-            obs = np.append(obs, (self._slope, self._cross_slope))
-        return np.clip(obs, self._obs_low, self._obs_high)
+        if self._extra_obs:
+            obs = self._obs_buf.copy()
+            obs[: C.OBS_SENSOR_DIM] = (
+                self._sensors(self._views.obs) if self._sample is not None else self._views.obs
+            )
+            if self._observe_rand:
+                obs[-PRIVILEGED_DIM:] = self._privileged()
+            return _clip(obs, self._obs_low, self._obs_high, out=obs)
+        return _clip(self._views.obs, self._obs_low, self._obs_high)
+
+    def _privileged(self) -> np.ndarray:
+        if self._sample is None:  # randomisation off: the nominal values
+            return sample(
+                Randomization(),
+                np.random.default_rng(0),
+                self._model_rand.nominal_friction,
+                self._slope,
+                self._cross_slope,
+            ).vector()
+        return self._sample.vector()
 
     def _safe_obs(self) -> np.ndarray:
         return np.nan_to_num(self._get_obs(), nan=0.0, posinf=0.0, neginf=0.0)
 
     def _info(self, reset: bool = False) -> dict[str, Any]:
         info = {
-            "slope_deg": math.degrees(self._slope),
-            "cross_slope_deg": math.degrees(self._cross_slope),
-            "cop": self.index.cop(self.data, self._r_slope),
+            "slope_deg": self._slope_deg,
+            "cross_slope_deg": self._cross_slope_deg,
+            "cop": np.array(self._views.cop(self._r_list)),
             "distance": self._distance,
         }
         if reset:
             info["termination_reason"] = None
             info["truncation_reason"] = None
+            info["push_active"] = False
+            info["randomization"] = None if self._sample is None else self._sample.as_info()
+            info["friction_insufficient"] = self._friction_insufficient
         return info

@@ -32,6 +32,7 @@ class HoldPolicy:
         self.kd = np.broadcast_to(np.asarray(kd, dtype=float), (C.N_ACTUATORS,)).copy()
         self._scale = 1.0 / torque_limits()
         self._q0: np.ndarray | None = None
+        self._n = 1
 
     def predict(self, observation, state=None, episode_start=None, deterministic: bool = True):
         obs = np.asarray(observation, dtype=float)
@@ -48,6 +49,15 @@ class HoldPolicy:
         if self._q0 is None or self._q0.shape != q.shape:
             self._q0 = q.copy()
         self._q0[starts] = q[starts]
+        self._n = len(obs2)
         tau = self.kp * (self._q0 - q) - self.kd * dq
         action = np.clip(tau * self._scale, -1.0, 1.0).astype(np.float32)
         return (action[0] if single else action), state
+
+    def phase_features(self) -> np.ndarray:
+        """Gait-phase features of the last ``predict`` call, shape (n, 3): zeros (a hold has no gait).
+
+        Same layout as ``CoPWalkingPolicy.phase_features`` (sin, cos of 2 pi phase, phase id), so the
+        residual wrapper can run on either base.
+        """
+        return np.zeros((self._n, 3))

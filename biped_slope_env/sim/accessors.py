@@ -1,11 +1,16 @@
 """Named, precomputed-index reads of the biped's state from MuJoCo (dm_control style).
 
 Everything here is looked up once, in :class:`BipedIndex`, so the per-step reads are array slices.
+:class:`BipedViews` goes one step further for a hot loop: it binds the numpy views of one ``MjData``
+once (they are views into MjData's memory and stay valid for its lifetime), so a per-step read costs
+no attribute lookup and no fancy-indexing copy, and the scalar kernels below do the arithmetic of
+a step on Python floats.
 """
 
 from __future__ import annotations
 
 import math
+import operator
 
 import mujoco
 import numpy as np
@@ -25,6 +30,120 @@ def slope_rotation(slope: float, cross_slope: float) -> np.ndarray:
     r_y = np.array([[cs, 0.0, -ss], [0.0, 1.0, 0.0], [ss, 0.0, cs]])
     r_x = np.array([[1.0, 0.0, 0.0], [0.0, cc, -sc], [0.0, sc, cc]])
     return r_y @ r_x
+
+
+# --- Scalar kernels ---------------------------------------------------------------------------
+# The per-step reads below work on Python floats: for vectors of three to eight elements, NumPy's
+# per-call overhead (about 1 us warm, several us right after mj_step has flushed the caches) is far
+# larger than the arithmetic. Each kernel evaluates in the order of the NumPy/BLAS expression it
+# replaces (named in its docstring), so its result is the same to the last bit; tests/
+# test_speed_identity.py holds the env to reference trajectories recorded with the NumPy version.
+
+
+def dot3(a: list[float], b: list[float]) -> float:
+    """``np.dot(a, b)`` of two 3-vectors: BLAS ddot's sequential sum from 0.0 (as it is for any vector
+    shorter than ddot's unrolled block, e.g. the 6 of the control cost)."""
+    return ((0.0 + a[0] * b[0]) + a[1] * b[1]) + a[2] * b[2]
+
+
+def cop_xy(
+    f: list[float], p: tuple[float, ...], ankles: tuple[float, ...], r_slope: list[float]
+) -> tuple[float, float]:
+    """CoP of the load cells, eq. (D.2) in 2-D, in the slope frame at the ankle midpoint.
+
+    ``P = sum_i f_i p_i / f_all`` with ``f_all = sum_i f_i`` (eq. (D.3)): ``f`` the eight cell forces
+    [N], LOAD_CELLS order; ``p`` their positions in the world frame [m], ``(x0, y0, z0, x1, ...)``;
+    ``ankles`` the left then the right ankle position [m]; ``r_slope`` the slope frame's rotation,
+    flattened row-major. Returns ``(x_forward, y_left)`` [m] of P minus the ankle midpoint, projected
+    on the slope frame's x and y axes; NaN when the cells carry no load (f_all <= 1e-9 N).
+
+    Bit-identical to ``(f @ p.reshape(8, 3) / f.sum() - 0.5 * (a_l + a_r)) @ r_slope[:, :2]`` in
+    NumPy: the pairwise sum, then each product in OpenBLAS gemv's order (cells in pairs for the
+    8 x 3 product, a sequential sum for the 3 x 2 one).
+    """
+    f0, f1, f2, f3, f4, f5, f6, f7 = f
+    # eq. (D.3); = np.sum(f), NumPy's pairwise sum of a block of eight
+    f_all = ((f0 + f1) + (f2 + f3)) + ((f4 + f5) + (f6 + f7))
+    if f_all <= 1e-9:
+        return math.nan, math.nan
+    # eq. (D.2), the numerator sum_i f_i p_i, one coordinate at a time
+    t0 = (((0.0 + (p[0] * f0 + p[3] * f1)) + (p[6] * f2 + p[9] * f3)) + (p[12] * f4 + p[15] * f5)) + (
+        p[18] * f6 + p[21] * f7
+    )
+    t1 = (((0.0 + (p[1] * f0 + p[4] * f1)) + (p[7] * f2 + p[10] * f3)) + (p[13] * f4 + p[16] * f5)) + (
+        p[19] * f6 + p[22] * f7
+    )
+    t2 = (((0.0 + (p[2] * f0 + p[5] * f1)) + (p[8] * f2 + p[11] * f3)) + (p[14] * f4 + p[17] * f5)) + (
+        p[20] * f6 + p[23] * f7
+    )
+    px = t0 / f_all - 0.5 * (ankles[0] + ankles[3])
+    py = t1 / f_all - 0.5 * (ankles[1] + ankles[4])
+    pz = t2 / f_all - 0.5 * (ankles[2] + ankles[5])
+    r = r_slope
+    return ((0.0 + r[0] * px) + r[3] * py) + r[6] * pz, ((0.0 + r[1] * px) + r[4] * py) + r[7] * pz
+
+
+class BipedViews:
+    """Numpy views of one ``MjData`` for the quantities read every control step.
+
+    Created by :meth:`BipedIndex.views`. The arrays are views into MjData's memory (they always show
+    the current state), bound once so that a per-step read costs no attribute lookup and no
+    fancy-indexing copy; they must not be kept past the life of ``data``. The ``*_of`` getters pick
+    a body's or site's coordinates out of the flat lists ``xpos.tolist()`` and ``site_xpos.tolist()``.
+    """
+
+    __slots__ = (
+        "data",
+        "ctrl",
+        "qvel",
+        "obs",
+        "sensordata",
+        "warning_number",
+        "xpos",
+        "site_xpos",
+        "torso_com",
+        "torso_xmat",
+        "torso_xpos_of",
+        "ankles_of",
+        "load_cells_of",
+    )
+
+    def __init__(self, index: BipedIndex, data: mujoco.MjData):
+        self.data = data
+        self.ctrl = data.ctrl
+        self.qvel = data.qvel
+        self.obs = data.sensordata[: C.OBS_SENSOR_DIM]
+        self.sensordata = data.sensordata
+        self.warning_number = data.warning.number
+        self.xpos = data.xpos.reshape(-1)
+        self.site_xpos = data.site_xpos.reshape(-1)
+        if not (np.shares_memory(self.xpos, data.xpos) and np.shares_memory(self.site_xpos, data.site_xpos)):
+            raise ValueError("MjData.xpos and site_xpos must be contiguous")
+        self.torso_com = data.subtree_com[index.torso]
+        self.torso_xmat = data.xmat[index.torso]
+
+        def coords(ids) -> list[int]:
+            return [3 * int(i) + j for i in ids for j in range(3)]
+
+        self.torso_xpos_of = operator.itemgetter(*coords([index.torso]))
+        self.ankles_of = operator.itemgetter(*coords(index.feet))
+        self.load_cells_of = operator.itemgetter(*coords(index.load_cell_sites))
+
+    def cop(
+        self, r_slope: list[float], sensordata: list[float] | None = None, xpos: list[float] | None = None
+    ) -> tuple[float, float]:
+        """:func:`cop_xy` of the current state, ``r_slope`` flattened row-major; ``sensordata`` and
+        ``xpos`` are this step's ``tolist()`` of the views if already read (read here if None)."""
+        s = self.sensordata.tolist() if sensordata is None else sensordata
+        x = self.xpos.tolist() if xpos is None else xpos
+        return cop_xy(
+            s[C.OBS_LOAD_CELLS], self.load_cells_of(self.site_xpos.tolist()), self.ankles_of(x), r_slope
+        )
+
+    def non_sole_contact(self, sensordata: list[float] | None = None) -> bool:
+        """Same as :meth:`BipedIndex.non_sole_contact`."""
+        s = self.sensordata.tolist() if sensordata is None else sensordata
+        return any(s[C.SENSOR_FALL_CONTACTS])
 
 
 class BipedIndex:
@@ -71,14 +190,11 @@ class BipedIndex:
 
         Returns ``[x_forward, y_left]`` [m]; NaN when the load cells carry no load.
         """
-        f = data.sensordata[C.OBS_LOAD_CELLS]
-        f_all = f.sum()  # eq. (D.3)
-        if f_all <= 1e-9:
-            return np.array([np.nan, np.nan])
-        xpos = data.xpos
-        p = f @ data.site_xpos[self.load_cell_sites] / f_all
-        p -= 0.5 * (xpos[self.feet[0]] + xpos[self.feet[1]])
-        return p @ r_slope[:, :2]
+        return np.array(self.views(data).cop(np.asarray(r_slope, dtype=float).ravel().tolist()))
+
+    def views(self, data: mujoco.MjData) -> BipedViews:
+        """The per-step views of ``data`` this index names, bound once (see :class:`BipedViews`)."""
+        return BipedViews(self, data)
 
     def coupling_error(self, data: mujoco.MjData) -> tuple[float, float]:
         """Violation of the differential and parallel-sway couplings [rad]."""

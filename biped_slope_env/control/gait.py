@@ -1,0 +1,637 @@
+"""Straight walking with CoP feedback: phase machine, references and per-phase laws (pure Python).
+
+The gait of Section 4.3 of the paper, built on its double-support CoP law, eqs. (2)-(4). One step:
+
+1. ``SHIFT`` (double support). The CoP reference moves from under the old stance ankle to under the
+   new one: laterally ``P_d`` (the paper's reference, tracked by eqs. (2)-(4) on the hip sway and the
+   ankle rolls, :mod:`biped_slope_env.control.law`), and fore-aft ``X_d``, tracked by a law of the same
+   form on the legs' common pitch (both ankle pitches; the hip differential holds the angle between
+   the legs, so the legs and the floor leave the body free to pitch over the feet).
+2. ``LIFT`` (single support). The hip sway rolls the hip structure about the stance hip, which raises
+   the unloaded foot (the legs stay parallel) to ``clearance``; the stance ankle roll keeps the CoP at
+   ``P_d`` (eq. (2) form), the stance ankle pitch keeps it at ``X_d`` (eq. (2) form).
+3. ``SWING``. The hip differential swings the lifted leg forward to ``step_angle``; the stance laws go on.
+4. ``LAND`` (it overlaps the end of the swing). The swing foot goes down until the load cells feel the
+   floor; then the next ``SHIFT`` starts, towards it.
+
+One CoP reference and one set of gains serve every slope: no law uses the gradient. The CoP references
+live in the feet's frames (the load cells), so they are the same on every slope (the paper's Fig. 4);
+each law's integral of the CoP error (eqs. (7)-(8)) moves the posture until the CoP is there, so the
+joint angles, not the references, change with the slope. The gravity terms (eq. (2)'s ``G``) and the
+posture feedforwards refer the legs to the vertical through the IMU's pitch and roll and the encoders,
+so that a cross slope needs no help from the integrals.
+
+Phase changes never wait on a force threshold alone: SHIFT ends when the CoP has reached its reference
+(and has stayed there for ``dwell``) or at a time-out; LIFT needs a minimum time and an unloaded swing
+foot (held for ``dwell``) or a time-out; LAND ends at a sustained load share on the swing foot or a
+time-out; SWING and the references run on the clock.
+
+Pure Python on floats (no numpy in the per-step path, no mujoco, no gymnasium): :class:`WalkingGait`
+takes the 30 sensor values of one BipedSlope-v0 observation and returns six motor torques [N m].
+
+Symbols (the frontal ones as in :mod:`biped_slope_env.control.law`):
+
+- ``k``: the stance side, +1 right foot, -1 left foot (the paper's lateral axis points to the right).
+- ``delta``: the hip-differential encoder (= hip_pitch_R = -hip_pitch_L). The differential keeps the
+  torso pitch ``theta`` (IMU; positive leaning forward) at the mean of the legs' pitches, so the stance
+  leg pitches ``psi_s = theta + k delta`` and the swing leg ``psi_w = theta - k delta`` from the vertical
+  (positive: hip ahead of the ankle); ``-a_p`` is a leg's pitch from its foot's normal.
+- ``s``: the hip-sway encoder; ``r``: the IMU's roll of the hip structure (positive: left side up).
+  The legs' roll from the vertical is ``lambda = r + s`` (positive leaning right), the torso's roll
+  from the stance foot ``rho = -a_st - s`` (``a_st`` its ankle roll; the foot flat on the floor).
+  Outward from the stance foot: ``lambda_o = k lambda``, ``rho_u = k rho`` (positive lifts the swing foot).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field, fields
+
+from biped_slope_env import motor
+from biped_slope_env.control.law import (
+    CoPGains,
+    cop_lateral,
+    dphi_of_dtheta,
+    gravity_term,
+    jacobian,
+    joint_torques,
+    motor_torques_frontal,
+    phi_of_theta,
+    rho,
+    tau_phi_law,
+    theta_from_encoders,
+)
+from biped_slope_env.model_params import RobotParams
+
+HALF_PI = 0.5 * math.pi
+
+# Phase ids (the third phase feature).
+START, SHIFT, LIFT, SWING, LAND = 0, 1, 2, 3, 4
+PHASE_NAMES = ("start", "shift", "lift", "swing", "land")
+N_PHASE_FEATURES = 3  # sin(2 pi phase), cos(2 pi phase), phase id
+
+# Observation layout of BipedSlope-v0 (biped_slope_env.constants), as plain indices.
+_DIFF, _SWAY, _AP_L, _AR_L, _AP_R, _AR_R = range(6)
+_VEL = 6
+_LOAD = 12  # left: front-outer, front-inner, rear-outer, rear-inner; then right in the same order
+_GYRO, _QUAT = 20, 26
+
+
+def _check_number(owner: str, name: str, v, low: float | None = None, strict: bool = False) -> None:
+    if isinstance(v, bool) or not isinstance(v, int | float) or not math.isfinite(v):
+        raise ValueError(f"{owner}.{name} must be a finite number, got {v!r}")
+    if low is not None and (v < low or (strict and v == low)):
+        raise ValueError(f"{owner}.{name} must be {'>' if strict else '>='} {low}, got {v!r}")
+
+
+@dataclass(frozen=True)
+class GaitConfig:
+    """Timing and geometry of the gait: lengths [m], angles [rad], times [s], shares of the total load.
+
+    One configuration for every slope. With the defaults the robot makes a step of about 5 cm every
+    1.65 s on flat ground, 3.1 cm/s (``docs/results/walking_slopes.md``).
+    """
+
+    sway_cop: float = 0.04
+    """Lateral CoP reference under the stance foot, ``|P_d|`` from the ankle midpoint. The feet's centres
+    are at +-x_f = +-0.07 m and their inner edges at +-0.01 m, so 0.04 keeps 3 cm to the inner edge; a
+    larger value costs sway travel, which the hip drive's back-EMF makes slow."""
+    step_angle: float = 0.11
+    """Hip-differential angle at touchdown, ``|delta|``: the legs end 2 step_angle apart, a step of about
+    L sin(2 step_angle) (the stance leg stands about upright)."""
+    clearance: float = 0.014
+    """Height of the swing sole above the stance sole's plane during the swing [m]. The torso roll that
+    gives it is computed from the encoders (2 l_B sin(rho_u) plus the legs' pitch), so it holds on any
+    slope."""
+    cop_x: float = 0.0
+    """Fore-aft CoP reference under the stance foot, from its ankle, forward positive [m]."""
+    t_start: float = 0.5
+    """Standing still in double support before the first shift."""
+    t_shift: float = 0.8
+    """Duration of the minimum-jerk move of the CoP reference from foot to foot."""
+    t_shift_max: float = 1.5
+    """Time-out of SHIFT."""
+    shift_tolerance: float = 0.015
+    """SHIFT ends once ``t_shift`` has passed and the CoP lies within this distance of its reference,
+    laterally and fore-aft, for ``dwell`` [m]."""
+    t_lift: float = 0.35
+    """Duration of the lift of the swing foot to ``clearance`` (and of the torque hand-over from the
+    double-support laws)."""
+    t_clear: float = 0.2
+    """Least time in LIFT before SWING may start; the swing foot must also carry less than
+    ``unload_share`` for ``dwell``."""
+    t_lift_max: float = 0.6
+    """Time-out of LIFT."""
+    t_swing: float = 0.5
+    """Duration of the minimum-jerk swing of the hip differential to ``step_angle``."""
+    land_start: float = 0.5
+    """Fraction of the swing after which LAND starts lowering the foot (the swing goes on)."""
+    t_land: float = 0.2
+    """Duration of the descent of LAND from the clearance to ``touch_height``."""
+    touch_height: float = 0.002
+    """Height of the swing sole at the end of that descent [m]; then it goes on down at ``land_speed``."""
+    land_speed: float = 0.03
+    """Descent speed of the swing foot after ``t_land``, until touchdown [m/s]."""
+    t_land_max: float = 0.8
+    """Time-out of LAND."""
+    unload_share: float = 0.03
+    """The swing foot counts as lifted below this share of the total load-cell force."""
+    touchdown_share: float = 0.05
+    """The swing foot counts as landed above this share."""
+    dwell: float = 0.02
+    """A load or CoP condition must hold this long, without interruption, to end a phase [s]."""
+
+    def __post_init__(self):
+        for f in fields(self):
+            low = None if f.name == "cop_x" else 0.0
+            _check_number("GaitConfig", f.name, getattr(self, f.name), low=low)
+        for name in (
+            "sway_cop",
+            "step_angle",
+            "clearance",
+            "t_shift",
+            "t_lift",
+            "t_swing",
+            "t_land",
+            "land_speed",
+        ):
+            _check_number("GaitConfig", name, getattr(self, name), low=0.0, strict=True)
+        for short, long in (("t_shift", "t_shift_max"), ("t_clear", "t_lift_max"), ("t_lift", "t_lift_max")):
+            if getattr(self, long) < getattr(self, short):
+                raise ValueError(f"GaitConfig.{long} must be >= {short}, got {getattr(self, long)!r}")
+        if not 0 < self.unload_share < self.touchdown_share < 1:
+            raise ValueError(
+                "GaitConfig needs 0 < unload_share < touchdown_share < 1, got "
+                f"{self.unload_share!r}, {self.touchdown_share!r}"
+            )
+        if not 0 < self.land_start <= 1:
+            raise ValueError(f"GaitConfig.land_start must lie in (0, 1], got {self.land_start!r}")
+        if self.sway_cop >= 0.13:
+            raise ValueError(f"GaitConfig.sway_cop must lie under a foot (< 0.13 m), got {self.sway_cop!r}")
+        if self.step_angle > 0.3:
+            raise ValueError(f"GaitConfig.step_angle must be <= 0.3 rad, got {self.step_angle!r}")
+        if not self.touch_height < self.clearance <= 0.05:
+            raise ValueError(
+                f"GaitConfig needs touch_height < clearance <= 0.05 m, got {self.touch_height!r}, "
+                f"{self.clearance!r}"
+            )
+        if abs(self.cop_x) > 0.07:
+            raise ValueError(
+                f"GaitConfig.cop_x must lie under the foot (|cop_x| <= 0.07 m), got {self.cop_x!r}"
+            )
+
+    @property
+    def t_step_nominal(self) -> float:
+        """Duration of one step without waits [s]: shift, clearing and swing (LAND overlaps the swing)."""
+        return self.t_shift + self.t_clear + self.t_swing
+
+
+@dataclass(frozen=True)
+class JointPD:
+    """A PD on one coordinate: K_p [N m/rad], K_d [N m s/rad]."""
+
+    K_p: float
+    K_d: float
+
+    def __post_init__(self):
+        _check_number("JointPD", "K_p", self.K_p, low=0.0)
+        _check_number("JointPD", "K_d", self.K_d, low=0.0)
+
+
+@dataclass(frozen=True)
+class WalkingGains:
+    """Every gain of the gait; one set for every slope. SI units.
+
+    - ``frontal``: eq. (2) in double support, the paper's Fig. 5 gains (K_d 0.0005, K_p 15, K_CoP 300);
+    - ``frontal_single``: the same law on the stance ankle roll in single support (the foot's own
+      damping is lower than the parallelogram's, so K_d is larger and K_CoP smaller);
+    - ``sagittal``: the eq. (2)-form law on the fore-aft CoP, on the legs' common pitch in double
+      support and on the stance leg in single support; ``tau_cop_limit`` bounds its integral;
+    - joint PDs of the swing leg (``differential``), the lift (``torso_roll``) and the swing ankle;
+    - ``b_hip``, ``b_ankle_roll``: the drives' back-EMF damping [N m s/rad] (:mod:`biped_slope_env.motor`),
+      compensated by a velocity feedforward of the references (the drives are voltage driven).
+    """
+
+    frontal: CoPGains = field(default_factory=CoPGains)
+    frontal_single: CoPGains = field(default_factory=lambda: CoPGains(K_d=1.0, K_p=30.0, K_cop=100.0))
+    sagittal: CoPGains = field(
+        default_factory=lambda: CoPGains(K_d=1.0, K_p=12.0, K_cop=60.0, tau_cop_limit=0.6)
+    )
+    differential: JointPD = field(default_factory=lambda: JointPD(K_p=40.0, K_d=0.5))
+    torso_roll: JointPD = field(default_factory=lambda: JointPD(K_p=20.0, K_d=0.5))
+    swing_ankle_pitch: JointPD = field(default_factory=lambda: JointPD(K_p=6.0, K_d=0.05))
+    swing_ankle_roll: JointPD = field(default_factory=lambda: JointPD(K_p=10.0, K_d=0.1))
+    b_hip: float = motor.HIP.damping
+    b_ankle_roll: float = motor.ANKLE_ROLL.damping
+
+    def __post_init__(self):
+        for f in fields(self):
+            v = getattr(self, f.name)
+            if f.name.startswith("b_"):
+                _check_number("WalkingGains", f.name, v, low=0.0)
+                continue
+            kind = CoPGains if f.name in ("frontal", "frontal_single", "sagittal") else JointPD
+            if not isinstance(v, kind):
+                raise ValueError(f"WalkingGains.{f.name} must be a {kind.__name__}, got {type(v).__name__}")
+
+
+def min_jerk(x: float) -> tuple[float, float, float]:
+    """Minimum-jerk blend ``10 x^3 - 15 x^4 + 6 x^5`` on x in [0, 1] (clamped): value, d/dx, d2/dx2."""
+    if x <= 0.0:
+        return 0.0, 0.0, 0.0
+    if x >= 1.0:
+        return 1.0, 0.0, 0.0
+    x2 = x * x
+    return (
+        x2 * x * (10.0 + x * (-15.0 + 6.0 * x)),
+        30.0 * x2 * (1.0 - x) ** 2,
+        60.0 * x * (1.0 - x) * (1.0 - 2.0 * x),
+    )
+
+
+def _clamp(x: float, lim: float) -> float:
+    return lim if x > lim else -lim if x < -lim else x
+
+
+def _torso_roll(o) -> float:
+    """Torso roll from the vertical [rad] (IMU; positive: left side up), yaw-free like the pitch."""
+    qw, qx, qy, qz = o[_QUAT], o[_QUAT + 1], o[_QUAT + 2], o[_QUAT + 3]
+    return math.atan2(2.0 * (qy * qz + qw * qx), 1.0 - 2.0 * (qx * qx + qy * qy))
+
+
+def _torso_pitch(o) -> float:
+    """Torso pitch from the vertical [rad] from the IMU quaternion (w, x, y, z); yaw-free: it reads the
+    world's z axis in the torso frame, the last row of the rotation matrix."""
+    qw, qx, qy, qz = o[_QUAT], o[_QUAT + 1], o[_QUAT + 2], o[_QUAT + 3]
+    return math.atan2(-2.0 * (qx * qz - qw * qy), 1.0 - 2.0 * (qx * qx + qy * qy))
+
+
+class WalkingGait:
+    """The walking controller of one robot: phase machine and per-phase laws.
+
+    ``update(o)`` takes the 30 sensor values of BipedSlope-v0 (any sequence of floats, see
+    ``biped_slope_env.constants.OBS_*``), advances the gait by ``dt`` and returns the six motor torques
+    [N m] in action order. ``reset()`` restarts the clock, the phase and every integrator.
+    """
+
+    def __init__(
+        self,
+        dt: float,
+        params: RobotParams,
+        config: GaitConfig | None = None,
+        gains: WalkingGains | None = None,
+    ):
+        if isinstance(dt, bool) or not isinstance(dt, int | float) or not (math.isfinite(dt) and dt > 0):
+            raise ValueError(f"dt must be a positive number of seconds, got {dt!r}")
+        if not isinstance(params, RobotParams):
+            raise ValueError(f"params must be a RobotParams, got {type(params).__name__}")
+        if config is not None and not isinstance(config, GaitConfig):
+            raise ValueError(f"config must be a GaitConfig, got {type(config).__name__}")
+        if gains is not None and not isinstance(gains, WalkingGains):
+            raise ValueError(f"gains must be a WalkingGains, got {type(gains).__name__}")
+        self.dt = float(dt)
+        self.p = p = params
+        self.cfg = config or GaitConfig()
+        self.gains = gains or WalkingGains()
+        # Eq. (4) for this robot: the Jacobian (B.11) of the parallel legs is constant, so the
+        # generalised inverse maps tau_phi to the motor torques by fixed factors, computed once here.
+        J = jacobian(theta_from_encoders(0.0, 0.0, 0.0), p)
+        self._c_sway, self._c_roll_L, self._c_roll_R = motor_torques_frontal(joint_torques(J, 1.0))
+        M = p.total_mass
+        # Static lateral CoP of a double-support sway phi, P = k_P sin(phi) (y_G of eq. (B.3)).
+        self._k_P = 2.0 * rho(p) * (p.m_B + 2.0 * p.m_L) / M
+        # Height of the whole CoM above the soles (the ZMP terms of the feedforwards).
+        self._z_com = (p.m_B * (p.L + p.h_a + p.h_B) + 2.0 * p.m_L * (p.l + p.h_a) + p.m_F * p.h_a) / M
+        self._b_phi = self.gains.b_hip + 2.0 * self.gains.b_ankle_roll  # drive damping along phi (J = +-1)
+        self._m_lean = p.m_B * p.L + 2.0 * p.m_L * p.l  # sum of m * (ankle to CoM) of the leaning parts
+        # Fore-aft CoM offset from the stance ankle in single support: (A sin psi_s - B sin psi_w
+        # + m_B h_B sin theta) / M.
+        self._A = p.m_L * p.l + (p.m_B + p.m_L + p.m_F) * p.L
+        self._B = p.m_L * (p.L - p.l) + p.m_F * p.L
+        self._weight = M * p.g
+        # Constants of the per-step gravity terms (plain floats: the step runs on floats only).
+        self._M, self._g, self._mBhB = M, p.g, p.m_B * p.h_B
+        self._c_roll_hip = (p.m_B + 2.0 * (p.m_L + p.m_F)) * p.l_B  # torso and swing leg about the stance hip
+        # Anti-windup bounds of the three CoP integrals: |K_CoP tau_CoP| <= tau_cop_limit.
+        gn = self.gains
+        self._lim_frontal, self._lim_single, self._lim_sagittal = (
+            c.tau_cop_limit / c.K_cop if c.K_cop > 0 else 0.0
+            for c in (gn.frontal, gn.frontal_single, gn.sagittal)
+        )
+        self.reset()
+
+    # --- state --------------------------------------------------------------------------------------
+    def reset(self) -> None:
+        """Episode start: clock, phase, stance side and integrators back to their initial values."""
+        self.t = 0.0
+        self.phase = START
+        self.t_phase = 0.0  # time in the current phase
+        self.t_ss = 0.0  # time since the start of single support (LIFT)
+        self.t_sw = 0.0  # time since the start of SWING
+        self.k = 1  # stance side of the next single support: +1 right, -1 left
+        self.steps = 0  # completed steps (touchdowns)
+        self.P_d = self.P_from = 0.0  # lateral CoP reference [m], paper's frame (from the ankle midpoint)
+        # Fore-aft CoP reference and last measurement [m]: from the ankle midpoint in double support,
+        # from the stance ankle in single support (the same point at the hand-over).
+        self.X_d = self.X_from = self.X = 0.0
+        self.tau_cop_frontal = 0.0  # eq. (7), double support
+        self.tau_cop_single = 0.0  # eq. (7) on the stance ankle roll
+        self.tau_cop_sagittal = 0.0  # the fore-aft counterpart
+        self._dwell = 0.0
+        self._hold_delta: float | None = None  # differential angle held in double support
+        self._psi0 = self._delta0 = 0.0  # stance pitch and differential at the start of single support
+        self._h0 = self._h_land0 = 0.0  # swing-sole height reference at the start of LIFT and of LAND
+        self._tau_ds = [0.0] * 6  # the last double-support torques (start of the LIFT hand-over)
+
+    @property
+    def phase_fraction(self) -> float:
+        """Position in the stride (two steps) in [0, 1): 0 at the start of a shift to the right foot.
+
+        Each step is half the stride, divided by the nominal durations of SHIFT, LIFT (``t_clear``) and
+        the swing; a phase that runs longer stays at its end.
+        """
+        cfg = self.cfg
+        if self.phase == START:
+            return 0.0
+        if self.phase == SHIFT:
+            x = min(self.t_phase, cfg.t_shift)
+        elif self.phase == LIFT:
+            x = cfg.t_shift + min(self.t_phase, cfg.t_clear)
+        else:
+            x = cfg.t_shift + cfg.t_clear + min(self.t_sw, cfg.t_swing)
+        half = 0.5 * min(x / cfg.t_step_nominal, 1.0 - 1e-9)
+        return half if self.k > 0 else 0.5 + half
+
+    def _enter(self, phase: int) -> None:
+        self.phase = phase
+        self.t_phase = 0.0
+        self._dwell = 0.0
+
+    def _held(self, cond: bool) -> bool:
+        """True once ``cond`` has held for ``dwell`` seconds without interruption (hysteresis)."""
+        self._dwell = self._dwell + self.dt if cond else 0.0
+        return self._dwell >= self.cfg.dwell - 1e-12
+
+    # --- the control step ---------------------------------------------------------------------------
+    def update(self, o) -> list[float]:
+        """Six motor torques [N m] (action order) for one observation ``o`` (30 floats)."""
+        cfg = self.cfg
+        f0, f1, f2, f3, f4, f5, f6, f7 = o[_LOAD : _LOAD + 8]
+        F_L = f0 + f1 + f2 + f3
+        F = F_L + f4 + f5 + f6 + f7
+        P = cop_lateral(f4 + f6, f5 + f7, f1 + f3, f0 + f2, self.p)  # Eq. (D.2): F_RO, F_RI, F_LI, F_LO
+        if self._hold_delta is None:
+            self._hold_delta = o[_DIFF]
+        dt = self.dt
+        self.t += dt
+        self.t_phase += dt
+        self.t_ss += dt
+        self.t_sw += dt
+
+        phase = self.phase
+        if phase == START:
+            if self.t_phase >= cfg.t_start:
+                self._start_shift(o)
+        elif phase == SHIFT:
+            tol = cfg.shift_tolerance
+            ok = self.t_phase >= cfg.t_shift and abs(P - self.P_d) < tol and abs(self.X - self.X_d) < tol
+            if self._held(ok) or self.t_phase >= cfg.t_shift_max:
+                self._start_single(o)
+        else:
+            F_sw = F_L if self.k > 0 else F - F_L
+            if phase == LIFT:
+                ok = self.t_phase >= cfg.t_clear and F > 0.0 and F_sw < cfg.unload_share * F
+                if self._held(ok) or self.t_phase >= cfg.t_lift_max:
+                    self._enter(SWING)
+                    self.t_sw = 0.0
+            elif phase == SWING:
+                if self.t_sw >= cfg.land_start * cfg.t_swing:
+                    self._h_land0 = self._height_reference()[0]
+                    self._enter(LAND)
+            elif phase == LAND:
+                ok = F > 0.0 and F_sw > cfg.touchdown_share * F
+                if self._held(ok) or self.t_phase >= cfg.t_land_max:
+                    self.steps += 1
+                    self.k = -self.k
+                    self._start_shift(o)
+        if self.phase in (START, SHIFT):
+            return self._double_support(o, P, F)
+        return self._single_support(o, P)
+
+    # --- double support -------------------------------------------------------------------------------
+    def _double_support(self, o, P: float, F: float) -> list[float]:
+        cfg, p, g = self.cfg, self.p, self.gains
+        dt = self.dt
+        x = dx = ddx = 0.0
+        if self.phase == SHIFT:
+            x, dx, ddx = min_jerk(self.t_phase / cfg.t_shift)
+            dx, ddx = dx / cfg.t_shift, ddx / cfg.t_shift**2
+        tau = [0.0] * 6
+
+        # Frontal: eqs. (2)-(4) with the gravity term and the integral (7)-(8) on the paper's P_d.
+        span = self.k * cfg.sway_cop - self.P_from if self.phase == SHIFT else 0.0
+        self.P_d = self.P_from + span * x
+        dP, ddP = span * dx, span * ddx
+        s = o[_SWAY]
+        theta_f = (o[_AR_R], HALF_PI - s, HALF_PI + s, -o[_AR_L])  # law.theta_from_encoders, as floats
+        phi = phi_of_theta(theta_f)
+        dphi = dphi_of_dtheta((o[_VEL + _AR_R], -o[_VEL + _SWAY], o[_VEL + _SWAY], -o[_VEL + _AR_L]))
+        gf = g.frontal
+        if P == P:  # not NaN: no integration without load (eq. (D.3) zero); eqs. (7)-(8)
+            self.tau_cop_frontal = _clamp(self.tau_cop_frontal + (self.P_d - P) * dt, self._lim_frontal)
+        # phi_d of eq. (2) as a trajectory: the sway whose CoM path has the ZMP P_d
+        # (y_G - z_G y_G'' / g = P_d), with the drives' damping along it as a velocity feedforward.
+        # Both refer the legs to gravity: the IMU's roll r of the hip structure (parallel to the line
+        # between the ankles in double support) turns the legs' lean phi from the floor normal into
+        # phi + r from the vertical, so a cross slope needs no help from the integral.
+        r = _torso_roll(o)
+        phi_d = math.asin(_clamp((self.P_d + self._z_com * ddP / p.g) / self._k_P, 0.99))
+        dphi_d = dP / (self._k_P * math.cos(phi_d))
+        phi_d -= r
+        G = gravity_term((theta_f[0] - r, theta_f[1], theta_f[2], theta_f[3] + r), p)
+        tau_phi = tau_phi_law(phi - phi_d, dphi - dphi_d, self.tau_cop_frontal, G, gf)  # Eq. (2)
+        tau_phi += self._b_phi * dphi_d
+        tau[_SWAY] = self._c_sway * tau_phi  # Eq. (4)
+        tau[_AR_L] = self._c_roll_L * tau_phi
+        tau[_AR_R] = self._c_roll_R * tau_phi
+
+        # Sagittal: eq. (2) form on the legs' common pitch theta (the differential holds delta) with
+        # the fore-aft CoP of both feet; X_d moves from under the old stance ankle to the new one.
+        delta = o[_DIFF]
+        theta, dtheta = _torso_pitch(o), o[_GYRO + 1]
+        x_L = 0.5 * p.L * (math.sin(o[_AP_L]) - math.sin(o[_AP_R]))  # left ankle ahead of the midpoint
+        span = (x_L if self.k < 0 else -x_L) + cfg.cop_x - self.X_from if self.phase == SHIFT else 0.0
+        self.X_d = X_d = self.X_from + span * x
+        dX, ddX = span * dx, span * ddx
+        gs = g.sagittal
+        if F > 0.05 * self._weight:
+            f0, f1, f2, f3, f4, f5, f6, f7 = o[_LOAD : _LOAD + 8]
+            l_x = p.l_x  # the cells sit +-l_x fore and aft of their ankle
+            X = (
+                (f0 + f1) * (x_L + l_x)
+                + (f2 + f3) * (x_L - l_x)
+                + (f4 + f5) * (l_x - x_L)
+                - (f6 + f7) * (x_L + l_x)
+            ) / F
+            self.X = X  # eqs. (7)-(8) on the fore-aft CoP:
+            self.tau_cop_sagittal = _clamp(self.tau_cop_sagittal + (X_d - X) * dt, self._lim_sagittal)
+        # The pitch that holds the CoM above the CoP path (its ZMP): x_G = k_X sin(theta) from the
+        # ankle midpoint, the feet's mass at the ankles.
+        k_X = (self._m_lean * math.cos(delta) + self._mBhB) / self._M
+        th_d = math.asin(_clamp((X_d + self._z_com * ddX / p.g) / k_X, 0.9))
+        dth_d = dX / (k_X * math.cos(th_d))
+        G_th = -self._weight * k_X * math.sin(theta)  # dV/dtheta
+        tau_th = tau_phi_law(theta - th_d, dtheta - dth_d, self.tau_cop_sagittal, G_th, gs)  # Eq. (2) form
+        tau[_AP_L] = tau[_AP_R] = -0.5 * tau_th  # minimum-norm split, as eq. (4)
+        gd = g.differential
+        tau[_DIFF] = gd.K_p * (self._hold_delta - delta) - gd.K_d * o[_VEL + _DIFF]
+        self._tau_ds = tau
+        return tau
+
+    # --- single support -------------------------------------------------------------------------------
+    def _height_reference(self) -> tuple[float, float]:
+        """Swing-sole height reference [m] and its rate: the lift to the clearance, then the landing."""
+        cfg = self.cfg
+        if self.phase != LAND:
+            x, dx, _ = min_jerk(self.t_ss / cfg.t_lift)
+            span = cfg.clearance - self._h0
+            return self._h0 + span * x, span * dx / cfg.t_lift
+        x = self.t_phase / cfg.t_land
+        if x < 1.0:
+            y, dy, _ = min_jerk(x)
+            span = cfg.touch_height - self._h_land0
+            return self._h_land0 + span * y, span * dy / cfg.t_land
+        # Not down yet: go on at the landing speed until the load cells feel the floor.
+        return cfg.touch_height - cfg.land_speed * (self.t_phase - cfg.t_land), -cfg.land_speed
+
+    def _swing_sole_height(self, ap_st: float, delta: float, rho_u: float) -> tuple[float, float]:
+        """(height of the swing sole above the stance sole's plane [m], the legs' part of it)."""
+        p = self.p
+        h_legs = p.L * (math.cos(ap_st) - math.cos(ap_st + 2.0 * self.k * delta))
+        return h_legs + 2.0 * p.l_B * math.sin(rho_u), h_legs
+
+    def _single_support(self, o, P: float) -> list[float]:
+        cfg, p, g = self.cfg, self.p, self.gains
+        dt = self.dt
+        k = self.k
+        delta, s, ddelta, ds = o[_DIFF], o[_SWAY], o[_VEL + _DIFF], o[_VEL + _SWAY]
+        if k > 0:
+            a_st, ap_st, a_sw, ap_sw = o[_AR_R], o[_AP_R], o[_AR_L], o[_AP_L]
+            da_st, da_sw, dap_sw = o[_VEL + _AR_R], o[_VEL + _AR_L], o[_VEL + _AP_L]
+            fo, fi, ro, ri = o[_LOAD + 4 : _LOAD + 8]
+        else:
+            a_st, ap_st, a_sw, ap_sw = o[_AR_L], o[_AP_L], o[_AR_R], o[_AP_R]
+            da_st, da_sw, dap_sw = o[_VEL + _AR_L], o[_VEL + _AR_R], o[_VEL + _AP_R]
+            fo, fi, ro, ri = o[_LOAD : _LOAD + 4]
+        theta, dtheta = _torso_pitch(o), o[_GYRO + 1]
+        handover = min_jerk(self.t_ss / cfg.t_lift)[0] if self.t_ss < cfg.t_lift else 1.0
+
+        # -- frontal, torso roll: the swing sole's height, with the gravity moment about the stance hip --
+        rho_u, drho_u = k * (-a_st - s), k * (-da_st - ds)  # from the stance foot (the lift)
+        # From the vertical (the gravity terms): the IMU's roll of the hip structure and the hip sway.
+        r = _torso_roll(o)
+        rho_uw = k * r
+        lam_o, dlam_o = k * (r + s), k * (o[_GYRO] + ds)
+        h_legs = p.L * (math.cos(ap_st) - math.cos(ap_st + 2.0 * k * delta))  # the legs' part of the height
+        h_ref, dh_ref = self._height_reference()
+        rho_ref = math.asin(_clamp((h_ref - h_legs) / (2.0 * p.l_B), 0.9))
+        drho_ref = dh_ref / (2.0 * p.l_B * math.cos(rho_ref))
+        cr, sr = math.cos(rho_uw), math.sin(rho_uw)
+        dV_drho = self._g * (self._c_roll_hip * cr - self._mBhB * sr)
+        gr = g.torso_roll
+        tau_rho = gr.K_p * (rho_ref - rho_u) + gr.K_d * (drho_ref - drho_u) + dV_drho + g.b_hip * drho_ref
+        tau_s = -k * tau_rho  # the generalised force on rho_u is -k tau_s
+        if handover < 1.0:  # bumpless: from the last double-support sway torque while the foot unloads
+            tau_s = self._tau_ds[_SWAY] + handover * (tau_s - self._tau_ds[_SWAY])
+
+        # -- frontal, stance ankle roll: eq. (2) form on lambda_o with the lateral CoP --
+        gl = g.frontal_single
+        if P == P:  # not NaN; eqs. (7)-(8), outward positive
+            self.tau_cop_single = _clamp(self.tau_cop_single + k * (self.P_d - P) * dt, self._lim_single)
+        # The lean that puts the whole CoM above P_d (outward offset u from the stance ankle), statically.
+        u_ref = (k * self.P_d - p.x_f) * self._M
+        sin_lam = (u_ref + self._c_roll_hip * cr - self._mBhB * sr) / self._m_lean
+        lam_d = math.asin(_clamp(sin_lam, 0.99))
+        # dV/dlambda_o at fixed rho_u: the legs rotate, the parts above the stance hip translate.
+        dV_dlam = -self._g * math.sin(lam_o) * self._m_lean
+        tau_lam = tau_phi_law(lam_o - lam_d, dlam_o, self.tau_cop_single, dV_dlam, gl)  # Eq. (2) form
+        # The generalised force on lambda_o is k (tau_s - b_hip ds - tau_ar_st): the stance ankle also
+        # takes the sway's net torque (its drive damping included) off the stance leg.
+        tau_ar_st = tau_s - g.b_hip * ds - k * tau_lam
+
+        # -- sagittal, stance leg: eq. (2) form on psi_s with the fore-aft CoP of the stance foot --
+        psi_s, psi_w = theta + k * delta, theta - k * delta
+        dpsi_s = dtheta + k * ddelta
+        sin_th = math.sin(theta)
+        # The stance pitch that keeps the CoM above the CoP reference while the swing leg moves,
+        # blended in from the posture at the end of double support.
+        psi_d = math.asin(
+            _clamp((cfg.cop_x * self._M + self._B * math.sin(psi_w) - self._mBhB * sin_th) / self._A, 0.9)
+        )
+        psi_d = self._psi0 + (psi_d - self._psi0) * handover
+        gs = g.sagittal
+        F_st = fo + fi + ro + ri
+        if F_st > 0.05 * self._weight:
+            X = p.l_x * (fo + fi - ro - ri) / F_st  # eqs. (7)-(8) on the stance foot's fore-aft CoP:
+            self.tau_cop_sagittal = _clamp(self.tau_cop_sagittal + (cfg.cop_x - X) * dt, self._lim_sagittal)
+        dV_dpsi_s = -self._g * (self._A * math.sin(psi_s) + 0.5 * self._mBhB * sin_th)
+        dV_dpsi_w = self._g * (self._B * math.sin(psi_w) - 0.5 * self._mBhB * sin_th)
+        tau_psi = tau_phi_law(psi_s - psi_d, dpsi_s, self.tau_cop_sagittal, dV_dpsi_s, gs)  # Eq. (2) form
+
+        # -- sagittal, swing leg: the differential to the touchdown angle, with the swing leg's gravity --
+        if self.phase == LIFT:
+            x = dx = 0.0
+        else:
+            x, dx, _ = min_jerk(self.t_sw / cfg.t_swing)
+            dx /= cfg.t_swing
+        span = k * cfg.step_angle - self._delta0  # k = +1: the left foot swings forward, delta rises
+        d_ref, dd_ref = self._delta0 + span * x, span * dx
+        gd = g.differential
+        tau_d = gd.K_p * (d_ref - delta) + gd.K_d * (dd_ref - ddelta) - 2.0 * k * dV_dpsi_w + g.b_hip * dd_ref
+        # Generalised forces: on psi_s -tau_ap_st + k (tau_d - b_hip ddelta) / 2, the differential's net
+        # torque (its drive damping included); on psi_w the opposite of the second term.
+        tau_ap_st = 0.5 * k * (tau_d - g.b_hip * ddelta) - tau_psi
+
+        # -- swing foot parallel to the stance foot --
+        sp, sq = g.swing_ankle_pitch, g.swing_ankle_roll
+        tau_ap_sw = sp.K_p * (ap_st + psi_s - psi_w - ap_sw) - sp.K_d * dap_sw
+        tau_ar_sw = sq.K_p * (a_st - a_sw) + sq.K_d * (da_st - da_sw)
+
+        tau = [0.0] * 6
+        tau[_DIFF], tau[_SWAY] = tau_d, tau_s
+        if k > 0:
+            tau[_AR_R], tau[_AP_R], tau[_AR_L], tau[_AP_L] = tau_ar_st, tau_ap_st, tau_ar_sw, tau_ap_sw
+        else:
+            tau[_AR_L], tau[_AP_L], tau[_AR_R], tau[_AP_R] = tau_ar_st, tau_ap_st, tau_ar_sw, tau_ap_sw
+        if handover < 1.0:
+            # Bumpless hand-over from the last double-support torques while the swing foot unloads; the
+            # stance ankle roll acts at once (it carries the whole lateral balance when the foot lifts).
+            last = self._tau_ds
+            i_ar = _AR_R if k > 0 else _AR_L
+            for i in (_DIFF, _AP_L, _AP_R, _AR_L + _AR_R - i_ar):
+                tau[i] = last[i] + handover * (tau[i] - last[i])
+        return tau
+
+    # --- phase entries ----------------------------------------------------------------------------------
+    def _start_shift(self, o) -> None:
+        self._enter(SHIFT)
+        self.P_from = self.P_d
+        # The fore-aft CoP reference starts under the old stance ankle (the other foot than the new
+        # stance foot), placed from the ankle midpoint by the ankle-pitch encoders.
+        x_L = 0.5 * self.p.L * (math.sin(o[_AP_L]) - math.sin(o[_AP_R]))
+        self.X_from = self.X_d = self.X = self.cfg.cop_x + (x_L if self.k > 0 else -x_L)
+        self.tau_cop_frontal = 0.0
+        self.tau_cop_sagittal = 0.0
+        self._hold_delta = o[_DIFF]
+
+    def _start_single(self, o) -> None:
+        k = self.k
+        a_st, ap_st = (o[_AR_R], o[_AP_R]) if k > 0 else (o[_AR_L], o[_AP_L])
+        self._enter(LIFT)
+        self.t_ss = 0.0
+        self._h0 = self._swing_sole_height(ap_st, o[_DIFF], k * (-a_st - o[_SWAY]))[0]
+        self._psi0 = _torso_pitch(o) + k * o[_DIFF]
+        self._delta0 = o[_DIFF]
+        self.X_d = self.X = self.cfg.cop_x
+        self.tau_cop_single = 0.0
+        self.tau_cop_sagittal = 0.0

@@ -1,0 +1,724 @@
+"""``biped-slope bench-speed``: how close env.step comes to the raw MuJoCo limit, side by side.
+
+    biped-slope bench-speed [--json FILE] [--md FILE] [--seconds S] [--config YAML]
+                            [--ppo-override KEY=VALUE ...] [--ppo-rollouts N] [--start-method M]
+
+One run measures, on this machine and in this process:
+
+- **Control loops** (``loops``): ``env.step`` at the default 100 Hz control rate with a zero action, under
+  the joint hold (standing), with ``CoPWalkingPolicy`` in the loop (walking), and through the residual
+  wrapper with an SB3 policy's forward pass; Gymnasium's ``Walker2d-v5`` (frame skip 4, zero action)
+  the same way, as the peer. Each loop runs naturally (reset on a fall, resets not timed) in blocks of
+  ``BLOCK`` control steps; every visited MjData state (``mjSTATE_INTEGRATION`` without the control,
+  plus the control the step applied) is recorded, and right after each block the same states are
+  replayed with bare ``mj_step(frame_skip)`` on a second MjData of the same model: the raw limit of
+  exactly those states. Per block, ``fraction = raw / loop`` and ``overhead = loop - raw`` (us per
+  control step); the figures are medians over the blocks, so the load of a shared machine hits both
+  sides of a ratio alike. ``loop`` is the controller (or SB3 forward pass) plus ``env.step`` of the
+  ``gym.make`` env (with Gymnasium's wrappers, as a user runs it); the controller's cost is also
+  given alone. ``cpu_fraction_of_raw`` and ``cpu_overhead_us`` are the same from the thread's CPU
+  time per block: on a machine whose cores other jobs keep busy, wall-clock blocks include time spent
+  descheduled, CPU time does not.
+- **Workers** (``workers``): total env steps/s of SB3's ``SubprocVecEnv`` and Gymnasium's
+  ``AsyncVectorEnv`` with 1 and 2 worker processes (zero actions, autoreset), and the ratio.
+- **PPO** (``ppo``): env steps/s of ``model.learn`` for the residual config
+  (``configs/ppo_residual.yaml``, built by ``biped-slope train``'s own functions) over ``PPO_ROLLOUTS``
+  rollouts, with the time split into collection and update.
+- **Memory** (``memory``): RSS growth per env created in this process, and the peak RSS of each
+  worker process.
+
+Parts whose code is not importable (the walking controller, the residual wrapper, SB3's PPO config)
+are reported as ``"not available: <why>"`` rather than failing the run; without CoPWalkingPolicy the
+residual runs on the ``hold`` base, and the result says so.
+"""
+
+from __future__ import annotations
+
+import functools
+import json
+import math
+import os
+import platform
+import statistics
+import tempfile
+import time
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+BLOCK = 50  # control steps per timed block (each followed by the raw replay of its states)
+MIN_BLOCKS = 3  # timed blocks per loop at the least (after one untimed warm-up block)
+PPO_ROLLOUTS = 2
+START_METHODS = ("fork", "forkserver", "spawn")
+DEFAULT_CONFIG = "configs/ppo_residual.yaml"
+SEED = 0
+TARGETS = {
+    "fraction_in_physics_with_cop_walking": 0.85,
+    "overhead_above_walker2d_us": 15.0,
+    "worker_scaling_2_over_1": 1.7,
+    "ppo_env_steps_per_s": 3000.0,
+}
+
+
+def _not_available(exc: BaseException | str) -> str:
+    why = exc if isinstance(exc, str) else f"{type(exc).__name__}: {exc}"
+    return f"not available: {why}"
+
+
+# --- memory ---------------------------------------------------------------------------------------
+def _rss_mb(pid: int | str = "self") -> dict[str, float]:
+    """Current (VmRSS) and peak (VmHWM) resident memory of a process [MB], from /proc."""
+    out = {}
+    try:
+        with open(f"/proc/{pid}/status") as f:
+            for line in f:
+                key, _, value = line.partition(":")
+                if key in ("VmRSS", "VmHWM"):
+                    out["rss_mb" if key == "VmRSS" else "peak_rss_mb"] = int(value.split()[0]) / 1024
+    except OSError:
+        pass
+    if "rss_mb" not in out and pid == "self":  # no /proc: the peak is all getrusage knows
+        import resource
+
+        peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
+        out = {"rss_mb": peak, "peak_rss_mb": peak}
+    return out
+
+
+# --- control loops ---------------------------------------------------------------------------------
+def measure_loop(
+    env,
+    act: Callable[[np.ndarray, bool], np.ndarray],
+    seconds: float,
+    block: int = BLOCK,
+    min_blocks: int = MIN_BLOCKS,
+    seed: int = SEED,
+) -> dict[str, Any]:
+    """Time ``act(obs, episode_start)`` + ``env.step`` against bare mj_step on the same states.
+
+    Runs untimed warm-up block, then blocks of ``block`` control steps until ``seconds`` have passed
+    (at least ``min_blocks``); after each block replays its states with ``mj_step(frame_skip)`` on a
+    second MjData. Returns medians over the blocks (times in us per control step).
+    """
+    import mujoco
+
+    base = env.unwrapped
+    model, data = base.model, base.data
+    frame_skip = int(base.frame_skip)
+    spec = int(mujoco.mjtState.mjSTATE_INTEGRATION) & ~int(mujoco.mjtState.mjSTATE_CTRL)
+    size = mujoco.mj_stateSize(model, spec)
+    states = np.empty((block, size))
+    ctrls = np.empty((block, model.nu))
+    replay = mujoco.MjData(model)
+    pc, cpu = time.perf_counter, time.thread_time
+
+    obs, _ = env.reset(seed=seed)
+    start = True
+    resets = 0
+    rows: list[tuple[float, float, float]] = []  # per block: act, env.step, raw [s per step]
+    cpu_rows: list[tuple[float, float]] = []  # per block: loop, raw [CPU s per step]
+    t_begin = pc()
+    n_blocks = 0
+    while n_blocks <= min_blocks or pc() - t_begin < seconds:
+        t_act = t_env = cpu_reset = 0.0
+        c_loop = cpu()
+        for i in range(block):
+            mujoco.mj_getState(model, data, states[i], spec)
+            t0 = pc()
+            action = act(obs, start)
+            t1 = pc()
+            obs, _, terminated, truncated, _ = env.step(action)
+            t2 = pc()
+            t_act += t1 - t0
+            t_env += t2 - t1
+            ctrls[i] = data.ctrl
+            start = False
+            if terminated or truncated:
+                c0 = cpu()
+                obs, _ = env.reset()
+                cpu_reset += cpu() - c0
+                start = True
+                resets += 1
+        c_loop = cpu() - c_loop - cpu_reset
+        t_raw = 0.0
+        c_raw = cpu()
+        for i in range(block):
+            mujoco.mj_setState(model, replay, states[i], spec)
+            replay.ctrl[:] = ctrls[i]
+            t0 = pc()
+            mujoco.mj_step(model, replay, nstep=frame_skip)
+            t_raw += pc() - t0
+        c_raw = cpu() - c_raw
+        if n_blocks > 0:  # the first block warms the caches up
+            rows.append((t_act / block, t_env / block, t_raw / block))
+            cpu_rows.append((c_loop / block, c_raw / block))
+        n_blocks += 1
+
+    us = 1e6
+    loop = [(a + e) * us for a, e, _ in rows]
+    raw = [r * us for _, _, r in rows]
+    loop_us, raw_us = statistics.median(loop), statistics.median(raw)
+    return {
+        "frame_skip": frame_skip,
+        "control_hz": round(1.0 / base.dt, 6),
+        "control_steps": len(rows) * block,
+        "blocks": len(rows),
+        "resets": resets,
+        "loop_us": loop_us,
+        "controller_us": statistics.median(a * us for a, _, _ in rows),
+        "env_step_us": statistics.median(e * us for _, e, _ in rows),
+        "raw_mj_step_us": raw_us,
+        "raw_physics_steps_per_s": frame_skip * us / raw_us,
+        "physics_steps_per_s": frame_skip * us / loop_us,
+        "control_steps_per_s": us / loop_us,
+        "fraction_of_raw": statistics.median(r / lp for r, lp in zip(raw, loop, strict=True)),
+        "overhead_us": statistics.median(lp - r for r, lp in zip(raw, loop, strict=True)),
+        # The same from the thread's CPU time per block (blind to time the process spent descheduled on
+        # a busy machine; both sides include their state save/restore, about 1 us each).
+        "cpu_fraction_of_raw": statistics.median(r / lp for lp, r in cpu_rows),
+        "cpu_overhead_us": statistics.median((lp - r) * us for lp, r in cpu_rows),
+    }
+
+
+def _zero_act(shape: tuple[int, ...], dtype) -> Callable[[np.ndarray, bool], np.ndarray]:
+    zero = np.zeros(shape, dtype=dtype)
+    return lambda obs, start: zero
+
+
+def _policy_act(policy) -> Callable[[np.ndarray, bool], np.ndarray]:
+    """The SB3-style ``predict`` of an observation-only controller, as the residual wrapper calls it."""
+    from biped_slope_env import constants as C
+
+    starts = {True: np.array([True]), False: np.array([False])}
+
+    def act(obs, start):
+        return policy.predict(obs[: C.OBS_SENSOR_DIM], episode_start=starts[start], deterministic=True)[0]
+
+    return act
+
+
+def _loop_zero(seconds: float) -> dict[str, Any]:
+    import gymnasium as gym
+
+    import biped_slope_env  # noqa: F401
+
+    env = gym.make("BipedSlope-v0")
+    try:
+        return {
+            "what": "BipedSlope-v0, zero action",
+            **measure_loop(env, _zero_act((6,), np.float64), seconds),
+        }
+    finally:
+        env.close()
+
+
+def _loop_policy(seconds: float, which: str) -> dict[str, Any] | str:
+    import gymnasium as gym
+
+    import biped_slope_env  # noqa: F401
+
+    env = gym.make("BipedSlope-v0")
+    try:
+        if which == "hold":
+            from biped_slope_env.policies import HoldPolicy
+
+            policy, what = HoldPolicy(env), "BipedSlope-v0, HoldPolicy (standing)"
+        else:
+            try:
+                from biped_slope_env.policies.cop_walking import CoPWalkingPolicy
+
+                policy = CoPWalkingPolicy(env)
+            except Exception as exc:  # the walking controller may not exist in this checkout
+                return _not_available(exc)
+            what = "BipedSlope-v0, CoPWalkingPolicy (walking)"
+        return {"what": what, **measure_loop(env, _policy_act(policy), seconds)}
+    finally:
+        env.close()
+
+
+def _cop_walking_importable() -> bool:
+    try:
+        from biped_slope_env.policies.cop_walking import CoPWalkingPolicy  # noqa: F401
+    except ImportError:
+        return False
+    return True
+
+
+def _ppo_config(config: str | Path, overrides: list[str]) -> tuple[dict[str, Any], list[str]]:
+    """The resolved config, and the overrides applied (with the hold base if CoPWalkingPolicy is absent)."""
+    from biped_slope_env.config import load_config, read_yaml
+
+    if not Path(config).is_file():
+        raise FileNotFoundError(f"no config file {str(config)!r}")
+    overrides = list(overrides)
+    base = read_yaml(config).get("env_kwargs", {}).get("base_policy")
+    if base == "cop" and not _cop_walking_importable():
+        overrides.append("env_kwargs.base_policy=hold")
+    return load_config(config, overrides), overrides
+
+
+def _loop_residual(seconds: float, config: str | Path) -> dict[str, Any] | str:
+    """The residual env with an (untrained) SB3 PPO policy of the config's architecture in the loop.
+
+    Without CoPWalkingPolicy in this checkout the residual runs on the ``hold`` base (and says so).
+    """
+    try:
+        import gymnasium as gym
+        import torch
+        from stable_baselines3 import PPO
+
+        import biped_slope_env  # noqa: F401
+        from biped_slope_env.experiments.train import _activation
+
+        cfg, _ = _ppo_config(config, [])
+        env_kwargs = cfg["env_kwargs"]
+        env = gym.make(cfg["env_id"], **env_kwargs)
+    except Exception as exc:
+        return _not_available(exc)
+    try:
+        torch.set_num_threads(int(cfg.get("torch_threads", 1)))
+        pk = dict(cfg["policy_kwargs"])
+        pk["activation_fn"] = _activation(pk["activation_fn"])
+        model = PPO(cfg["policy"], env, policy_kwargs=pk, device="cpu", seed=SEED, verbose=0)
+
+        def act(obs, start):
+            return model.predict(obs, deterministic=True)[0]
+
+        res = measure_loop(env, act, seconds)
+        return {"what": f"{cfg['env_id']} {env_kwargs}, SB3 {cfg['policy']} forward pass", **res}
+    except Exception as exc:
+        return _not_available(exc)
+    finally:
+        env.close()
+
+
+def _loop_walker(seconds: float) -> dict[str, Any] | str:
+    try:
+        import gymnasium as gym
+
+        env = gym.make("Walker2d-v5")
+    except Exception as exc:
+        return _not_available(exc)
+    try:
+        space = env.action_space
+        return {
+            "what": "Gymnasium Walker2d-v5, zero action",
+            **measure_loop(env, _zero_act(space.shape, space.dtype), seconds),
+        }
+    finally:
+        env.close()
+
+
+# --- workers ---------------------------------------------------------------------------------------
+def _make_env(env_id: str):
+    """Env factory for the worker processes (module level, so it pickles by reference)."""
+    import gymnasium as gym
+
+    import biped_slope_env  # noqa: F401
+
+    return gym.make(env_id)
+
+
+def _worker_peaks(processes) -> list[float]:
+    return [_rss_mb(p.pid).get("peak_rss_mb", math.nan) for p in processes]
+
+
+def measure_workers(
+    kind: str, n: int, seconds: float, env_id: str = "BipedSlope-v0", start_method: str | None = None
+) -> dict[str, Any]:
+    """Env steps/s of ``n`` worker processes (``kind`` "subproc": SB3, "async": Gymnasium).
+
+    ``start_method`` of the processes (multiprocessing's): None for each library's default (SB3:
+    forkserver, as ``biped-slope train`` uses; Gymnasium: the platform's).
+    """
+    fns = [functools.partial(_make_env, env_id)] * n
+    if kind == "subproc":
+        from stable_baselines3.common.vec_env import SubprocVecEnv
+
+        venv = SubprocVecEnv(fns, start_method=start_method)
+        venv.seed(SEED)
+        venv.reset()
+        actions = np.zeros((n, *venv.action_space.shape), dtype=venv.action_space.dtype)
+
+        def step():
+            venv.step(actions)
+
+        processes = venv.processes
+    elif kind == "async":
+        from gymnasium.vector import AsyncVectorEnv
+
+        venv = AsyncVectorEnv(fns, context=start_method)
+        venv.reset(seed=SEED)
+        actions = np.zeros(venv.action_space.shape, dtype=venv.action_space.dtype)
+
+        def step():
+            venv.step(actions)
+
+        processes = venv.processes
+    else:
+        raise ValueError(f"kind must be 'subproc' or 'async', got {kind!r}")
+    try:
+        for _ in range(20):
+            step()
+        rates = []
+        t_end = time.perf_counter() + seconds
+        while len(rates) < MIN_BLOCKS or time.perf_counter() < t_end:
+            t0 = time.perf_counter()
+            for _ in range(BLOCK):
+                step()
+            rates.append(n * BLOCK / (time.perf_counter() - t0))
+        peaks = _worker_peaks(processes)
+    finally:
+        venv.close()
+    return {"env_steps_per_s": statistics.median(rates), "blocks": len(rates), "worker_peak_rss_mb": peaks}
+
+
+def _workers(seconds: float, start_method: str | None) -> dict[str, Any]:
+    out: dict[str, Any] = {"env": "BipedSlope-v0, zero action", "start_method": start_method or "default"}
+    for kind in ("subproc", "async"):
+        try:
+            one = measure_workers(kind, 1, seconds, start_method=start_method)
+            two = measure_workers(kind, 2, seconds, start_method=start_method)
+        except Exception as exc:
+            out[kind] = _not_available(exc)
+            continue
+        out[kind] = {
+            "1": one,
+            "2": two,
+            "ratio_2_over_1": two["env_steps_per_s"] / one["env_steps_per_s"],
+        }
+    return out
+
+
+# --- PPO -------------------------------------------------------------------------------------------
+def measure_ppo(
+    config: str | Path, overrides: list[str], rollouts: int = PPO_ROLLOUTS
+) -> dict[str, Any] | str:
+    """Env steps/s of ``model.learn`` for the config, over ``rollouts`` whole rollouts."""
+    try:
+        import torch
+        from stable_baselines3.common.callbacks import BaseCallback
+
+        from biped_slope_env.experiments.train import build_model, make_vec_env
+
+        cfg, overrides = _ppo_config(config, overrides)
+    except Exception as exc:
+        return _not_available(exc)
+
+    class _Timer(BaseCallback):
+        def __init__(self):
+            super().__init__()
+            self.collect = 0.0
+            self._t0 = 0.0
+
+        def _on_rollout_start(self) -> None:
+            self._t0 = time.perf_counter()
+
+        def _on_rollout_end(self) -> None:
+            self.collect += time.perf_counter() - self._t0
+
+        def _on_step(self) -> bool:
+            return True
+
+    torch.set_num_threads(int(cfg.get("torch_threads", 1)))
+    venv = make_vec_env(cfg)
+    try:
+        with tempfile.TemporaryDirectory() as run_dir:
+            model, venv = build_model(cfg, Path(run_dir), venv)
+            steps = rollouts * cfg["hyperparameters"]["n_steps"] * cfg["n_envs"]
+            timer = _Timer()
+            t0 = time.perf_counter()
+            model.learn(total_timesteps=steps, callback=timer, progress_bar=False)
+            wall = time.perf_counter() - t0
+    finally:
+        venv.close()
+    done = int(model.num_timesteps)
+    return {
+        "config": str(config),
+        "overrides": list(overrides),
+        "env_id": cfg["env_id"],
+        "env_kwargs": cfg["env_kwargs"],
+        "n_envs": cfg["n_envs"],
+        "vec_env": cfg["vec_env"],
+        "n_steps": cfg["hyperparameters"]["n_steps"],
+        "n_epochs": cfg["hyperparameters"]["n_epochs"],
+        "batch_size": cfg["hyperparameters"]["batch_size"],
+        "env_steps": done,
+        "wall_s": wall,
+        "env_steps_per_s": done / wall,
+        "collect_env_steps_per_s": done / timer.collect if timer.collect > 0 else math.nan,
+        "update_s_per_rollout": (wall - timer.collect) / rollouts,
+    }
+
+
+# --- memory ----------------------------------------------------------------------------------------
+def measure_memory(n: int = 4) -> dict[str, Any]:
+    """RSS growth per BipedSlope-v0 created (and reset) in this process, after a first one."""
+    import gymnasium as gym
+
+    import biped_slope_env  # noqa: F401
+
+    first = gym.make("BipedSlope-v0")
+    first.reset(seed=SEED)
+    before = _rss_mb()
+    envs = []
+    for k in range(n):
+        e = gym.make("BipedSlope-v0")
+        e.reset(seed=k)
+        e.step(np.zeros(6))
+        envs.append(e)
+    after = _rss_mb()
+    for e in [first, *envs]:
+        e.close()
+    return {
+        "envs": n,
+        "rss_mb_per_env": (after["rss_mb"] - before["rss_mb"]) / n,
+        "process_peak_rss_mb": after.get("peak_rss_mb", math.nan),
+    }
+
+
+# --- the report -----------------------------------------------------------------------------------
+def _targets(res: dict[str, Any]) -> dict[str, Any]:
+    """The issue's targets against this run: wall clock (the definition), and from CPU time."""
+    loops, out = res["loops"], {}
+    cop, walker = loops.get("cop_walking"), loops.get("walker2d_v5")
+
+    def met(value, target, higher):
+        if value is None or target is None:
+            return None
+        return bool(value >= target if higher else value <= target)
+
+    def check(name, value, target, higher=True, cpu=None):
+        out[name] = {"target": target, "value": value, "met": met(value, target, higher)}
+        if cpu is not None:  # (value, target) from CPU time
+            out[name].update(value_cpu_time=cpu[0], target_cpu_time=cpu[1], met_cpu_time=met(*cpu, higher))
+
+    have_cop = isinstance(cop, dict)
+    goal = TARGETS["fraction_in_physics_with_cop_walking"]
+    if have_cop:
+        check(
+            "fraction_in_physics_with_cop_walking",
+            cop["fraction_of_raw"],
+            goal,
+            cpu=(cop["cpu_fraction_of_raw"], goal),
+        )
+    else:
+        check("fraction_in_physics_with_cop_walking", None, goal)
+    if have_cop and isinstance(walker, dict):
+        extra = TARGETS["overhead_above_walker2d_us"]
+        check(
+            "overhead_us_with_cop_walking",
+            cop["overhead_us"],
+            walker["overhead_us"] + extra,
+            higher=False,
+            cpu=(cop["cpu_overhead_us"], walker["cpu_overhead_us"] + extra),
+        )
+    else:
+        check("overhead_us_with_cop_walking", None, None)
+    sub = res["workers"].get("subproc")
+    check(
+        "worker_scaling_2_over_1_subproc",
+        sub["ratio_2_over_1"] if isinstance(sub, dict) else None,
+        TARGETS["worker_scaling_2_over_1"],
+    )
+    ppo = res["ppo"]
+    check(
+        "ppo_env_steps_per_s",
+        ppo["env_steps_per_s"] if isinstance(ppo, dict) else None,
+        TARGETS["ppo_env_steps_per_s"],
+    )
+    return out
+
+
+def _cpu_name() -> str:
+    try:
+        with open("/proc/cpuinfo") as f:
+            for line in f:
+                if line.startswith("model name"):
+                    return line.split(":", 1)[1].strip()
+    except OSError:
+        pass
+    return platform.processor() or "unknown CPU"
+
+
+def _load() -> list[float] | None:
+    """1, 5 and 15 min load averages (how busy the shared machine was), where the OS tells."""
+    try:
+        return [round(v, 2) for v in os.getloadavg()]
+    except OSError:
+        return None
+
+
+def _versions() -> dict[str, str]:
+    import gymnasium
+    import mujoco
+
+    out = {"python": platform.python_version(), "numpy": np.__version__, "mujoco": mujoco.__version__}
+    out["gymnasium"] = gymnasium.__version__
+    for name in ("stable_baselines3", "torch"):
+        try:
+            out[name] = __import__(name).__version__
+        except ImportError:
+            pass
+    return out
+
+
+def _fmt(v: Any, nd: int = 1) -> str:
+    if v is None:
+        return "-"
+    if isinstance(v, float):
+        return f"{v:,.{nd}f}"
+    return str(v)
+
+
+def to_markdown(res: dict[str, Any]) -> str:
+    """The result as markdown tables."""
+    lines = [
+        "# bench-speed",
+        "",
+        f"`{res['command']}` on {res['machine']}; "
+        + ", ".join(f"{k} {v}" for k, v in res["versions"].items())
+        + ".",
+        f"Load average (1, 5, 15 min) at the start {res['load_average_at_start']}, at the end "
+        f"{res['load_average_at_end']}.",
+        "Medians over blocks of control steps; each block is compared with bare `mj_step` replayed on the",
+        "states it visited (raw). Overhead = loop - raw per control step; fraction = raw / loop.",
+        "",
+        "| loop | control Hz | loop us | controller us | env.step us | raw us | physics steps/s | raw steps/s"
+        " | fraction of raw | overhead us | fraction (CPU time) | overhead us (CPU time) |",
+        "|---|---|---|---|---|---|---|---|---|---|---|---|",
+    ]
+    for name, r in res["loops"].items():
+        if isinstance(r, str):
+            lines.append(f"| {name} | {r} |" + " |" * 10)
+            continue
+        lines.append(
+            f"| {name} | {_fmt(r['control_hz'], 0)} | {_fmt(r['loop_us'])} | {_fmt(r['controller_us'])} | "
+            f"{_fmt(r['env_step_us'])} | {_fmt(r['raw_mj_step_us'])} | {_fmt(r['physics_steps_per_s'], 0)} | "
+            f"{_fmt(r['raw_physics_steps_per_s'], 0)} | {_fmt(r['fraction_of_raw'], 3)} | "
+            f"{_fmt(r['overhead_us'])} | {_fmt(r['cpu_fraction_of_raw'], 3)} | {_fmt(r['cpu_overhead_us'])} |"
+        )
+    lines.append("")
+    lines += [f"- {name}: {r['what']}" for name, r in res["loops"].items() if isinstance(r, dict)]
+    raw, ctrl = res["raw_mj_step_per_s"], res["controller_us_per_call"]["cop_walking"]
+    lines += [
+        "",
+        f"Raw mj_step/s of the model on the visited states: standing {_fmt(raw['standing'], 0)}, walking "
+        f"{_fmt(raw['walking'], 0)}. CoPWalkingPolicy.predict: {_fmt(ctrl)} us per call (in the loop).",
+    ]
+    lines += [
+        "",
+        f"Workers ({res['workers']['env']}), env steps/s:",
+        "",
+        "| vec env | 1 worker | 2 workers | 2 / 1 |",
+    ]
+    lines.append("|---|---|---|---|")
+    for kind in ("subproc", "async"):
+        w = res["workers"].get(kind)
+        if isinstance(w, dict):
+            lines.append(
+                f"| {kind} | {_fmt(w['1']['env_steps_per_s'], 0)} | {_fmt(w['2']['env_steps_per_s'], 0)} | "
+                f"{_fmt(w['ratio_2_over_1'], 2)} |"
+            )
+        else:
+            lines.append(f"| {kind} | {w} | | |")
+    ppo = res["ppo"]
+    lines += ["", "PPO training throughput:", ""]
+    if isinstance(ppo, dict):
+        lines += [
+            f"`{ppo['config']}` ({ppo['env_id']}, {ppo['env_kwargs']}, "
+            f"{ppo['n_envs']} envs {ppo['vec_env']}, "
+            f"n_steps {ppo['n_steps']}, n_epochs {ppo['n_epochs']}, batch {ppo['batch_size']}"
+            + (f"; overrides {', '.join(ppo['overrides'])}" if ppo["overrides"] else "")
+            + "):",
+            "",
+            "| env steps | wall s | env steps/s | collection env steps/s | update s per rollout |",
+            "|---|---|---|---|---|",
+            f"| {ppo['env_steps']} | {_fmt(ppo['wall_s'], 2)} | {_fmt(ppo['env_steps_per_s'], 0)} | "
+            f"{_fmt(ppo['collect_env_steps_per_s'], 0)} | {_fmt(ppo['update_s_per_rollout'], 2)} |",
+        ]
+    else:
+        lines.append(ppo)
+    mem = res["memory"]
+    sub = res["workers"].get("subproc")
+    peaks = sub["2"]["worker_peak_rss_mb"] if isinstance(sub, dict) else []
+    lines += [
+        "",
+        f"Memory: {_fmt(mem['rss_mb_per_env'])} MB RSS per env created in one process; peak RSS per worker "
+        f"process: {', '.join(_fmt(p) for p in peaks) or '-'} MB.",
+        "",
+        "| target | value | goal | met | value (CPU time) | goal (CPU time) | met (CPU time) |",
+        "|---|---|---|---|---|---|---|",
+    ]
+
+    def goal_met(name, target, met):
+        goal = "-" if target is None else ("<= " if "overhead" in name else ">= ") + _fmt(target, 3)
+        return goal, "not available" if met is None else ("yes" if met else "no")
+
+    for name, t in res["targets"].items():
+        goal, met = goal_met(name, t["target"], t["met"])
+        row = f"| {name} | {_fmt(t['value'], 3)} | {goal} | {met} |"
+        if "value_cpu_time" in t:
+            goal, met = goal_met(name, t["target_cpu_time"], t["met_cpu_time"])
+            row += f" {_fmt(t['value_cpu_time'], 3)} | {goal} | {met} |"
+        else:
+            row += " | | |"
+        lines.append(row)
+    return "\n".join(lines) + "\n"
+
+
+def bench_speed(
+    json_path: str | Path | None = None,
+    md_path: str | Path | None = None,
+    seconds: float = 3.0,
+    config: str | Path = DEFAULT_CONFIG,
+    ppo_overrides: list[str] | tuple[str, ...] = (),
+    ppo_rollouts: int = PPO_ROLLOUTS,
+    start_method: str | None = None,
+    argv: list[str] | None = None,
+) -> dict[str, Any]:
+    """Run every measurement; print the markdown, write the JSON and markdown; return the result."""
+    if not (isinstance(seconds, int | float) and math.isfinite(seconds) and seconds > 0):
+        raise ValueError(f"seconds must be a finite number > 0, got {seconds!r}")
+    if isinstance(ppo_rollouts, bool) or not isinstance(ppo_rollouts, int) or ppo_rollouts < 1:
+        raise ValueError(f"ppo_rollouts must be a positive integer, got {ppo_rollouts!r}")
+    if start_method is not None and start_method not in START_METHODS:
+        raise ValueError(f"start_method must be one of {START_METHODS} or None, got {start_method!r}")
+    import torch
+
+    torch.set_num_threads(1)
+    res: dict[str, Any] = {
+        "command": " ".join(argv) if argv else "bench_speed()",
+        "machine": f"{platform.system()} {platform.machine()}, {os.cpu_count()} CPU cores, {_cpu_name()}",
+        "load_average_at_start": _load(),
+        "versions": _versions(),
+        "settings": {"seconds": seconds, "block": BLOCK, "min_blocks": MIN_BLOCKS, "seed": SEED},
+    }
+    res["memory"] = measure_memory()
+    res["loops"] = {
+        "zero_action": _loop_zero(seconds),
+        "standing_hold": _loop_policy(seconds, "hold"),
+        "cop_walking": _loop_policy(seconds, "cop"),
+        "residual_sb3": _loop_residual(seconds, config),
+        "walker2d_v5": _loop_walker(seconds),
+    }
+    stand, walk = res["loops"]["standing_hold"], res["loops"]["cop_walking"]
+    res["raw_mj_step_per_s"] = {
+        "standing": stand["raw_physics_steps_per_s"] if isinstance(stand, dict) else stand,
+        "walking": walk["raw_physics_steps_per_s"] if isinstance(walk, dict) else walk,
+    }
+    res["controller_us_per_call"] = {"cop_walking": walk["controller_us"] if isinstance(walk, dict) else walk}
+    res["workers"] = _workers(seconds, start_method)
+    res["ppo"] = measure_ppo(config, list(ppo_overrides), ppo_rollouts)
+    res["targets"] = _targets(res)
+    res["load_average_at_end"] = _load()
+
+    md = to_markdown(res)
+    print(md, end="")
+    if json_path:
+        Path(json_path).write_text(json.dumps(res, indent=2) + "\n")
+    if md_path:
+        Path(md_path).write_text(md)
+    return res

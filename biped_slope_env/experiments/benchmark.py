@@ -1,0 +1,387 @@
+"""``biped-slope benchmark``: the analytic controller against the learned policies on one seeded grid.
+
+    biped-slope benchmark [--full] [--out DIR] [--policies cop,residual,scratch] [--no-push]
+                          [--no-robustness] [--workers N] [--backend {auto,serial,process,ray}]
+                          [--address ADDR]
+
+Policies: ``cop`` (the paper's CoP-feedback walking gait, ``CoPWalkingPolicy``), ``residual`` (the
+shipped residual PPO in ``models/residual/``, on top of that gait) and ``scratch`` (the shipped PPO
+from scratch in ``models/scratch/``); ``hold``, ``zero`` and model folders can be added. A policy that
+is not available (no shipped model, or the gait module missing) is reported and left out; the others
+run.
+
+Grid: slopes along the walking direction at cross slope 0, and cross slopes at slope 0, each with the
+same seeds for every policy (the seed draws the small initial root velocity):
+
+    default (= --quick)  slopes -15, -10, -5, 0, 5, 10, 15, cross slopes -10, 10; 3 seeds; 20 s episodes
+    --full               slopes -15..15 in 2.5 deg steps, cross slopes -10, -5, 5, 10; 5 seeds; 60 s
+
+Every episode runs through :func:`biped_slope_env.experiments.evaluate.run_episode`; the summaries and
+their 95 % intervals are those of ``biped-slope evaluate``. Success: no fall and at least 0.6 m per 60 s
+along the slope (``--success-distance`` to change).
+
+Two more sections, each at the same size switch (``--full``) and each left out with its flag:
+
+- push recovery (``--no-push``): the largest lateral and fore-aft impulse each policy survives at three
+  gait phases, by bisection (:mod:`biped_slope_env.experiments.push_recovery`; default: flat ground, 5
+  halvings; full: -5, 0, 5 deg, 8 halvings);
+- robustness (``--no-robustness``): success with each randomisation term alone and all together
+  (:mod:`biped_slope_env.experiments.robustness`; default: -5, 0, 5 deg x 2 seeds x 12 s; full:
+  -5..5 deg in 2.5 deg steps x 8 seeds x 20 s).
+
+Episodes and bisection chains are sharded over ``--workers`` local processes, or Ray tasks with
+``--backend ray`` or an ``--address`` / ``RAY_ADDRESS`` (:mod:`biped_slope_env.distributed`); the
+results are the same on every backend. Writes ``benchmark.json`` (every episode, the summaries, the
+grid, the sections), ``benchmark.md`` (success matrix and tables) and ``success_vs_slope.png``.
+"""
+
+from __future__ import annotations
+
+import importlib.util
+import json
+import math
+import sys
+from collections.abc import Sequence
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from biped_slope_env.experiments.evaluate import (
+    DEFINITIONS,
+    UsageError,
+    check_backend,
+    check_run_args,
+    command_line,
+    default_success_distance,
+    markdown_table,
+    run_tasks,
+    summarize,
+    versions,
+    wilson_interval,
+)
+
+FULL = {
+    "slopes": [-15.0 + 2.5 * i for i in range(13)],
+    "cross_slopes": [-10.0, -5.0, 5.0, 10.0],
+    "seeds": 5,
+    "seconds": 60.0,
+}
+QUICK = {
+    "slopes": [-15.0, -10.0, -5.0, 0.0, 5.0, 10.0, 15.0],
+    "cross_slopes": [-10.0, 10.0],
+    "seeds": 3,
+    "seconds": 20.0,
+}
+KNOWN = ("cop", "residual", "scratch", "hold", "zero")
+TRAIN_HINT = {
+    "residual": "biped-slope train --config configs/ppo_residual.yaml --export models/residual",
+    "scratch": "biped-slope train --config configs/ppo_scratch.yaml --export models/scratch",
+}
+
+
+def grid_cells(slopes: Sequence[float], cross_slopes: Sequence[float]) -> list[tuple[float, float]]:
+    """The slope sweep at cross slope 0, then the cross-slope sweep at slope 0 (no cell twice)."""
+    cells = [(float(s), 0.0) for s in slopes]
+    cells += [(0.0, float(c)) for c in cross_slopes if (0.0, float(c)) not in cells]
+    return cells
+
+
+def resolve_policies(
+    names: Sequence[str], residual: str | Path, scratch: str | Path
+) -> tuple[list[tuple[str, str]], dict[str, str]]:
+    """[(label, spec)] of the available policies, and {label: why it is left out} of the others."""
+    from biped_slope_env.training.saved_policy import resolve_model_files
+
+    use, skipped = [], {}
+    for name in names:
+        name = name.strip()
+        if not name:
+            continue
+        if name == "cop":
+            if importlib.util.find_spec("biped_slope_env.policies.cop_walking") is None:
+                skipped[name] = "biped_slope_env.policies.cop_walking (CoPWalkingPolicy) is not installed"
+            else:
+                use.append((name, "cop"))
+            continue
+        if name in ("hold", "zero"):
+            use.append((name, name))
+            continue
+        path = Path({"residual": residual, "scratch": scratch}.get(name, name))
+        if name not in KNOWN and not path.exists():
+            raise UsageError(f"unknown policy {name!r}: use {list(KNOWN)} or the folder of a trained model")
+        try:
+            resolve_model_files(path)
+        except (ValueError, OSError) as e:
+            hint = f"; train it with `{TRAIN_HINT[name]}`" if name in TRAIN_HINT else ""
+            skipped[name] = f"no model at {str(path)!r} ({e}){hint}"
+            continue
+        use.append((name, str(path)))
+    return use, skipped
+
+
+def plot_success(summary: Sequence[dict[str, Any]], labels: Sequence[str], path: str | Path) -> None:
+    """Success rate (Wilson 95 % bars) against slope and against cross slope, one line per policy."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4), sharey=True, gridspec_kw={"width_ratios": [3, 2]})
+    for k, (ax, field, other, title) in enumerate(
+        (
+            (axes[0], "slope_deg", "cross_slope_deg", "along the slope (cross slope 0)"),
+            (axes[1], "cross_slope_deg", "slope_deg", "across the slope (slope 0)"),
+        )
+    ):
+        for j, label in enumerate(labels):
+            rows = sorted(
+                (r for r in summary if r["policy"] == label and r[other] == 0.0), key=lambda r: r[field]
+            )
+            if not rows:
+                continue
+            x = np.array([r[field] for r in rows]) + (j - (len(labels) - 1) / 2) * 0.25
+            y = np.array([r["success_rate"] for r in rows]) * 100
+            # Wilson bounds bracket the rate; the clip only removes rounding below zero.
+            lo = np.maximum(y - np.array([r["success_ci"][0] for r in rows]) * 100, 0.0)
+            hi = np.maximum(np.array([r["success_ci"][1] for r in rows]) * 100 - y, 0.0)
+            ax.errorbar(x, y, yerr=[lo, hi], marker="o", capsize=3, label=label if k == 0 else None)
+        ax.set_xlabel(f"{'slope' if field == 'slope_deg' else 'cross slope'} [deg]")
+        ax.set_title(title)
+        ax.set_ylim(-5, 105)
+        ax.grid(alpha=0.3)
+    axes[0].set_ylabel("success [%] (95 % Wilson interval)")
+    fig.legend(loc="lower center", ncol=max(1, len(labels)), frameon=False)
+    fig.tight_layout(rect=(0, 0.08, 1, 1))
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def success_matrix(summary: Sequence[dict[str, Any]], labels: Sequence[str], cells) -> str:
+    head = ["policy"] + [f"{s:g}°" if c == 0 else f"cross {c:g}°" for s, c in cells]
+    lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
+    by = {(r["policy"], r["slope_deg"], r["cross_slope_deg"]): r for r in summary}
+    for label in labels:
+        row = [f"`{label}`"]
+        for s, c in cells:
+            r = by.get((label, s, c))
+            row.append("-" if r is None else f"{r['success_rate'] * 100:.0f} % ({r['successes']}/{r['n']})")
+        lines.append("| " + " | ".join(row) + " |")
+    return "\n".join(lines) + "\n"
+
+
+def _speed(rs: Sequence[dict[str, Any]]) -> float | None:
+    """Mean speed of the episodes that did not fall (a fall's forward lunge is not walking)."""
+    v = [r["mean_speed_mps"] for r in rs if not r["fell"]]
+    return float(np.mean(v)) if v else None
+
+
+def overall(records: Sequence[dict[str, Any]], labels: Sequence[str]) -> list[dict[str, Any]]:
+    """Per policy: success and falls over the whole grid and over -5..5 degrees (cross slope 0);
+    mean speeds over the episodes without a fall."""
+    rows = []
+    for label in labels:
+        rs = [r for r in records if r["policy"] == label]
+        mid = [r for r in rs if r["cross_slope_deg"] == 0 and abs(r["slope_deg"]) <= 5]
+        flat = [r for r in rs if r["cross_slope_deg"] == 0 and r["slope_deg"] == 0]
+        k, km = sum(r["success"] for r in rs), sum(r["success"] for r in mid)
+        rows.append(
+            {
+                "policy": label,
+                "episodes": len(rs),
+                "success_rate": k / len(rs) if rs else None,
+                "success_ci": list(wilson_interval(k, len(rs))) if rs else [None, None],
+                "falls": sum(r["fell"] for r in rs),
+                "episodes_within_5deg": len(mid),
+                "success_rate_within_5deg": km / len(mid) if mid else None,
+                "success_ci_within_5deg": list(wilson_interval(km, len(mid))) if mid else [None, None],
+                "mean_speed_within_5deg_mps": _speed(mid),
+                "mean_speed_flat_mps": _speed(flat),
+            }
+        )
+    return rows
+
+
+def _overall_table(rows: Sequence[dict[str, Any]]) -> str:
+    def pct(x):
+        return "-" if x is None else f"{x * 100:.0f} %"
+
+    def ci(c):
+        return (
+            ""
+            if c[0] is None or (isinstance(c[0], float) and math.isnan(c[0]))
+            else f" [{c[0] * 100:.0f}, {c[1] * 100:.0f}]"
+        )
+
+    def cms(x):
+        return "-" if x is None else f"{x * 100:.2f}"
+
+    lines = [
+        "| policy | episodes | success (grid) | falls | success on -5..5° | speed on -5..5° [cm/s]* "
+        "| speed flat [cm/s]* |",
+        "|---|---|---|---|---|---|---|",
+    ]
+    for r in rows:
+        lines.append(
+            f"| `{r['policy']}` | {r['episodes']} | {pct(r['success_rate'])}{ci(r['success_ci'])} "
+            f"| {r['falls']} | "
+            f"{pct(r['success_rate_within_5deg'])}{ci(r['success_ci_within_5deg'])} | "
+            f"{cms(r['mean_speed_within_5deg_mps'])} | {cms(r['mean_speed_flat_mps'])} |"
+        )
+    lines.append("\n\\* mean over the episodes without a fall.")
+    return "\n".join(lines) + "\n"
+
+
+def benchmark(
+    quick: bool = False,
+    out: str | Path = "docs/results/benchmark",
+    policies: str | Sequence[str] = "cop,residual,scratch",
+    residual: str | Path = "models/residual",
+    scratch: str | Path = "models/scratch",
+    slopes: Sequence[float] | None = None,
+    cross_slopes: Sequence[float] | None = None,
+    seeds: int | None = None,
+    seconds: float | None = None,
+    seed: int = 0,
+    success_distance: float | None = None,
+    workers: int = 2,
+    argv: Sequence[str] | None = None,
+    full: bool = False,
+    push: bool = True,
+    robustness: bool = True,
+    push_options: dict[str, Any] | None = None,
+    robustness_options: dict[str, Any] | None = None,
+    backend: str = "auto",
+    address: str | None = None,
+) -> dict[str, Any]:
+    """Run the benchmark; writes benchmark.json, benchmark.md and success_vs_slope.png into ``out``.
+
+    The quick sizes are the default (``quick=True`` says so explicitly); ``full=True`` runs the full
+    grid and sections. ``push_options`` / ``robustness_options`` override the sections' sizes (see
+    :func:`biped_slope_env.experiments.push_recovery.run_protocol` and
+    :func:`biped_slope_env.experiments.robustness.run_table`).
+    """
+    import time
+
+    from biped_slope_env.experiments import push_recovery as pr
+    from biped_slope_env.experiments import robustness as rb
+    from biped_slope_env.experiments.evaluate import _check_angles
+
+    if quick and full:
+        raise UsageError("quick and full exclude each other (quick is the default)")
+    grid = dict(FULL if full else QUICK)
+    if slopes is not None:
+        grid["slopes"] = _check_angles("slopes", slopes)
+    if cross_slopes is not None:
+        grid["cross_slopes"] = _check_angles("cross_slopes", cross_slopes) if cross_slopes else []
+    if seeds is not None:
+        grid["seeds"] = seeds
+    if seconds is not None:
+        grid["seconds"] = float(seconds)
+    check_run_args(grid["seeds"], grid["seconds"], seed, workers)
+    kind = check_backend(backend, workers, address)
+    if success_distance is None:
+        success_distance = default_success_distance(grid["seconds"])
+    push_opts = {**(pr.FULL if full else pr.QUICK), "seed": seed, **(push_options or {})}
+    robust_opts = {**(rb.FULL if full else rb.QUICK), "seed": seed, **(robustness_options or {})}
+    if push:
+        push_opts = pr.check_options(push_opts)  # fail before the grid runs, not after
+    names = policies.split(",") if isinstance(policies, str) else list(policies)
+    use, skipped = resolve_policies(names, residual, scratch)
+    for label, why in skipped.items():
+        print(f"benchmark: leaving out {label!r}: {why}", file=sys.stderr)
+    if not use:
+        raise UsageError(f"no policy to benchmark: {skipped}")
+    cells = grid_cells(grid["slopes"], grid["cross_slopes"])
+    labels = [label for label, _ in use]
+    spec_of = dict(use)
+    tasks = [(spec, s, c, seed + i) for _, spec in use for s, c in cells for i in range(grid["seeds"])]
+    run = {"workers": workers, "backend": backend, "address": address}
+    walls: dict[str, float] = {}
+    t0 = time.monotonic()
+    records = run_tasks(tasks, grid["seconds"], success_distance, desc="benchmark", **run)
+    walls["grid"] = round(time.monotonic() - t0, 1)
+    label_of = {spec: label for label, spec in use}
+    for r in records:
+        r["policy"] = label_of[r["policy"]]
+    summary = summarize(records)
+    totals = overall(records, labels)
+    push_section = robust_section = None
+    if push:
+        t0 = time.monotonic()
+        push_section = pr.run_protocol(use, push_opts, **run)
+        walls["push_recovery"] = round(time.monotonic() - t0, 1)
+    if robustness:
+        t0 = time.monotonic()
+        robust_section = rb.run_table(use, robust_opts, **run)
+        walls["robustness"] = round(time.monotonic() - t0, 1)
+
+    models = {}
+    for label, spec in use:
+        meta_path = Path(spec) / "meta.json"
+        if meta_path.is_file():
+            meta = json.loads(meta_path.read_text())
+            models[label] = {
+                k: meta.get(k) for k in ("env_id", "env_kwargs", "steps", "wall_s", "config", "seed")
+            }
+    command = command_line(argv)
+    result = {
+        "meta": {
+            "command": command,
+            "full": full,
+            "grid": {**grid, "cells": cells},
+            "seed": seed,
+            "success_distance_m": success_distance,
+            "policies": spec_of,
+            "models": models,
+            "skipped": skipped,
+            "backend": kind,
+            "workers": workers,
+            "wall_s": walls,
+            "versions": versions(),
+            "definitions": DEFINITIONS,
+        },
+        "overall": totals,
+        "summary": summary,
+        "episodes": records,
+        "push_recovery": push_section,
+        "robustness": robust_section,
+    }
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    (out / "benchmark.json").write_text(json.dumps(result, indent=1) + "\n")
+    plot_success(summary, labels, out / "success_vs_slope.png")
+    skipped_md = "".join(f"- `{k}` left out: {v}\n" for k, v in skipped.items())
+    sections = ""
+    if push_section is not None:
+        sections += f"\n## Push recovery\n\n{pr.markdown(push_section, heading='###')}"
+    if robust_section is not None:
+        sections += f"\n## Robustness to randomisation\n\n{rb.markdown(robust_section)}"
+    md = (
+        f"# Benchmark{'' if full else ' (quick)'}\n\n"
+        f"Command: `{command}`\n\n"
+        f"{grid['seeds']} seeds ({seed}..{seed + grid['seeds'] - 1}) per cell, "
+        f"{grid['seconds']:g} s episodes; "
+        f"success = no fall and >= {success_distance:g} m along the slope. Intervals are 95 %: Wilson for "
+        "rates, Student t for means (± is the half-width). Definitions of every figure: "
+        "`benchmark.json` → `meta.definitions`.\n\n"
+        f"{skipped_md}\n"
+        "![success vs slope](success_vs_slope.png)\n\n"
+        "## Success\n\n"
+        f"{success_matrix(summary, labels, cells)}\n"
+        "## Per policy\n\n"
+        f"{_overall_table(totals)}\n"
+        "## Every cell\n\n"
+        f"{markdown_table(summary, with_policy=True)}"
+        f"{sections}"
+    )
+    (out / "benchmark.md").write_text(md)
+    print(success_matrix(summary, labels, cells))
+    print(_overall_table(totals))
+    if push_section is not None:
+        print(pr.markdown(push_section, heading="###"))
+    if robust_section is not None:
+        print(rb.markdown(robust_section))
+    print(f"wall time [s]: {walls}")
+    print(f"wrote {out / 'benchmark.json'}, {out / 'benchmark.md'}, {out / 'success_vs_slope.png'}")
+    return result

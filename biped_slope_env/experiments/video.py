@@ -1,0 +1,169 @@
+"""``biped-slope video``: a clip of a policy walking on a slope, filmed from the side (headless).
+
+    biped-slope video --policy cop --slope 5 [--cross-slope 0] --seconds 20 --out walk.mp4 [--gif]
+
+A tracking camera follows the hip structure from the robot's right side, nearly level, so the walk goes
+left to right and the tilted floor shows the gradient. Rendering is off-screen (``mujoco.Renderer``,
+``MUJOCO_GL=egl`` unless set otherwise); MP4 is written with imageio-ffmpeg (H.264), GIF with pillow.
+``--speed`` plays the walk faster than real time (the gait is slow), which also keeps files small.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+POLICIES = ("cop", "hold", "zero")
+
+# Side view from the robot's right side (the walk goes to the right), nearly level so that the tilted
+# floor shows the gradient; a tracking camera that follows the hip structure's subtree CoM.
+SIDE_CAMERA = {"distance": 0.75, "azimuth": 90.0, "elevation": -6.0}
+
+
+def _check(name: str, value: Any, low: float, high: float) -> float:
+    try:
+        v = float(value)
+    except (TypeError, ValueError):
+        raise ValueError(f"{name} must be a number, got {value!r}") from None
+    if not (math.isfinite(v) and low <= v <= high):
+        raise ValueError(f"{name} must lie in [{low}, {high}], got {value!r}")
+    return v
+
+
+def _make(policy: str, max_steps: int):
+    """(env, policy): a named policy or the folder of a saved model (and the env it was trained on)."""
+    import gymnasium as gym
+
+    import biped_slope_env  # noqa: F401  (registers the env ids)
+
+    if policy in POLICIES:
+        env = gym.make("BipedSlope-v0", max_episode_steps=max_steps)
+        if policy == "cop":
+            from biped_slope_env.policies.cop_walking import CoPWalkingPolicy
+
+            return env, CoPWalkingPolicy(env)
+        if policy == "hold":
+            from biped_slope_env.policies.hold import HoldPolicy
+
+            return env, HoldPolicy(env)
+        from biped_slope_env.experiments.evaluate import ZeroPolicy
+
+        return env, ZeroPolicy()
+    if not Path(policy).is_dir():
+        raise ValueError(
+            f"policy must be one of {list(POLICIES)} or the folder of a saved model, got {policy!r}"
+        )
+    from biped_slope_env.training.saved_policy import SavedPolicy
+
+    saved = SavedPolicy(policy)
+    return saved.make_env(max_episode_steps=max_steps), saved
+
+
+def record_video(
+    out: str | Path,
+    policy: str = "cop",
+    slope_deg: float = 5.0,
+    cross_slope_deg: float = 0.0,
+    seconds: float = 20.0,
+    gif: bool | None = None,
+    fps: float = 20.0,
+    speed: float = 1.0,
+    width: int = 480,
+    height: int = 300,
+    seed: int = 0,
+) -> dict[str, Any]:
+    """Run one episode and write it to ``out``; returns what was recorded (distance, end, frames, size).
+
+    ``gif`` defaults to the file's suffix (``.gif``). A frame is rendered every ``speed / fps`` seconds
+    of simulated time and the clip plays at ``fps``, so it lasts ``seconds / speed``. The episode stops
+    early on a fall (the clip then ends there).
+    """
+    os.environ.setdefault("MUJOCO_GL", "egl")
+    out = Path(out)
+    gif = out.suffix.lower() == ".gif" if gif is None else bool(gif)
+    if gif and out.suffix.lower() != ".gif":
+        out = out.with_suffix(".gif")
+    if not gif and out.suffix.lower() not in (".mp4", ".m4v", ".mov"):
+        raise ValueError(f"out must end in .mp4 (or .gif with --gif), got {str(out)!r}")
+    slope_deg = _check("slope", slope_deg, -30.0, 30.0)
+    cross_slope_deg = _check("cross slope", cross_slope_deg, -30.0, 30.0)
+    seconds = _check("seconds", seconds, 0.1, 600.0)
+    fps = _check("fps", fps, 1.0, 60.0)
+    speed = _check("speed", speed, 0.1, 20.0)
+    for name, v in (("width", width), ("height", height)):
+        if isinstance(v, bool) or not isinstance(v, int) or not 64 <= v <= 1280:
+            raise ValueError(f"{name} must be an integer in [64, 1280] pixels, got {v!r}")
+    if not gif and (width % 2 or height % 2):
+        raise ValueError(f"MP4 needs an even width and height, got {width} x {height}")
+
+    import imageio.v3 as iio
+    import mujoco
+    from gymnasium.envs.mujoco.mujoco_rendering import OffScreenViewer  # picks the GL backend from MUJOCO_GL
+
+    env, pi = _make(policy, max_steps=int(round(seconds * 1000)) + 1)  # the loop below ends the episode
+    base = env.unwrapped
+    viewer = OffScreenViewer(base.model, base.data, width, height)
+    cam = viewer.cam
+    cam.type = mujoco.mjtCamera.mjCAMERA_TRACKING
+    cam.trackbodyid = base.index.torso
+    cam.distance, cam.azimuth, cam.elevation = (SIDE_CAMERA[k] for k in ("distance", "azimuth", "elevation"))
+    label = f"{Path(policy).name}, slope {slope_deg:+g} deg" + (
+        f", cross slope {cross_slope_deg:+g} deg" if cross_slope_deg else ""
+    )
+
+    from PIL import Image, ImageDraw
+
+    def frame() -> np.ndarray:
+        img = Image.fromarray(viewer.render("rgb_array"))
+        ImageDraw.Draw(img).text((6, 4), f"{label}   t = {base.data.time:4.1f} s", fill=(235, 235, 235))
+        return np.asarray(img)
+
+    try:
+        dt = base.dt
+        steps = int(round(seconds / dt))
+        every = max(1, int(round(speed / (fps * dt))))
+        obs, info = env.reset(seed=seed, options={"slope_deg": slope_deg, "cross_slope_deg": cross_slope_deg})
+        frames = [frame()]
+        end = "time_limit"
+        for t in range(steps):
+            action, _ = pi.predict(obs, episode_start=np.array([t == 0]), deterministic=True)
+            obs, _, terminated, truncated, info = env.step(action)
+            if (t + 1) % every == 0:
+                frames.append(frame())
+            if terminated or truncated:
+                end = info.get("termination_reason") or info.get("truncation_reason") or "time_limit"
+                frames.append(frame())
+                break
+    finally:
+        viewer.free()
+        env.close()
+    out.parent.mkdir(parents=True, exist_ok=True)
+    if gif:  # pillow: frame duration in milliseconds
+        iio.imwrite(out, np.stack(frames), extension=".gif", duration=1000.0 / fps, loop=0)
+    else:
+        iio.imwrite(
+            out,
+            np.stack(frames),
+            extension=out.suffix,
+            plugin="FFMPEG",
+            fps=fps,
+            codec="libx264",
+            quality=6,
+            macro_block_size=2,
+        )
+    result = {
+        "out": str(out),
+        "policy": policy,
+        "slope_deg": slope_deg,
+        "cross_slope_deg": cross_slope_deg,
+        "simulated_s": (t + 1) * dt,
+        "distance_m": float(info["distance"]),
+        "end_reason": str(end),
+        "frames": len(frames),
+        "bytes": out.stat().st_size,
+    }
+    return result

@@ -1,0 +1,145 @@
+"""The paper's CoP-feedback walking gait as an observation-only policy with the SB3 ``predict`` API."""
+
+from __future__ import annotations
+
+import math
+
+import gymnasium as gym
+import numpy as np
+
+from biped_slope_env import constants as C
+from biped_slope_env.control.balance import TORQUE_LIMITS
+from biped_slope_env.control.gait import N_PHASE_FEATURES, GaitConfig, WalkingGains, WalkingGait
+from biped_slope_env.model_params import RobotParams, robot_params
+
+__all__ = ["N_PHASE_FEATURES", "CoPWalkingPolicy"]
+
+
+def _env_dt(env) -> float:
+    """Control period of a (wrapped) Gymnasium env or of a VecEnv of BipedSlope envs [s]."""
+    if hasattr(env, "get_attr") and hasattr(env, "num_envs"):  # an SB3 VecEnv
+        dts = [float(d) for d in env.get_attr("dt")]
+        if len(set(dts)) != 1:
+            raise ValueError(f"the VecEnv's envs must share one control period, got dt = {sorted(set(dts))}")
+        return dts[0]
+    base = getattr(env, "unwrapped", env)
+    if not hasattr(base, "dt"):
+        raise ValueError(
+            f"env must be a BipedSlope env (or a wrapper or VecEnv of one) with a dt, got {env!r}"
+        )
+    return float(base.dt)
+
+
+def _clip(a: float) -> float:
+    return 1.0 if a > 1.0 else -1.0 if a < -1.0 else a
+
+
+class CoPWalkingPolicy:
+    """Straight walking with the paper's CoP feedback (:mod:`biped_slope_env.control.gait`).
+
+    ``CoPWalkingPolicy(env, gait=None, gains=None)``: ``env`` is a BipedSlope env, any wrapper of one or
+    an SB3 VecEnv of them; only its control period and spaces are read. ``gait`` is a
+    :class:`~biped_slope_env.control.gait.GaitConfig`, ``gains`` a
+    :class:`~biped_slope_env.control.gait.WalkingGains` (one set for every slope).
+
+    ``predict(observation, state=None, episode_start=None, deterministic=True) -> (action, state)``
+    as in Stable-Baselines3, for one observation ``(obs_dim,)`` or a batch ``(n, obs_dim)`` (one
+    controller per row). Only the 30 sensor values are used (encoders, load cells, IMU); an appended
+    slope (``observe_slope=True``) is ignored. Each row's clock, phase and integrators restart where
+    ``episode_start`` is true, and on the first call. ``state`` is passed through (the controller keeps
+    its own). The action is the normalised torque, float32, clipped to [-1, 1].
+
+    ``phase_features()`` gives, for the last ``predict`` call, an ``(n, 3)`` array: sin and cos of
+    2 pi times the stride phase, and the phase id (0 start, 1 shift, 2 lift, 3 swing, 4 land).
+    """
+
+    def __init__(
+        self,
+        env,
+        gait: GaitConfig | None = None,
+        gains: WalkingGains | None = None,
+        params: RobotParams | None = None,
+    ):
+        if gait is not None and not isinstance(gait, GaitConfig):
+            raise ValueError(f"gait must be a GaitConfig or None, got {type(gait).__name__}")
+        if gains is not None and not isinstance(gains, WalkingGains):
+            raise ValueError(f"gains must be a WalkingGains or None, got {type(gains).__name__}")
+        self.dt = _env_dt(env)
+        obs_space, act_space = env.observation_space, env.action_space
+        if not isinstance(obs_space, gym.spaces.Box) or len(obs_space.shape) != 1:
+            raise ValueError(f"env must have a flat Box observation space, got {obs_space}")
+        if obs_space.shape[0] < C.OBS_SENSOR_DIM:
+            raise ValueError(
+                f"env's observations must start with the {C.OBS_SENSOR_DIM} sensor values, got shape "
+                f"{obs_space.shape}"
+            )
+        if not isinstance(act_space, gym.spaces.Box) or act_space.shape != (C.N_ACTUATORS,):
+            raise ValueError(f"env must have a Box action space of shape ({C.N_ACTUATORS},), got {act_space}")
+        self.obs_dim = int(obs_space.shape[0])
+        self.gait = gait or GaitConfig()
+        self.gains = gains or WalkingGains()
+        self.params = params or robot_params()
+        self._inv_limit = [1.0 / float(v) for v in TORQUE_LIMITS]
+        self._controllers: list[WalkingGait] = []
+
+    @property
+    def controllers(self) -> list[WalkingGait]:
+        """The per-row controllers of the last ``predict`` call (phase, clock, integrators)."""
+        return self._controllers
+
+    def reset(self) -> None:
+        """Forget every controller: the next ``predict`` starts new episodes."""
+        self._controllers = []
+
+    def predict(self, observation, state=None, episode_start=None, deterministic: bool = True):
+        obs = observation if type(observation) is np.ndarray else np.asarray(observation, dtype=np.float64)
+        single = obs.ndim == 1
+        if obs.ndim not in (1, 2) or obs.shape[-1] != self.obs_dim:
+            raise ValueError(
+                f"observation must have shape ({self.obs_dim},) or (n, {self.obs_dim}), got {obs.shape}"
+            )
+        rows = [obs.tolist()] if single else obs.tolist()
+        n = len(rows)
+        ctrls = self._controllers
+        if len(ctrls) != n:  # first call, or another batch size: new controllers, new episodes
+            ctrls = self._controllers = [
+                WalkingGait(self.dt, self.params, self.gait, self.gains) for _ in range(n)
+            ]
+        elif episode_start is not None:
+            if type(episode_start) is np.ndarray:
+                starts = episode_start.reshape(-1).tolist()
+            elif isinstance(episode_start, list | tuple):
+                starts = episode_start
+            else:
+                starts = np.asarray(episode_start, dtype=bool).reshape(-1).tolist()
+            if len(starts) != n:
+                raise ValueError(
+                    f"episode_start must hold one flag per observation ({n}), got {episode_start!r}"
+                )
+            for i in range(n):
+                if starts[i]:
+                    ctrls[i].reset()
+        out = np.empty((n, C.N_ACTUATORS), dtype=np.float32)
+        c0, c1, c2, c3, c4, c5 = self._inv_limit
+        for i in range(n):
+            o = rows[i]
+            if not math.isfinite(sum(o[: C.OBS_SENSOR_DIM])):  # the sensors are bounded: no overflow
+                raise ValueError(f"observation row {i} holds a non-finite value (NaN or inf)")
+            t0, t1, t2, t3, t4, t5 = ctrls[i].update(o)
+            out[i] = (
+                _clip(t0 * c0),
+                _clip(t1 * c1),
+                _clip(t2 * c2),
+                _clip(t3 * c3),
+                _clip(t4 * c4),
+                _clip(t5 * c5),
+            )
+        return (out[0] if single else out), state
+
+    def phase_features(self) -> np.ndarray:
+        """``(n, 3)``: sin(2 pi phase), cos(2 pi phase), phase id, of the last ``predict`` call."""
+        feats = np.zeros((max(len(self._controllers), 1), N_PHASE_FEATURES))
+        for i, c in enumerate(self._controllers):
+            a = 2.0 * math.pi * c.phase_fraction
+            feats[i] = (math.sin(a), math.cos(a), float(c.phase))
+        return feats

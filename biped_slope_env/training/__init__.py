@@ -1,0 +1,1 @@
+"""Training machinery: checkpoints, callbacks, and loading trained policies."""

@@ -1,0 +1,95 @@
+"""Load a trained PPO policy (model + VecNormalize statistics + the env it was trained on) for evaluation.
+
+A model folder (a run folder ``runs/<name>/``, or a shipped one such as ``models/residual/``) holds
+
+    model.zip          the SB3 PPO model
+    vecnormalize.pkl   the VecNormalize statistics (observation normalisation)
+    meta.json          env_id, env_kwargs and the training figures (steps, wall time, seed, command)
+
+A run folder without ``model.zip`` (training still running, or killed) is loaded from its newest
+complete checkpoint.
+"""
+
+from __future__ import annotations
+
+import json
+import pickle
+from pathlib import Path
+from typing import Any
+
+import gymnasium as gym
+import numpy as np
+
+from biped_slope_env.training.checkpoint import latest_checkpoint
+
+MODEL_FILE = "model.zip"
+VECNORMALIZE_FILE = "vecnormalize.pkl"
+META_FILE = "meta.json"
+
+
+def resolve_model_files(path: str | Path) -> tuple[Path, Path | None, dict[str, Any]]:
+    """(model zip, VecNormalize pickle or None, metadata) of a model folder, run folder or ``.zip`` file."""
+    p = Path(path)
+    if p.is_dir():
+        folder = p
+        if (p / MODEL_FILE).is_file():
+            model, vn = p / MODEL_FILE, p / VECNORMALIZE_FILE
+        else:
+            ckpt = latest_checkpoint(p)
+            if ckpt is None:
+                raise ValueError(f"{str(p)!r} holds neither {MODEL_FILE} nor a complete checkpoint")
+            model, vn = ckpt.model_path, ckpt.vecnormalize_path
+    elif p.is_file() and p.suffix == ".zip":
+        model = p
+        folder = p.parent.parent if p.parent.name == "checkpoints" else p.parent
+        sibling = p.with_name(p.stem + "_vecnormalize.pkl")
+        vn = sibling if sibling.is_file() else p.parent / VECNORMALIZE_FILE
+    else:
+        raise ValueError(
+            f"policy path {str(p)!r} must be a model folder (with {MODEL_FILE}, {META_FILE}), a run folder "
+            "or a .zip file saved by biped-slope train"
+        )
+    meta_path = folder / META_FILE
+    if not meta_path.is_file():
+        raise ValueError(f"{str(meta_path)!r} is missing: it names the env the model was trained on")
+    meta = json.loads(meta_path.read_text())
+    for key in ("env_id", "env_kwargs"):
+        if key not in meta:
+            raise ValueError(f"{str(meta_path)!r} lacks {key!r}")
+    return model, (vn if vn.is_file() else None), meta
+
+
+class SavedPolicy:
+    """A trained PPO model with the SB3 ``predict`` interface, on raw (unnormalised) observations.
+
+    ``make_env(**kwargs)`` builds the env it was trained on (``meta.json``'s env id and kwargs), e.g. the
+    residual env with its base controller; ``predict`` normalises the observation with the saved
+    VecNormalize statistics (no update) and returns the deterministic action by default.
+    """
+
+    def __init__(self, path: str | Path, device: str = "cpu"):
+        from stable_baselines3 import PPO
+
+        self.model_path, self.vecnormalize_path, self.meta = resolve_model_files(path)
+        self.path = Path(path)
+        self.env_id: str = self.meta["env_id"]
+        self.env_kwargs: dict[str, Any] = dict(self.meta["env_kwargs"])
+        # Schedules are not needed to act; replacing them avoids unpickling training-only closures.
+        custom = {"learning_rate": 0.0, "lr_schedule": lambda _: 0.0, "clip_range": lambda _: 0.0}
+        self.model = PPO.load(self.model_path, device=device, custom_objects=custom)
+        self.vec_normalize = None
+        if self.vecnormalize_path is not None:
+            with open(self.vecnormalize_path, "rb") as f:
+                self.vec_normalize = pickle.load(f)
+            self.vec_normalize.training = False
+
+    def make_env(self, **overrides: Any) -> gym.Env:
+        import biped_slope_env  # noqa: F401  (registers the env ids)
+
+        return gym.make(self.env_id, **{**self.env_kwargs, **overrides})
+
+    def predict(self, observation, state=None, episode_start=None, deterministic: bool = True):
+        obs = np.asarray(observation, dtype=np.float64)
+        if self.vec_normalize is not None and self.vec_normalize.norm_obs:
+            obs = self.vec_normalize.normalize_obs(obs)
+        return self.model.predict(obs, state=state, episode_start=episode_start, deterministic=deterministic)

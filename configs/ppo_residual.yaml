@@ -1,0 +1,44 @@
+# Residual PPO on top of the paper's CoP-feedback walking gait (CoPWalkingPolicy), residual policy
+# learning style: the actor's last layer starts at zero and its std small, so training starts from the
+# analytic controller. The slope curriculum widens the slopes from +-5 to +-15 degrees and the cross
+# slopes from 0 to +-10 degrees as the training success rate rises.
+#   biped-slope train --config configs/ppo_residual.yaml --export models/residual
+env_id: BipedSlopeResidual-v0
+env_kwargs:
+  base_policy: cop
+  residual_scale: 0.5
+max_episode_steps: 2000          # 20 s episodes
+policy: MlpPolicy
+policy_kwargs:
+  net_arch: {pi: [64, 64], vf: [64, 64]}
+  activation_fn: tanh
+  log_std_init: -2.0             # std 0.135 of the residual, times residual_scale
+  ortho_init: true
+zero_init_actor: true
+hyperparameters:
+  learning_rate: !!float 3e-4
+  n_steps: 512                   # per env: 8 x 512 = 4096 steps per rollout
+  batch_size: 256
+  n_epochs: 10
+  gamma: 0.99
+  gae_lambda: 0.95
+  clip_range: 0.2
+  ent_coef: 0.0
+  vf_coef: 0.5
+  max_grad_norm: 0.5
+normalize: {norm_obs: true, norm_reward: true, clip_obs: 10.0, clip_reward: 10.0}
+n_envs: 8                        # 8 env processes over the 2 cores: measured faster than 2
+vec_env: subproc
+n_timesteps: !!float 1e6         # <= 30 min wall on the 2-core machine (see models/*/README.md)
+seed: 0
+checkpoint_freq: 100000
+success_speed: 0.01              # [m/s] a training episode succeeds with no fall and >= 0.2 m in 20 s
+curriculum:
+  enabled: true
+  slope_start_deg: 5.0
+  slope_max_deg: 15.0
+  cross_start_deg: 0.0
+  cross_max_deg: 10.0
+  levels: 4
+  success_threshold: 0.7
+  window: 40

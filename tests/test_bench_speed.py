@@ -1,0 +1,90 @@
+"""bench-speed: a smoke run with tiny sizes (every part runs, the JSON has its figures), bad input."""
+
+import json
+import math
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from biped_slope_env.experiments.bench_speed import bench_speed
+
+ROOT = Path(__file__).resolve().parents[1]
+LOOP_FIELDS = (
+    "loop_us",
+    "env_step_us",
+    "raw_mj_step_us",
+    "raw_physics_steps_per_s",
+    "physics_steps_per_s",
+    "control_steps_per_s",
+    "fraction_of_raw",
+    "control_steps",
+)
+
+
+def _check_loop(name, r):
+    assert isinstance(r, dict), f"{name}: {r}"
+    for key in LOOP_FIELDS:
+        assert r[key] > 0, f"{name}.{key} = {r[key]}"
+    assert r["controller_us"] >= 0
+    # The bare replay of the same states cannot take twice as long as the loop that includes it.
+    assert r["fraction_of_raw"] < 2.0 and 0 < r["cpu_fraction_of_raw"] < 2.0
+    assert math.isfinite(r["overhead_us"]) and math.isfinite(r["cpu_overhead_us"])
+    assert r["physics_steps_per_s"] == pytest.approx(r["frame_skip"] * r["control_steps_per_s"])
+
+
+def test_bench_speed_smoke(tmp_path):
+    out, md = tmp_path / "bench.json", tmp_path / "bench.md"
+    cmd = [sys.executable, "-m", "biped_slope_env.cli", "bench-speed", "--seconds", "0.02"]
+    # fork: the workers start in a fraction of a second; a DummyVecEnv for PPO, for the same reason.
+    cmd += ["--json", str(out), "--md", str(md), "--ppo-rollouts", "1", "--start-method", "fork"]
+    for o in ("hyperparameters.n_steps=32", "hyperparameters.batch_size=32", "hyperparameters.n_epochs=1"):
+        cmd += ["--ppo-override", o]
+    cmd += ["--ppo-override", "vec_env=dummy"]
+    proc = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True, timeout=600)
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    res = json.loads(out.read_text())
+
+    loops = res["loops"]
+    for name in ("zero_action", "standing_hold", "walker2d_v5"):
+        _check_loop(name, loops[name])
+    assert loops["zero_action"]["frame_skip"] == 10 and loops["zero_action"]["control_hz"] == 100
+    assert loops["walker2d_v5"]["frame_skip"] == 4
+    for name in ("cop_walking", "residual_sb3"):  # may be missing from a checkout, then said so
+        if isinstance(loops[name], str):
+            assert loops[name].startswith("not available")
+        else:
+            _check_loop(name, loops[name])
+    assert res["raw_mj_step_per_s"]["standing"] > 0
+
+    for kind in ("subproc", "async"):
+        w = res["workers"][kind]
+        assert w["1"]["env_steps_per_s"] > 0 and w["2"]["env_steps_per_s"] > 0 and w["ratio_2_over_1"] > 0
+        assert all(p > 0 for p in w["2"]["worker_peak_rss_mb"])
+    ppo = res["ppo"]
+    assert ppo["env_steps"] == 32 * ppo["n_envs"]
+    assert ppo["env_steps_per_s"] > 0 and ppo["wall_s"] > 0 and ppo["collect_env_steps_per_s"] > 0
+    assert res["memory"]["rss_mb_per_env"] > 0
+    assert set(res["targets"]) == {
+        "fraction_in_physics_with_cop_walking",
+        "overhead_us_with_cop_walking",
+        "worker_scaling_2_over_1_subproc",
+        "ppo_env_steps_per_s",
+    }
+    text = md.read_text()
+    assert "| zero_action | 100 |" in text and "walker2d_v5" in text and "| subproc |" in text
+
+
+@pytest.mark.parametrize(
+    "kwargs, match",
+    [
+        ({"seconds": 0}, "seconds"),
+        ({"seconds": float("nan")}, "seconds"),
+        ({"ppo_rollouts": 0}, "ppo_rollouts"),
+        ({"start_method": "thread"}, "start_method"),
+    ],
+)
+def test_bench_speed_bad_arguments(kwargs, match):
+    with pytest.raises(ValueError, match=match):
+        bench_speed(**kwargs)

@@ -1,0 +1,158 @@
+"""Training configs: the shipped files load; unknown keys and wrong types fail naming the key; overrides."""
+
+from pathlib import Path
+
+import pytest
+import yaml
+
+from biped_slope_env.config import (
+    DEFAULTS,
+    ConfigError,
+    apply_overrides,
+    dump_config,
+    load_config,
+    merge,
+    parse_override,
+    validate,
+)
+
+CONFIGS = Path(__file__).resolve().parents[1] / "configs"
+
+
+def _write(tmp_path, text: str) -> Path:
+    p = tmp_path / "c.yaml"
+    p.write_text(text)
+    return p
+
+
+@pytest.mark.parametrize("name", ["smoke.yaml", "ppo_scratch.yaml", "ppo_residual.yaml"])
+def test_shipped_configs_load(name):
+    if name == "ppo_residual.yaml":
+        pytest.importorskip("biped_slope_env.policies.cop_walking")
+    cfg = load_config(CONFIGS / name)
+    assert set(cfg) == set(DEFAULTS)
+    assert cfg["n_envs"] >= 1 and cfg["n_timesteps"] >= 1
+
+
+def test_residual_and_scratch_share_budget_and_ppo_settings():
+    res = yaml.safe_load((CONFIGS / "ppo_residual.yaml").read_text())
+    scr = yaml.safe_load((CONFIGS / "ppo_scratch.yaml").read_text())
+    assert res["env_id"] == "BipedSlopeResidual-v0" and scr["env_id"] == "BipedSlope-v0"
+    for key in ("n_timesteps", "n_envs", "hyperparameters", "curriculum", "max_episode_steps", "seed"):
+        assert res[key] == scr[key], key
+    assert res["zero_init_actor"] is True and res["policy_kwargs"]["log_std_init"] <= -1.0
+
+
+@pytest.mark.parametrize(
+    "text,key",
+    [
+        ("n_envz: 2\n", "n_envz"),
+        ("hyperparameters:\n  lerning_rate: 0.001\n", "hyperparameters.lerning_rate"),
+        ("policy_kwargs:\n  net_arch: {pi: [8], vf: [8], qf: [8]}\n", "policy_kwargs.net_arch.qf"),
+        ("curriculum:\n  enable: true\n", "curriculum.enable"),
+        ("env_kwargs:\n  slope_rnage_deg: [-5, 5]\n", "env_kwargs.slope_rnage_deg"),
+        ("env_id: BipedSlope-v0\nenv_kwargs:\n  residual_scale: 0.3\n", "env_kwargs.residual_scale"),
+        ("env_kwargs:\n  render_mode: human\n", "env_kwargs.render_mode"),
+    ],
+)
+def test_unknown_key_is_named(tmp_path, text, key):
+    with pytest.raises(ConfigError, match=f"'{key}'.*unknown"):
+        load_config(_write(tmp_path, text))
+
+
+@pytest.mark.parametrize(
+    "text,key",
+    [
+        ("n_timesteps: 1e6\n", "n_timesteps"),  # YAML reads 1e6 (no dot) as a string
+        ("n_envs: 2.5\n", "n_envs"),
+        ("n_envs: true\n", "n_envs"),
+        ("seed: -1\n", "seed"),
+        ("hyperparameters:\n  n_steps: '64'\n", "hyperparameters.n_steps"),
+        ("hyperparameters:\n  gamma: 1.5\n", "hyperparameters.gamma"),
+        ("hyperparameters:\n  learning_rate: fast\n", "hyperparameters.learning_rate"),
+        ("hyperparameters:\n  target_kl: -0.1\n", "hyperparameters.target_kl"),
+        ("policy_kwargs:\n  net_arch: [64, x]\n", "policy_kwargs.net_arch"),
+        ("policy_kwargs:\n  activation_fn: sigmoid\n", "policy_kwargs.activation_fn"),
+        ("zero_init_actor: 1\n", "zero_init_actor"),
+        ("vec_env: threads\n", "vec_env"),
+        ("curriculum:\n  success_threshold: 0\n", "curriculum.success_threshold"),
+        ("curriculum: [1, 2]\n", "curriculum"),
+        ("hyperparameters: 3\n", "hyperparameters"),
+    ],
+)
+def test_wrong_type_is_named(tmp_path, text, key):
+    with pytest.raises(ConfigError, match=f"config key '{key}'"):
+        load_config(_write(tmp_path, "env_id: BipedSlope-v0\n" + text))
+
+
+def test_bad_env_kwarg_value_is_named_by_the_env(tmp_path):
+    text = "env_id: BipedSlope-v0\nenv_kwargs:\n  slope_range_deg: [10, -10]\n"
+    with pytest.raises(ConfigError, match="env_kwargs.*slope_range_deg"):
+        load_config(_write(tmp_path, text))
+
+
+def test_cross_key_checks(tmp_path):
+    text = "env_id: BipedSlope-v0\nn_envs: 1\nhyperparameters:\n  n_steps: 16\n  batch_size: 64\n"
+    with pytest.raises(ConfigError, match="batch_size"):
+        load_config(_write(tmp_path, text))
+    text = "env_id: BipedSlope-v0\ncurriculum:\n  slope_start_deg: 20\n  slope_max_deg: 10\n"
+    with pytest.raises(ConfigError, match="curriculum.slope_start_deg"):
+        load_config(_write(tmp_path, text))
+
+
+def test_not_a_mapping_and_missing_file(tmp_path):
+    with pytest.raises(ConfigError, match="mapping"):
+        load_config(_write(tmp_path, "- 1\n- 2\n"))
+    with pytest.raises(ConfigError, match="does not exist"):
+        load_config(tmp_path / "nope.yaml")
+    with pytest.raises(ConfigError, match="not valid YAML"):
+        load_config(_write(tmp_path, "a: [1, 2\n"))
+
+
+def test_overrides_parse_and_apply():
+    lr = parse_override("hyperparameters.learning_rate=1e-4")
+    assert lr == (["hyperparameters", "learning_rate"], 1e-4)
+    assert parse_override("n_timesteps=2e5") == (["n_timesteps"], 2e5)
+    assert parse_override("curriculum.enabled=true") == (["curriculum", "enabled"], True)
+    ranges = parse_override("env_kwargs.slope_range_deg=[-3, 3]")
+    assert ranges == (["env_kwargs", "slope_range_deg"], [-3, 3])
+    assert parse_override("device=cpu") == (["device"], "cpu")
+    cfg = load_config(
+        CONFIGS / "smoke.yaml",
+        ["n_timesteps=2e3", "hyperparameters.n_epochs=3", "env_kwargs.residual_scale=0.1", "seed=5"],
+    )
+    assert cfg["n_timesteps"] == 2000 and isinstance(cfg["n_timesteps"], int)
+    assert cfg["hyperparameters"]["n_epochs"] == 3
+    assert cfg["env_kwargs"]["residual_scale"] == 0.1 and cfg["seed"] == 5
+    # The other keys of a section survive an override of one of them.
+    assert cfg["hyperparameters"]["n_steps"] == 64
+
+
+@pytest.mark.parametrize(
+    "override,match",
+    [
+        ("hyperparameters.lr=0.1", "'hyperparameters.lr'"),
+        ("nope.x=1", "'nope'"),
+        ("seed.x=1", "'seed' is not a mapping"),
+        ("seed", "dotted.key=value"),
+        ("seed=[1", "cannot read"),
+        ("n_envs=two", "'n_envs'"),
+    ],
+)
+def test_bad_overrides_are_named(override, match):
+    with pytest.raises(ConfigError, match=match):
+        load_config(CONFIGS / "smoke.yaml", [override])
+
+
+def test_resolved_config_round_trips():
+    cfg = load_config(CONFIGS / "smoke.yaml")
+    again = validate(merge(DEFAULTS, yaml.safe_load(dump_config(cfg))))
+    assert again == cfg
+    assert apply_overrides(cfg, []) == cfg
+
+
+def test_learning_rate_schedule_string():
+    cfg = load_config(CONFIGS / "smoke.yaml", ["hyperparameters.learning_rate=lin_3e-4"])
+    assert cfg["hyperparameters"]["learning_rate"] == "lin_3e-4"
+    with pytest.raises(ConfigError, match="learning_rate"):
+        load_config(CONFIGS / "smoke.yaml", ["hyperparameters.learning_rate=lin_x"])
