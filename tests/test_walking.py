@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import multiprocessing
 
 import gymnasium as gym
 import numpy as np
@@ -140,7 +141,8 @@ def test_through_sb3_vec_envs(vec):
     from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv
 
     cls = DummyVecEnv if vec == "dummy" else SubprocVecEnv
-    kwargs = {} if vec == "dummy" else {"start_method": "fork"}
+    fork = "fork" in multiprocessing.get_all_start_methods()  # fast where it exists (no re-imports)
+    kwargs = {"start_method": "fork"} if vec == "subproc" and fork else {}
     venv = make_vec_env("BipedSlope-v0", n_envs=2, seed=0, vec_env_cls=cls, vec_env_kwargs=kwargs)
     try:
         pi = CoPWalkingPolicy(venv)
