@@ -281,7 +281,9 @@ def build_parser() -> argparse.ArgumentParser:
     sub = parser.add_subparsers(dest="command", required=True)
 
     p = sub.add_parser("demo", help="run a few episodes on random slopes and print per-episode figures")
-    p.add_argument("--policy", default="hold", choices=["hold", "zero"], help="policy to run")
+    p.add_argument(
+        "--policy", default="cop", choices=["cop", "hold", "zero"], help="cop walks (the paper's CoP feedback)"
+    )
     p.add_argument("--episodes", type=int, default=3, help="number of episodes")
     p.add_argument("--seconds", type=float, default=5.0, help="episode length [s]")
     p.add_argument("--seed", type=int, default=0, help="seed of the first episode")
@@ -344,7 +346,7 @@ def build_parser() -> argparse.ArgumentParser:
     )
     size = p.add_mutually_exclusive_group()
     size.add_argument("--quick", action="store_true", help="the small grid and sections (the default)")
-    size.add_argument("--full", action="store_true", help="the full grid and sections (about an hour)")
+    size.add_argument("--full", action="store_true", help="the full grid and sections (many times longer)")
     p.add_argument("--out", default="docs/results/benchmark", help="folder for JSON, markdown and PNG")
     _add_policies(p)
     p.add_argument("--slopes", type=float, nargs="+", default=None, help="override the slope sweep [deg]")

@@ -7,8 +7,8 @@ over a list of argument tuples and returns the results in input order, on one of
 serial     in this process, one after the other
 process    a ``ProcessPoolExecutor`` of ``workers`` spawned processes on this machine (starts in about
            a second, no Ray needed)
-ray        Ray tasks: on an embedded local Ray (``ray.init()`` with ``workers`` CPUs per task CPU) or,
-           with ``address`` or the ``RAY_ADDRESS`` environment variable, on a cluster
+ray        Ray tasks: on an embedded local Ray (``ray.init()`` on this machine, ``workers`` tasks at a
+           time) or, with ``address`` or the ``RAY_ADDRESS`` environment variable, on a cluster
 auto       ``ray`` when an address is given (argument or ``RAY_ADDRESS``), else ``process`` for
            ``workers > 1``, else ``serial``: what ``evaluate`` and ``benchmark`` use by default
 =========  ==========================================================================================

@@ -20,7 +20,7 @@ hyperparameters:
   n_steps: 512                   # per env: 8 x 512 = 4096 steps per rollout
   batch_size: 256
   n_epochs: 10
-  gamma: 0.99
+  gamma: 0.995                   # 2 s horizon at 100 Hz: with 0.99 (1 s) the residual learnt to trade falls a few seconds later for speed
   gae_lambda: 0.95
   clip_range: 0.2
   ent_coef: 0.0

@@ -1,5 +1,6 @@
 # PPO from scratch on BipedSlope-v0: the same env, rewards, budget, curriculum and PPO settings as
-# configs/ppo_residual.yaml, without the analytic controller underneath (the comparison baseline).
+# configs/ppo_residual.yaml, without the analytic controller underneath (the comparison baseline), but
+# for gamma (0.99 here, 0.995 for the residual) and the initial log-std (-0.5: exploration from scratch).
 #   biped-slope train --config configs/ppo_scratch.yaml --export models/scratch
 env_id: BipedSlope-v0
 env_kwargs: {}

@@ -1,4 +1,5 @@
-"""Benchmark: a smoke run on a tiny grid, the grid, missing models reported and left out."""
+"""Benchmark: a smoke run on a tiny grid, the grid, missing models reported and left out, the push and
+robustness sections, quick by default."""
 
 import json
 import subprocess
@@ -6,7 +7,9 @@ import sys
 
 import pytest
 
-from biped_slope_env.experiments.benchmark import FULL, QUICK, grid_cells, resolve_policies
+from biped_slope_env.cli import build_parser
+from biped_slope_env.experiments.benchmark import FULL, QUICK, benchmark, grid_cells, resolve_policies
+from biped_slope_env.experiments.evaluate import UsageError
 
 
 def test_grid_cells():
@@ -36,7 +39,7 @@ def test_benchmark_smoke_run(tmp_path):
     out = tmp_path / "bench"
     args = ["benchmark", "--policies", "hold,zero,residual", "--residual", str(tmp_path / "none")]
     args += ["--slopes", "0", "5", "--cross-slopes", "5", "--seeds", "2", "--seconds", "0.3"]
-    args += ["--out", str(out), "--workers", "1"]
+    args += ["--out", str(out), "--workers", "1", "--no-push", "--no-robustness"]
     r = subprocess.run(
         [sys.executable, "-m", "biped_slope_env.cli", *args],
         capture_output=True,
@@ -71,3 +74,43 @@ def test_benchmark_smoke_run(tmp_path):
     assert "## Success" in md and "`hold`" in md and "left out" in md
     png = (out / "success_vs_slope.png").read_bytes()
     assert png[:8] == b"\x89PNG\r\n\x1a\n" and len(png) > 5000
+    assert data["push_recovery"] is None and data["robustness"] is None and not data["meta"]["full"]
+    assert "## Push recovery" not in md
+
+
+def test_quick_is_the_default_and_full_excludes_it():
+    parser = build_parser()
+    args = parser.parse_args(["benchmark"])
+    assert not args.full and not args.no_push and not args.no_robustness and args.workers == 2
+    assert parser.parse_args(["benchmark", "--quick"]).quick
+    with pytest.raises(SystemExit):
+        parser.parse_args(["benchmark", "--quick", "--full"])
+    with pytest.raises(UsageError, match="exclude each other"):
+        benchmark(quick=True, full=True)
+
+
+def test_benchmark_with_push_and_robustness_sections(tmp_path):
+    pytest.importorskip("biped_slope_env.policies.cop_walking")
+    push = {"phases": ["double_support"], "directions": ["right"], "iterations": 1, "window_s": 0.5}
+    robust = {"slopes": [0.0], "seeds": 1, "seconds": 0.2, "terms": ["load_cell_noise"]}
+    res = benchmark(
+        out=tmp_path,
+        policies="hold",
+        slopes=[0.0],
+        cross_slopes=[],
+        seeds=1,
+        seconds=0.2,
+        workers=1,
+        push_options=push,
+        robustness_options=robust,
+    )
+    (chain,) = res["push_recovery"]["chains"]
+    assert chain["policy"] == "hold" and chain["phase"] == "double_support" and chain["direction"] == "right"
+    assert chain["phase_source"] == "cop_clock" and chain["push_step"] > 200
+    assert [r["variant"] for r in res["robustness"]["summary"]] == ["none", "load_cell_noise", "default"]
+    assert set(res["meta"]["wall_s"]) == {"grid", "push_recovery", "robustness"}
+    data = json.loads((tmp_path / "benchmark.json").read_text())
+    assert data["push_recovery"]["summary"] == res["push_recovery"]["summary"]
+    md = (tmp_path / "benchmark.md").read_text()
+    assert "## Push recovery" in md and "### `hold`" in md and "## Robustness to randomisation" in md
+    assert "| `load_cell_noise` |" in md

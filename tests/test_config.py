@@ -38,8 +38,13 @@ def test_residual_and_scratch_share_budget_and_ppo_settings():
     res = yaml.safe_load((CONFIGS / "ppo_residual.yaml").read_text())
     scr = yaml.safe_load((CONFIGS / "ppo_scratch.yaml").read_text())
     assert res["env_id"] == "BipedSlopeResidual-v0" and scr["env_id"] == "BipedSlope-v0"
-    for key in ("n_timesteps", "n_envs", "hyperparameters", "curriculum", "max_episode_steps", "seed"):
+    for key in ("n_timesteps", "n_envs", "curriculum", "max_episode_steps", "seed"):
         assert res[key] == scr[key], key
+    # The same PPO settings but the discount: the residual's 0.995 (a 2 s horizon) keeps it from trading
+    # falls a few seconds ahead for speed; both configs say so in their header.
+    res_hp, scr_hp = dict(res["hyperparameters"]), dict(scr["hyperparameters"])
+    assert res_hp.pop("gamma") == 0.995 and scr_hp.pop("gamma") == 0.99
+    assert res_hp == scr_hp
     assert res["zero_init_actor"] is True and res["policy_kwargs"]["log_std_init"] <= -1.0
 
 

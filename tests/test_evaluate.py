@@ -279,13 +279,10 @@ def test_randomised_episodes_record_their_draw():
     assert res["meta"]["randomization"] == {"friction": [lo, hi]}
     assert all(ep["friction_insufficient"] is False for ep in res["episodes"])  # mu >= 0.5 on flat ground
     again = evaluate("hold", slopes=[0.0], episodes=2, seconds=0.1, randomization="friction")
-    assert [ep["randomization"] for ep in again["episodes"]] == [ep["randomization"] for ep in res["episodes"]]
+    assert [e["randomization"] for e in again["episodes"]] == [e["randomization"] for e in res["episodes"]]
     nominal = evaluate("hold", slopes=[0.0], episodes=1, seconds=0.1)
     assert nominal["episodes"][0]["randomization"] is None and nominal["meta"]["randomization"] is None
     everything = evaluate("hold", slopes=[0.0], episodes=1, seconds=0.1, randomization=["default"])
-    assert set(DEFAULT_RANGES) - {"push_impulse"} <= set(everything["episodes"][0]["randomization"]) | {
-        "com_offset",
-        "load_cell_noise",
-        "load_cell_lowpass_hz",
-        "encoder_noise",
-    }
+    draw = everything["episodes"][0]["randomization"]
+    assert {"friction", "mass_scale", "motor_strength", "action_latency", "push_impulse"} <= set(draw)
+    assert len(draw["mass_scale"]) == 5 and draw["mass_scale"] != [1.0] * 5

@@ -278,7 +278,7 @@ def benchmark(
         grid["seeds"] = seeds
     if seconds is not None:
         grid["seconds"] = float(seconds)
-    check_run_args(grid["seeds"], grid["seconds"], seed, workers)
+    check_run_args(grid["seeds"], grid["seconds"], seed, workers, episodes_name="seeds")
     kind = check_backend(backend, workers, address)
     if success_distance is None:
         success_distance = default_success_distance(grid["seconds"])
@@ -354,7 +354,7 @@ def benchmark(
     skipped_md = "".join(f"- `{k}` left out: {v}\n" for k, v in skipped.items())
     sections = ""
     if push_section is not None:
-        sections += f"\n## Push recovery\n\n{pr.markdown(push_section, heading='###')}"
+        sections += f"\n## Push recovery\n\n{pr.markdown(push_section, heading='##')}"
     if robust_section is not None:
         sections += f"\n## Robustness to randomisation\n\n{rb.markdown(robust_section)}"
     md = (
@@ -379,7 +379,7 @@ def benchmark(
     print(success_matrix(summary, labels, cells))
     print(_overall_table(totals))
     if push_section is not None:
-        print(pr.markdown(push_section, heading="###"))
+        print(pr.markdown(push_section, heading="##"))
     if robust_section is not None:
         print(rb.markdown(robust_section))
     print(f"wall time [s]: {walls}")

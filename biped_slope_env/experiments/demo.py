@@ -1,4 +1,8 @@
-"""``biped-slope demo``: a few episodes on random slopes, one line of figures per episode."""
+"""``biped-slope demo``: a few episodes on random slopes, one line of figures per episode.
+
+The default policy is the paper's CoP-feedback walking gait; ``hold`` (a joint hold) and ``zero`` (no
+torque) show the robot's passive behaviour.
+"""
 
 from __future__ import annotations
 
@@ -11,12 +15,19 @@ import biped_slope_env  # noqa: F401  (registers the env ids)
 from biped_slope_env.policies import HoldPolicy
 
 
-def run_demo(policy: str = "hold", episodes: int = 3, seconds: float = 5.0, seed: int = 0) -> list[dict]:
+def run_demo(policy: str = "cop", episodes: int = 3, seconds: float = 5.0, seed: int = 0) -> list[dict]:
     if episodes < 1 or not math.isfinite(seconds) or seconds <= 0:
         raise ValueError(f"episodes must be >= 1 and seconds > 0, got {episodes}, {seconds}")
     env = gym.make("BipedSlope-v0", max_episode_steps=None)
     steps = int(round(seconds / env.unwrapped.dt))
-    pi = HoldPolicy(env) if policy == "hold" else None
+    if policy not in ("cop", "hold", "zero"):
+        raise ValueError(f"policy must be cop, hold or zero, got {policy!r}")
+    if policy == "cop":
+        from biped_slope_env.policies.cop_walking import CoPWalkingPolicy
+
+        pi = CoPWalkingPolicy(env)
+    else:
+        pi = HoldPolicy(env) if policy == "hold" else None
     rows = []
     print(
         f"{'ep':>3} {'seed':>5} {'slope':>7} {'steps':>6} {'return':>8} {'distance':>9} "

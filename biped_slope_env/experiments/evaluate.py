@@ -414,21 +414,37 @@ def build_policy(spec: str, env_kwargs: dict[str, Any] | None = None) -> tuple[g
     from biped_slope_env.training.saved_policy import SavedPolicy
 
     torch.set_num_threads(1)
-    policy = SavedPolicy(spec)
+    key = _model_key(spec)
+    if key not in _MODELS:  # the model is loaded once per process; predict() keeps no state
+        _MODELS[key] = SavedPolicy(spec)
+    policy = _MODELS[key]
     if "randomization" in policy.env_kwargs:
         env_kwargs.setdefault("randomization", None)
     return policy.make_env(max_episode_steps=NO_TIME_LIMIT, **env_kwargs), policy
 
 
+_MODELS: dict[tuple[str, int], Any] = {}  # SavedPolicy by model file, shared by the envs of variants
+
+
+def _model_key(spec: str) -> tuple[str, int]:
+    """A model's path and its file's modification time: a model written anew is loaded anew."""
+    from biped_slope_env.training.saved_policy import resolve_model_files
+
+    model, _, _ = resolve_model_files(spec)
+    return str(Path(model).resolve()), model.stat().st_mtime_ns
+
+
 # (env, policy) pairs of this process, by (spec, env kwargs); the few most recent are kept, since a
 # job's tasks come grouped by policy and variant.
-_CACHE: OrderedDict[tuple[str, str], tuple[gym.Env, Any]] = OrderedDict()
+_CACHE: OrderedDict[tuple, tuple[gym.Env, Any]] = OrderedDict()
 _CACHE_SIZE = 4
 
 
 def cached_policy(spec: str, env_kwargs: dict[str, Any] | None = None) -> tuple[gym.Env, Any]:
     """:func:`build_policy`, built once per process for each (spec, env kwargs)."""
     key = (spec, json.dumps(env_kwargs or {}, sort_keys=True))
+    if spec not in NAMED_POLICIES:
+        key += _model_key(spec)
     if key in _CACHE:
         _CACHE.move_to_end(key)
         return _CACHE[key]
@@ -617,12 +633,20 @@ def _check_model_path(path: str) -> None:
         raise UsageError(str(e)) from None
 
 
-def check_run_args(episodes: int, seconds: float, seed: int, workers: int) -> None:
-    """Validate the common episode arguments (ValueError naming the bad one)."""
+def check_run_args(
+    episodes: int, seconds: float, seed: int, workers: int, episodes_name: str = "episodes"
+) -> None:
+    """Validate the common episode arguments (ValueError naming the bad one, ``episodes`` as
+    ``episodes_name``: "seeds" where the episodes of a cell are its seeds)."""
     if isinstance(episodes, bool) or not isinstance(episodes, int) or episodes < 1:
-        raise UsageError(f"episodes must be an integer >= 1, got {episodes!r}")
-    if not math.isfinite(seconds) or seconds <= 0:
-        raise UsageError(f"seconds must be a finite number > 0, got {seconds}")
+        raise UsageError(f"{episodes_name} must be an integer >= 1, got {episodes!r}")
+    if (
+        isinstance(seconds, bool)
+        or not isinstance(seconds, int | float)
+        or not math.isfinite(seconds)
+        or seconds <= 0
+    ):
+        raise UsageError(f"seconds must be a finite number > 0, got {seconds!r}")
     if not isinstance(seed, int) or seed < 0:
         raise UsageError(f"seed must be an integer >= 0, got {seed!r}")
     if isinstance(workers, bool) or not isinstance(workers, int) or workers < 1:

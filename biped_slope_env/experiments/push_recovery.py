@@ -27,11 +27,14 @@ Protocol, for each policy, slope and gait phase:
    divergence counts as not surviving.
 4. **Bisection** on ``J`` in [0, ``--max-impulse``]: if the policy falls without a push in that window
    (its unpushed run), there is nothing to find (``falls_unpushed``); if it survives ``max_impulse``,
-   the result is ">= max";
-   else ``--iterations`` halvings of [survived, fell]. The result is the largest impulse survived
-   (``survived_ns``) and the smallest that felled it (``fell_ns``); the bracket is their difference.
-   Bisection assumes that a policy which survives a push survives every smaller one at the same
-   moment; every trial is in the JSON (``trials``) to check it.
+   the result is ">= max"; else ``--iterations`` halvings of [survived, fell]. The result is the
+   largest impulse survived (``survived_ns``) and the smallest that felled it (``fell_ns``); the
+   bracket is their difference. Bisection assumes that a policy which survives a push survives every
+   smaller one at the same moment; every trial is in the JSON (``trials``) to check it.
+
+Sizes: by default (the benchmark's quick section) flat ground and 5 halvings of [0, 3] N s (0.09 N s);
+``--full`` -5, 0 and 5 degrees and 8 halvings (0.012 N s). Each size runs all three phases and all
+four directions unless ``--phases`` / ``--directions`` say otherwise.
 
 Episodes are deterministic (the env is reset with the seed), so the steps up to the push are the same in
 every trial of a chain; a chain (policy, slope, phase, direction) is one task, and the chains are
@@ -466,8 +469,9 @@ def _cell(c: dict[str, Any] | None) -> str:
     return f"{c['survived_ns']:.2f}"
 
 
-def markdown(section: dict[str, Any], heading: str = "##") -> str:
-    """The push-recovery tables: the summary per policy, then one table per policy (slope x phase rows)."""
+def markdown(section: dict[str, Any], heading: str = "#") -> str:
+    """The push-recovery tables: the summary per policy, then one table per policy (slope x phase rows)
+    under a heading one level below ``heading`` (the level of the section this text goes in)."""
     m = section["meta"]
     rows = section["chains"] + section["not_run"]
     labels = list(dict.fromkeys(c["policy"] for c in rows))

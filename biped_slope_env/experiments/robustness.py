@@ -12,16 +12,17 @@ episode runner, the success criterion (no fall, the full episode, at least 1 cm/
 slope) and the records are those of ``biped-slope evaluate``; each record carries what was drawn
 (``randomization``) and the env's flag ``friction_insufficient``.
 
-=========  =========================  =====  ========
-size       slopes [deg]               seeds  seconds
-=========  =========================  =====  ========
-default    -5, 0, 5                   2      12
-``--full`` -5, -2.5, 0, 2.5, 5        8      20
-=========  =========================  =====  ========
+==========  =========================  =====  ========
+size        slopes [deg]               seeds  seconds
+==========  =========================  =====  ========
+default     -5, 0, 5                   2      12
+``--full``  -5, -2.5, 0, 2.5, 5        8      20
+==========  =========================  =====  ========
 
-The episodes are long enough for the random push (``push_time`` in 2..10 s) to happen and be recovered
-from. Success rates come with Wilson 95 % intervals. Writes ``robustness.json`` and ``robustness.md``;
-``biped-slope benchmark`` runs the same table as one of its sections.
+The episodes are long enough for the random push of the ``push_impulse`` and ``default`` rows
+(``push_time`` in 2..10 s) to happen and be recovered from (at least 2 s after it). Success rates come
+with Wilson 95 % intervals. Writes ``robustness.json`` and ``robustness.md``; ``biped-slope
+benchmark`` runs the same table as one of its sections.
 """
 
 from __future__ import annotations
@@ -89,7 +90,7 @@ def run_table(
     if unknown:
         raise UsageError(f"unknown robustness options {unknown}")
     o["slopes"] = _check_angles("robustness slopes", o["slopes"])
-    check_run_args(o["seeds"], float(o["seconds"]), o["seed"], workers)
+    check_run_args(o["seeds"], o["seconds"], o["seed"], workers, episodes_name="robustness seeds")
     o["seconds"] = float(o["seconds"])
     if o["success_distance"] is None:
         o["success_distance"] = default_success_distance(o["seconds"])

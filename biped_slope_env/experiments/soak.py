@@ -19,7 +19,10 @@ memory (RSS). The verdict compares the end with the start:
 - memory: RSS at the end within 5 % of RSS after the first block (the first block includes the
   allocations of the first episodes: imports, MuJoCo's arena, caches); the RSS before any step is
   reported too;
-- speed: CPU steps per second of the last block within 5 % of the first block.
+- speed: the change of CPU steps per second over the run within 5 %, read from a straight line fitted
+  to the blocks' rates (one block against another varies by a few per cent with the mix of episodes:
+  falls, walking, pushes; the line is what a slow-down would show as). The first and last blocks'
+  rates are reported too.
 
 Writes the blocks, both checks and the run's settings to ``--json``.
 """
@@ -71,6 +74,16 @@ def _make(randomization: Any):
 
 def _within(a: float, b: float, tol: float) -> bool:
     return abs(a - b) <= tol * abs(b)
+
+
+def speed_trend(rates: list[float]) -> float:
+    """Relative change over the run of a least-squares line through the blocks' rates: end / start - 1
+    (0 for a single block)."""
+    if len(rates) < 2:
+        return 0.0
+    x = np.arange(len(rates), dtype=float)
+    slope, intercept = np.polyfit(x, np.asarray(rates, dtype=float), 1)
+    return float((intercept + slope * x[-1]) / intercept - 1.0)
 
 
 def soak(
@@ -176,7 +189,8 @@ def soak(
     env.close()
     first, last = blocks[0], blocks[-1]
     rss_ok = _within(last["rss_mb"], first["rss_mb"], TOLERANCE)
-    speed_ok = _within(last["steps_per_s_cpu"], first["steps_per_s_cpu"], TOLERANCE)
+    trend = speed_trend([b["steps_per_s_cpu"] for b in blocks])
+    speed_ok = abs(trend) <= TOLERANCE
     result = {
         "meta": {
             "command": command_line(argv),
@@ -200,7 +214,8 @@ def soak(
         "rss_flat": rss_ok,
         "steps_per_s_cpu_start": first["steps_per_s_cpu"],
         "steps_per_s_cpu_end": last["steps_per_s_cpu"],
-        "speed_change": last["steps_per_s_cpu"] / first["steps_per_s_cpu"] - 1.0,
+        "speed_change_first_last": last["steps_per_s_cpu"] / first["steps_per_s_cpu"] - 1.0,
+        "speed_change": trend,
         "speed_flat": speed_ok,
         "steps_per_s_wall_mean": steps / max(last["wall_s"], 1e-9),
         "episodes": episodes,
@@ -213,9 +228,9 @@ def soak(
     }
     print(
         f"soak: RSS {first['rss_mb']:.1f} -> {last['rss_mb']:.1f} MB ({100 * result['rss_change']:+.1f} %, "
-        f"{'flat' if rss_ok else 'NOT flat'}); CPU steps/s {first['steps_per_s_cpu']:.0f} -> "
-        f"{last['steps_per_s_cpu']:.0f} ({100 * result['speed_change']:+.1f} %, "
-        f"{'flat' if speed_ok else 'NOT flat'}); {episodes} episodes, {len(errors)} errors",
+        f"{'flat' if rss_ok else 'NOT flat'}); CPU steps/s {first['steps_per_s_cpu']:.0f} (first block) -> "
+        f"{last['steps_per_s_cpu']:.0f} (last), fitted change {100 * trend:+.1f} % "
+        f"({'flat' if speed_ok else 'NOT flat'}); {episodes} episodes, {len(errors)} errors",
         flush=True,
     )
     if json_path is not None:

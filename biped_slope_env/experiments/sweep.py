@@ -263,6 +263,14 @@ def run_trial(sweep: dict[str, Any], trial: dict[str, Any]) -> dict[str, Any]:
     return result
 
 
+def _relative(path: str) -> str:
+    """``path`` relative to the working folder when it lies inside it (what the table shows)."""
+    try:
+        return str(Path(path).relative_to(Path.cwd()))
+    except ValueError:
+        return path
+
+
 def _spread(values: list[float | None]) -> str:
     v = [x for x in values if x is not None]
     if not v:
@@ -337,12 +345,13 @@ def sweep(
     md = table(cfg, results)
     command = command_line(argv)
     summary = [{k: v for k, v in r.items() if k not in ("summary", "episodes")} for r in results]
+    shown = {**cfg, "base_config": _relative(cfg["base_config"]), "out": _relative(cfg["out"])}
     atomic_write_json(
         out / "sweep.json",
         {
             "config": str(config),
             "command": command,
-            "sweep": cfg,
+            "sweep": shown,
             "wall_s": round(time.monotonic() - t0, 1),
             "results": summary,
         },

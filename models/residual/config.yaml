@@ -11,7 +11,7 @@ policy_kwargs:
   ortho_init: true
 zero_init_actor: true
 hyperparameters: {learning_rate: 0.0003, n_steps: 512, batch_size: 256, n_epochs: 10,
-  gamma: 0.99, gae_lambda: 0.95, clip_range: 0.2, normalize_advantage: true, ent_coef: 0.0,
+  gamma: 0.995, gae_lambda: 0.95, clip_range: 0.2, normalize_advantage: true, ent_coef: 0.0,
   vf_coef: 0.5, max_grad_norm: 0.5, target_kl: null}
 normalize: {norm_obs: true, norm_reward: true, clip_obs: 10.0, clip_reward: 10.0}
 n_envs: 8
