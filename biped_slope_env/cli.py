@@ -282,7 +282,10 @@ def build_parser() -> argparse.ArgumentParser:
 
     p = sub.add_parser("demo", help="run a few episodes on random slopes and print per-episode figures")
     p.add_argument(
-        "--policy", default="cop", choices=["cop", "hold", "zero"], help="cop walks (the paper's CoP feedback)"
+        "--policy",
+        default="cop",
+        choices=["cop", "hold", "zero"],
+        help="cop walks (the paper's CoP feedback)",
     )
     p.add_argument("--episodes", type=int, default=3, help="number of episodes")
     p.add_argument("--seconds", type=float, default=5.0, help="episode length [s]")

@@ -16,7 +16,9 @@ from hypothesis.extra import numpy as hnp
 
 from biped_slope_env import BipedSlopeEnv
 
-SETTINGS = dict(deadline=2000, suppress_health_check=[HealthCheck.too_slow, HealthCheck.function_scoped_fixture])
+SETTINGS = dict(
+    deadline=2000, suppress_health_check=[HealthCheck.too_slow, HealthCheck.function_scoped_fixture]
+)
 
 _ENV = None
 
@@ -39,14 +41,20 @@ scalars = st.one_of(
     st.complex_numbers(allow_nan=True, allow_infinity=True),
 )
 arrays = hnp.arrays(
-    dtype=st.sampled_from([np.float32, np.float64, np.float16, np.int64, np.int8, np.bool_, np.complex64, np.uint8]),
+    dtype=st.sampled_from(
+        [np.float32, np.float64, np.float16, np.int64, np.int8, np.bool_, np.complex64, np.uint8]
+    ),
     shape=st.one_of(st.just((6,)), hnp.array_shapes(min_dims=0, max_dims=3, max_side=7)),
     elements=None,
 )
 actions = st.one_of(
     arrays,
     hnp.arrays(np.float64, (6,), elements=floats),
-    hnp.arrays(np.float32, (6,), elements=st.floats(width=32, allow_nan=False, allow_infinity=False, allow_subnormal=False)),
+    hnp.arrays(
+        np.float32,
+        (6,),
+        elements=st.floats(width=32, allow_nan=False, allow_infinity=False, allow_subnormal=False),
+    ),
     st.lists(scalars, max_size=8),
     scalars,
     st.dictionaries(st.text(max_size=3), scalars, max_size=2),
@@ -76,11 +84,15 @@ def test_fuzz_actions(action):
             e.reset()
 
 
-option_values = st.one_of(floats, st.integers(-100, 100), st.text(max_size=4), st.none(), st.lists(floats, max_size=2))
+option_values = st.one_of(
+    floats, st.integers(-100, 100), st.text(max_size=4), st.none(), st.lists(floats, max_size=2)
+)
 options = st.one_of(
     st.none(),
     st.dictionaries(
-        st.sampled_from(["slope_deg", "cross_slope_deg", "slope", "seed", "", "SLOPE_DEG"]), option_values, max_size=3
+        st.sampled_from(["slope_deg", "cross_slope_deg", "slope", "seed", "", "SLOPE_DEG"]),
+        option_values,
+        max_size=3,
     ),
 )
 

@@ -163,7 +163,7 @@ def test_observe_randomization_appends_privileged_vector():
 
 
 def test_push_delivers_the_impulse():
-    """A lateral push changes the robot's momentum by the impulse (gravity and contacts aside: a short one)."""
+    """A lateral push changes the robot's momentum by about the impulse (a short one: 10 ms)."""
     env = BipedSlopeEnv()
     env.reset(seed=0, options={"slope_deg": 0.0})
     m = env.model.body_subtreemass[env.index.torso]
@@ -182,7 +182,9 @@ def test_push_delivers_the_impulse():
     assert not info["push_active"] and not env.data.xfrc_applied.any()
 
 
-@pytest.mark.parametrize("impulse, match", [([0, 1], "3 numbers"), ([0, np.nan, 0], "finite"), ([0, 99, 0], "20")])
+@pytest.mark.parametrize(
+    "impulse, match", [([0, 1], "3 numbers"), ([0, np.nan, 0], "finite"), ([0, 99, 0], "20")]
+)
 def test_push_rejects_bad_impulse(impulse, match):
     env = BipedSlopeEnv()
     env.reset(seed=0)
