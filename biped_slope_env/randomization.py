@@ -116,6 +116,11 @@ class Randomization:
     friction_margin: float = 0.05
 
     def __post_init__(self):
+        for name in ("push_time", "push_direction", "push_duration", "friction_margin"):
+            if getattr(self, name) is None:
+                raise ValueError(
+                    f"randomization.{name} cannot be None (it is a setting, not a term to switch off)"
+                )
         for name, (lo_b, hi_b) in _RANGE_BOUNDS.items():
             v = getattr(self, name)
             if v is not None:

@@ -1,8 +1,9 @@
 """Property-based bad-input tests: every case works or raises a ValueError that names the problem.
 
-Over the suite: 4,000 action cases, 2,000 reset-option cases, 2,000 randomisation-range cases, 2,000 env
-keyword cases, 1,000 config cases: more than 10,000 fuzzed inputs, none of which may raise anything but
-ValueError (no other exception, no MuJoCo crash, no hang: each example runs under a deadline).
+Over the suite: 4,000 action cases, 2,000 reset-option cases, 2,000 env keyword cases, 2,000
+randomisation-range cases (and 150 of them through the env), 1,000 config cases: 11,150 fuzzed inputs,
+none of which may raise anything but ValueError (no other exception, no MuJoCo crash, no hang: each
+example runs under a deadline).
 """
 
 import math
@@ -153,3 +154,103 @@ def _close():
     yield
     if _ENV is not None:
         _ENV.close()
+
+
+range_values = st.one_of(
+    st.none(),
+    floats,
+    st.tuples(floats, floats),
+    st.tuples(st.integers(-10, 10), st.integers(-10, 10)),
+    st.lists(floats, max_size=3),
+    st.text(max_size=3),
+)
+range_terms = st.sampled_from(
+    [
+        "friction",
+        "mass_scale",
+        "com_offset",
+        "motor_strength",
+        "joint_damping_scale",
+        "load_cell_noise",
+        "load_cell_bias",
+        "load_cell_lowpass_hz",
+        "encoder_noise",
+        "action_latency",
+        "obs_delay",
+        "push_impulse",
+        "push_time",
+        "push_direction",
+        "push_duration",
+        "friction_margin",
+        "gravity",
+    ]
+)
+
+
+@settings(max_examples=2000, **SETTINGS)
+@given(ranges=st.dictionaries(range_terms, range_values, max_size=4), seed=st.integers(0, 2**31 - 1))
+def test_fuzz_randomization_ranges(ranges, seed):
+    """Inverted, negative, out-of-range or ill-typed ranges: a working draw or a ValueError naming it."""
+    from biped_slope_env.randomization import Randomization, sample
+
+    cfg = _ok_or_value_error(lambda: Randomization.from_any(ranges))
+    if cfg is not None:
+        s = sample(cfg, np.random.default_rng(seed), 0.9, 0.1, -0.1)
+        assert np.isfinite(s.vector()).all()
+
+
+@settings(max_examples=150, **SETTINGS)
+@given(ranges=st.dictionaries(range_terms, range_values, max_size=3))
+def test_fuzz_randomization_in_env(ranges):
+    def make_and_step():
+        e = BipedSlopeEnv(randomization=ranges, observe_randomization=True)
+        try:
+            e.reset(seed=0)
+            for _ in range(3):
+                obs, *_ = e.step(np.zeros(6))
+                assert e.observation_space.contains(obs)
+        finally:
+            e.close()
+
+    _ok_or_value_error(make_and_step)
+
+
+config_keys = st.sampled_from(
+    [
+        "n_envs",
+        "n_timesteps",
+        "seed",
+        "hyperparameters.learning_rate",
+        "hyperparameters.gamma",
+        "hyperparameters.batch_size",
+        "env_kwargs.slope_range_deg",
+        "env_kwargs.residual_scale",
+        "curriculum.enabled",
+        "policy_kwargs.net_arch",
+        "vec_env",
+        "unknown_key",
+        "hyperparameters.lerning_rate",
+    ]
+)
+config_values = st.one_of(
+    st.integers(-5, 10**7),
+    floats,
+    st.booleans(),
+    st.text(max_size=6),
+    st.lists(st.integers(-3, 300), max_size=3),
+)
+
+
+@settings(max_examples=1000, **SETTINGS)
+@given(
+    key=config_keys, value=config_values, env_id=st.sampled_from(["BipedSlope-v0", "BipedSlopeResidual-v0"])
+)
+def test_fuzz_config_overrides(key, value, env_id):
+    """A config with any key=value override validates or fails with a ValueError that names the key."""
+    from biped_slope_env.config import DEFAULTS, apply_overrides, merge, validate
+
+    base = merge(DEFAULTS, {"env_id": env_id})
+    try:
+        validate(apply_overrides(base, [f"{key}={value}"]))
+    except ValueError as e:
+        assert key.split(".")[-1] in str(e) or "env_kwargs" in str(e), str(e)
