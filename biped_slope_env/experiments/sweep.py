@@ -321,7 +321,9 @@ def sweep(
 
     cfg = load_sweep(config)
     if workers is not None:
-        cfg["workers"] = _positive_int("workers (--workers)", workers)
+        if isinstance(workers, bool) or not isinstance(workers, int) or workers < 1:
+            raise ConfigError(f"--workers must be an integer >= 1, got {workers!r}")
+        cfg["workers"] = workers
     out = Path(cfg["out"])
     out.mkdir(parents=True, exist_ok=True)
     atomic_write_bytes(out / "sweep.yaml", Path(config).read_bytes())
