@@ -23,6 +23,11 @@ Joint-side (output) quantities for a gear ratio N:
     damping          b = (k_t^2 / R + k_t I_0 / omega_0) * N^2 (back-EMF of a voltage-driven winding,
                                                               plus the no-load friction as viscous)
 
+Limitation: the actuator's torque is capped at ``tau_max`` before the damping acts, so under a full
+command the joint's top speed is ``tau_max / b`` (about 1.5 rad/s at the hip), below the RE25's no-load
+speed behind the gear (9660 rpm / 111 = 9.1 rad/s); a voltage-limited motor model (``tau = k_t (V -
+k_e omega) / R``, capped by the current limit) would lift it.
+
 The MJCF (``assets/biped.xml``) carries these values in its default classes; ``tests/test_model.py``
 checks that the compiled model matches :func:`drive_parameters`, so this module is the derivation and
 the XML the single place the simulator reads them from.
