@@ -1,8 +1,10 @@
 # Four seeds of the residual config (configs/ppo_residual.yaml), each trained for 131,072 steps (32
 # rollouts of 8 envs x 512) instead of 1 M, so that a trial fits in about 5 minutes on this 2-core
-# machine: at the 543 env steps/s that `biped-slope bench-speed` measured for this config's training
-# (docs/results/bench_speed.md) that is about 4 min of training, plus about 1 min for the evaluation
-# below. The spread across seeds, not the level, is the point: the shipped model trains for 1 M steps.
+# machine: this config trains at 543 env steps/s (`biped-slope bench-speed`, docs/results/bench_speed.md)
+# to 1,039 (the shipped model's 1 M-step run, models/residual/meta.json), so 2-4 min of training, plus
+# about 1 min for the evaluation below (18 episodes of 2,000 steps at the 1.4 ms per step that
+# bench-speed measured for the residual). Not yet run here as a whole. The spread across seeds, not the
+# level, is the point: the shipped model trains for 1 M steps.
 #   biped-slope sweep --config configs/sweep_residual.yaml            # one trial after the other
 #   biped-slope sweep --config configs/sweep_residual.yaml --address auto   # on a running Ray cluster
 # Interrupted? Run the same command again: finished trials are kept, started ones resume.
