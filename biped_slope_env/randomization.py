@@ -35,6 +35,7 @@ from collections import deque
 from dataclasses import asdict, dataclass, fields
 from typing import Any
 
+import mujoco
 import numpy as np
 
 PUSH_DIRECTIONS = ("lateral", "fore_aft", "any")
@@ -282,6 +283,13 @@ class ModelRandomizer:
     ``bodies``: the five randomised body ids (torso, leg_L, leg_R, foot_L, foot_R); ``friction_geoms``:
     the floor and the sole pads (MuJoCo takes the larger friction of a pair, so all get the sample);
     ``hinge_dofs``: the eight joint dofs; the actuators' gears are the torque limits.
+
+    After the new masses, inertias and CoM offsets, ``mj_setConst`` recomputes the model's derived
+    constants at qpos0 (``body_invweight0``, ``dof_invweight0``, ``tendon_invweight0``, ...), as the
+    compiler does. The constraint solver scales every constraint's impedance by them; left at the
+    nominal values, a 1 cm CoM offset of the feet made the double-support ankle loop oscillate and the
+    walking gait fall (12 of 12 episodes walk with the recomputation, 4 of 12 without;
+    ``tests/test_randomization.py``).
     """
 
     def __init__(self, model, bodies: np.ndarray, friction_geoms: np.ndarray, hinge_dofs: np.ndarray):
@@ -293,6 +301,7 @@ class ModelRandomizer:
         self.friction = model.geom_friction[friction_geoms, 0].copy()
         self.gear = model.actuator_gear[:, 0].copy()
         self.damping = model.dof_damping[hinge_dofs].copy()
+        self._scratch = None  # MjData for mj_setConst, made on the first apply
 
     @property
     def nominal_friction(self) -> float:
@@ -306,6 +315,9 @@ class ModelRandomizer:
         m.geom_friction[self.friction_geoms, 0] = s.friction
         m.actuator_gear[:, 0] = self.gear * s.motor_strength
         m.dof_damping[self.hinge_dofs] = self.damping * s.joint_damping_scale
+        if self._scratch is None:
+            self._scratch = mujoco.MjData(m)
+        mujoco.mj_setConst(m, self._scratch)  # derived constants of the new inertial parameters
 
 
 class SensorPipeline:

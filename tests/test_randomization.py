@@ -103,6 +103,36 @@ def test_model_randomizer_applies_and_restores():
     np.testing.assert_array_equal(m.actuator_gear[:, 0], r.gear)
 
 
+def test_model_randomizer_derived_constants_match_the_compiler():
+    # The randomised model must be the one the compiler would build from an MJCF with the sampled
+    # masses, inertias and CoM offsets: compare with MjSpec (the compiler runs mj_setConst itself).
+    m = mujoco.MjModel.from_xml_path(C.SCENE_XML)
+    bodies = np.array([m.body(n).id for n in C.BODIES])
+    geoms = np.array([m.geom(C.FLOOR).id] + [m.geom(n).id for n in C.PADS])
+    dofs = np.array([m.joint(n).dofadr[0] for n in C.JOINTS])
+    r = ModelRandomizer(m, bodies, geoms, dofs)
+    s = sample(
+        Randomization(com_offset=0.01, mass_scale=(0.85, 1.15)),
+        np.random.default_rng(3),
+        r.nominal_friction,
+        0.0,
+        0.0,
+    )
+    stale = m.dof_invweight0.copy()
+    r.apply(s)
+    spec = mujoco.MjSpec.from_file(C.SCENE_XML)
+    for i, name in enumerate(C.BODIES):
+        b = spec.body(name)
+        b.ipos = r.ipos[i] + s.com_offset[i]
+        b.mass = r.mass[i] * s.mass_scale[i]
+        b.inertia = r.inertia[i] * s.mass_scale[i]
+    ref = spec.compile()
+    np.testing.assert_allclose(m.body_ipos, ref.body_ipos, rtol=0, atol=1e-12)
+    assert np.abs(stale - ref.dof_invweight0).max() > 1e-3  # the sample does change them
+    for field in ("body_subtreemass", "body_invweight0", "dof_invweight0", "tendon_invweight0"):
+        np.testing.assert_allclose(getattr(m, field), getattr(ref, field), rtol=1e-9, err_msg=field)
+
+
 def test_sensor_pipeline_lowpass_bias_delay():
     cfg = Randomization(load_cell_bias=0.5, load_cell_lowpass_hz=5.0, obs_delay=(1, 1))
     pipe = SensorPipeline(cfg, 0.01, C.OBS_LOAD_CELLS, C.OBS_ENCODER_POS, C.OBS_ENCODER_VEL)
@@ -221,3 +251,20 @@ def test_all_randomisation_steps_without_warnings():
             assert env.observation_space.contains(obs) and info["truncation_reason"] is None
             if term:
                 break
+
+
+@pytest.mark.parametrize("seed", [1, 3])
+def test_walking_survives_a_com_offset(seed):
+    # Seeds whose 1 cm CoM offsets made the gait fall while the derived constants stayed nominal.
+    from biped_slope_env.policies.cop_walking import CoPWalkingPolicy
+
+    env = BipedSlopeEnv(randomization={"com_offset": 0.01})
+    policy = CoPWalkingPolicy(env)
+    obs, _ = env.reset(seed=seed, options={"slope_deg": 0.0, "cross_slope_deg": 0.0})
+    start = np.array([True])
+    for _ in range(800):  # 8 s
+        action, _ = policy.predict(obs, episode_start=start)
+        start = np.array([False])
+        obs, _, term, trunc, info = env.step(action)
+        assert not term, f"fell: {info['termination_reason']}"
+    assert info["distance"] > 0.1
