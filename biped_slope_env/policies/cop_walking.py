@@ -81,6 +81,7 @@ class CoPWalkingPolicy:
         self.params = params or robot_params()
         self._inv_limit = [1.0 / float(v) for v in TORQUE_LIMITS]
         self._controllers: list[WalkingGait] = []
+        self._single_shape = (self.obs_dim,)
 
     @property
     def controllers(self) -> list[WalkingGait]:
@@ -92,6 +93,36 @@ class CoPWalkingPolicy:
         self._controllers = []
 
     def predict(self, observation, state=None, episode_start=None, deterministic: bool = True):
+        # Fast path, one observation of one running controller (what the env loop and the residual
+        # wrapper call 100 times a second): the same arithmetic without the batch bookkeeping.
+        ctrls = self._controllers
+        if (
+            type(observation) is np.ndarray
+            and observation.shape == self._single_shape
+            and len(ctrls) == 1
+            and (episode_start is None or (type(episode_start) is np.ndarray and episode_start.size == 1))
+        ):
+            if episode_start is not None and episode_start.item():
+                ctrls[0].reset()
+            o = observation.tolist()
+            if not math.isfinite(sum(o[: C.OBS_SENSOR_DIM])):
+                raise ValueError("observation row 0 holds a non-finite value (NaN or inf)")
+            t0, t1, t2, t3, t4, t5 = ctrls[0].update(o)
+            c0, c1, c2, c3, c4, c5 = self._inv_limit
+            return (
+                np.array(
+                    (
+                        _clip(t0 * c0),
+                        _clip(t1 * c1),
+                        _clip(t2 * c2),
+                        _clip(t3 * c3),
+                        _clip(t4 * c4),
+                        _clip(t5 * c5),
+                    ),
+                    dtype=np.float32,
+                ),
+                state,
+            )
         obs = observation if type(observation) is np.ndarray else np.asarray(observation, dtype=np.float64)
         single = obs.ndim == 1
         if obs.ndim not in (1, 2) or obs.shape[-1] != self.obs_dim:
@@ -138,6 +169,9 @@ class CoPWalkingPolicy:
 
     def phase_features(self) -> np.ndarray:
         """``(n, 3)``: sin(2 pi phase), cos(2 pi phase), phase id, of the last ``predict`` call."""
+        if len(self._controllers) == 1:  # the residual wrapper's case, every step
+            a = 2.0 * math.pi * self._controllers[0].phase_fraction
+            return np.array([(math.sin(a), math.cos(a), float(self._controllers[0].phase))])
         feats = np.zeros((max(len(self._controllers), 1), N_PHASE_FEATURES))
         for i, c in enumerate(self._controllers):
             a = 2.0 * math.pi * c.phase_fraction

@@ -128,60 +128,63 @@ class ResidualAction(gym.Wrapper):
         high = np.concatenate([inner.high, [1.0, 1.0, PHASE_ID_MAX]])
         self.observation_space = spaces.Box(low, high, dtype=np.float64)
         self.action_space = spaces.Box(-1.0, 1.0, (C.N_ACTUATORS,), np.float32)
-        self._base_action = np.zeros(C.N_ACTUATORS)
-        self._phase = np.zeros(N_PHASE_FEATURES)
-        self._action = np.zeros(C.N_ACTUATORS)
+        self._base_action = [0.0] * C.N_ACTUATORS  # Python floats (see step)
+        self._phase = [0.0] * N_PHASE_FEATURES
 
     # --- Gymnasium API ----------------------------------------------------------------------------
     def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None):
         obs, info = self.env.reset(seed=seed, options=options)
         self._call_base(obs, episode_start=True)
         info = dict(info)
-        info["base_action"] = self._base_action.copy()
-        info["phase_features"] = self._phase.copy()
-        return self._augment(obs), info
+        info["base_action"] = np.array(self._base_action)
+        info["phase_features"] = np.array(self._phase)
+        return np.concatenate([obs, self._phase]), info
 
     def step(self, action):
+        # Written for speed on Python floats (the 6-vectors cost less as floats than as NumPy calls),
+        # in the evaluation order of the NumPy expressions they replace: bit-identical
+        # (tests/test_policy_identity.py).
         residual = self._checked_residual(action)
-        a = self._action
-        np.multiply(residual, self.residual_scale, out=a)
-        a += self._base_action
-        np.clip(a, -1.0, 1.0, out=a)
-        base_action = self._base_action.copy()
-        obs, reward, terminated, truncated, info = self.env.step(a.copy())
+        scale = self.residual_scale
+        a = [_clip1(r * scale + b) for r, b in zip(residual, self._base_action, strict=True)]
+        base_action = self._base_action
+        obs, reward, terminated, truncated, info = self.env.step(np.array(a))
         self._call_base(obs, episode_start=False)
         info = dict(info)
-        info["base_action"] = base_action
-        info["residual"] = residual.copy()
-        info["action"] = a.copy()
-        info["phase_features"] = self._phase.copy()
-        return self._augment(obs), reward, terminated, truncated, info
+        info["base_action"] = np.array(base_action)
+        info["residual"] = np.array(residual)
+        info["action"] = np.array(a)
+        info["phase_features"] = np.array(self._phase)
+        return np.concatenate([obs, self._phase]), reward, terminated, truncated, info
 
     # --- internals --------------------------------------------------------------------------------
     def _call_base(self, obs: np.ndarray, episode_start: bool) -> None:
-        action, _ = self.base.predict(obs, episode_start=np.array([episode_start]), deterministic=True)
-        action = np.asarray(action, dtype=np.float64).reshape(-1)
-        if action.shape != (C.N_ACTUATORS,) or not np.isfinite(action).all():
+        action, _ = self.base.predict(obs, episode_start=_STARTS[episode_start], deterministic=True)
+        if type(action) is np.ndarray and action.shape == (C.N_ACTUATORS,):
+            values = action.tolist()
+        else:
+            values = np.asarray(action, dtype=np.float64).reshape(-1).tolist()
+        if len(values) != C.N_ACTUATORS or not all(map(_finite_float, values)):
             raise RuntimeError(f"base policy {self.base_name} returned an invalid action {action!r}")
-        phase = np.asarray(self.base.phase_features(), dtype=np.float64)
+        phase = self.base.phase_features()
+        p = phase.tolist() if type(phase) is np.ndarray else np.asarray(phase, dtype=np.float64).tolist()
         if (
-            phase.shape != (1, N_PHASE_FEATURES)
-            or not np.isfinite(phase).all()
-            or not (np.abs(phase[0, :2]) <= 1.0).all()
-            or not 0.0 <= phase[0, 2] <= PHASE_ID_MAX
+            len(p) != 1
+            or not isinstance(p[0], list)
+            or len(p[0]) != N_PHASE_FEATURES
+            or not all(map(_finite_float, p[0]))
+            or not (abs(p[0][0]) <= 1.0 and abs(p[0][1]) <= 1.0)
+            or not 0.0 <= p[0][2] <= PHASE_ID_MAX
         ):
             raise RuntimeError(
                 f"base policy {self.base_name} returned phase features {phase!r}; expected shape "
                 f"(1, {N_PHASE_FEATURES}): sin and cos in [-1, 1], a phase id in [0, {PHASE_ID_MAX:g}]"
             )
         # The base action goes through the same clip the env applies (a no-op for a well-behaved base).
-        np.clip(action, -1.0, 1.0, out=self._base_action)
-        self._phase[:] = phase[0]
+        self._base_action = [_clip1(float(v)) for v in values]
+        self._phase = [float(v) for v in p[0]]
 
-    def _augment(self, obs: np.ndarray) -> np.ndarray:
-        return np.concatenate([obs, self._phase])
-
-    def _checked_residual(self, residual) -> np.ndarray:
+    def _checked_residual(self, residual) -> list[float]:
         if type(residual) is not np.ndarray or residual.dtype.kind != "f":
             try:
                 residual = np.asarray(residual, dtype=np.float64)
@@ -189,9 +192,22 @@ class ResidualAction(gym.Wrapper):
                 raise ValueError(f"residual must be numeric, got {type(residual).__name__}") from None
         if residual.shape != (C.N_ACTUATORS,):
             raise ValueError(f"residual must have shape ({C.N_ACTUATORS},), got {residual.shape}")
-        if not np.isfinite(residual).all():
+        values = residual.tolist()  # Python floats: exact for float16/32/64
+        if not all(map(math.isfinite, values)):
             raise ValueError(f"residual must be finite (no NaN or inf), got {residual}")
-        return np.clip(residual.astype(np.float64, copy=False), -1.0, 1.0)
+        return [_clip1(v) for v in values]
+
+
+def _clip1(x: float) -> float:
+    """np.clip(x, -1, 1) of a float that is not NaN."""
+    return 1.0 if x > 1.0 else -1.0 if x < -1.0 else x
+
+
+def _finite_float(x) -> bool:
+    return isinstance(x, int | float) and math.isfinite(x)
+
+
+_STARTS = {True: np.array([True]), False: np.array([False])}
 
 
 def make_residual_env(
