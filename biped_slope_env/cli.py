@@ -207,8 +207,9 @@ def _add_sharding(p: argparse.ArgumentParser, workers: int) -> None:
 def _add_policies(p: argparse.ArgumentParser) -> None:
     p.add_argument(
         "--policies",
-        default="cop,residual,scratch",
-        help="comma-separated: cop, residual, scratch, hold, zero, or model folders",
+        default=None,
+        help="comma-separated: cop, residual, residual_rand, scratch, hold, zero, or model folders "
+        "(default: cop,residual,residual_rand,scratch; a model that is not there is left out)",
     )
     p.add_argument("--residual", default="models/residual", help="folder of the shipped residual model")
     p.add_argument("--scratch", default="models/scratch", help="folder of the shipped from-scratch model")

@@ -25,9 +25,11 @@ def _write(tmp_path, text: str) -> Path:
     return p
 
 
-@pytest.mark.parametrize("name", ["smoke.yaml", "ppo_scratch.yaml", "ppo_residual.yaml"])
+@pytest.mark.parametrize(
+    "name", ["smoke.yaml", "ppo_scratch.yaml", "ppo_residual.yaml", "ppo_residual_rand.yaml"]
+)
 def test_shipped_configs_load(name):
-    if name == "ppo_residual.yaml":
+    if name.startswith("ppo_residual"):
         pytest.importorskip("biped_slope_env.policies.cop_walking")
     cfg = load_config(CONFIGS / name)
     assert set(cfg) == set(DEFAULTS)
@@ -46,6 +48,13 @@ def test_residual_and_scratch_share_budget_and_ppo_settings():
     assert res_hp.pop("gamma") == 0.995 and scr_hp.pop("gamma") == 0.99
     assert res_hp == scr_hp
     assert res["zero_init_actor"] is True and res["policy_kwargs"]["log_std_init"] <= -1.0
+
+
+def test_randomised_residual_differs_from_the_residual_only_by_randomisation():
+    res = yaml.safe_load((CONFIGS / "ppo_residual.yaml").read_text())
+    rand = yaml.safe_load((CONFIGS / "ppo_residual_rand.yaml").read_text())
+    assert rand["env_kwargs"].pop("randomization") == "default"
+    assert rand == res
 
 
 @pytest.mark.parametrize(

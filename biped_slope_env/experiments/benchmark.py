@@ -1,12 +1,13 @@
 """``biped-slope benchmark``: the analytic controller against the learned policies on one seeded grid.
 
-    biped-slope benchmark [--full] [--out DIR] [--policies cop,residual,scratch] [--no-push]
+    biped-slope benchmark [--full] [--out DIR] [--policies cop,residual,residual_rand,scratch] [--no-push]
                           [--no-robustness] [--workers N] [--backend {auto,serial,process,ray}]
                           [--address ADDR]
 
 Policies: ``cop`` (the paper's CoP-feedback walking gait, ``CoPWalkingPolicy``), ``residual`` (the
-shipped residual PPO in ``models/residual/``, on top of that gait) and ``scratch`` (the shipped PPO
-from scratch in ``models/scratch/``); ``hold``, ``zero`` and model folders can be added. A policy that
+shipped residual PPO in ``models/residual/``, on top of that gait), ``residual_rand`` (the same trained
+with domain randomisation, ``models/residual_rand/``) and ``scratch`` (the shipped PPO from scratch in
+``models/scratch/``); ``hold``, ``zero`` and model folders can be added. A policy that
 is not available (no shipped model, or the gait module missing) is reported and left out; the others
 run.
 
@@ -73,9 +74,14 @@ QUICK = {
     "seeds": 3,
     "seconds": 20.0,
 }
-KNOWN = ("cop", "residual", "scratch", "hold", "zero")
+KNOWN = ("cop", "residual", "residual_rand", "scratch", "hold", "zero")
+RESIDUAL_RAND = "models/residual_rand"  # the residual trained with domain randomisation on
+DEFAULT_POLICIES = "cop,residual,residual_rand,scratch"
 TRAIN_HINT = {
     "residual": "biped-slope train --config configs/ppo_residual.yaml --export models/residual",
+    "residual_rand": (
+        "biped-slope train --config configs/ppo_residual_rand.yaml --export models/residual_rand"
+    ),
     "scratch": "biped-slope train --config configs/ppo_scratch.yaml --export models/scratch",
 }
 
@@ -107,7 +113,8 @@ def resolve_policies(
         if name in ("hold", "zero"):
             use.append((name, name))
             continue
-        path = Path({"residual": residual, "scratch": scratch}.get(name, name))
+        folders = {"residual": residual, "residual_rand": RESIDUAL_RAND, "scratch": scratch}
+        path = Path(folders.get(name, name))
         if name not in KNOWN and not path.exists():
             raise UsageError(f"unknown policy {name!r}: use {list(KNOWN)} or the folder of a trained model")
         try:
@@ -235,7 +242,7 @@ def _overall_table(rows: Sequence[dict[str, Any]]) -> str:
 def benchmark(
     quick: bool = False,
     out: str | Path = "docs/results/benchmark",
-    policies: str | Sequence[str] = "cop,residual,scratch",
+    policies: str | Sequence[str] | None = None,
     residual: str | Path = "models/residual",
     scratch: str | Path = "models/scratch",
     slopes: Sequence[float] | None = None,
@@ -286,6 +293,7 @@ def benchmark(
     robust_opts = {**(rb.FULL if full else rb.QUICK), "seed": seed, **(robustness_options or {})}
     if push:
         push_opts = pr.check_options(push_opts)  # fail before the grid runs, not after
+    policies = DEFAULT_POLICIES if policies is None else policies
     names = policies.split(",") if isinstance(policies, str) else list(policies)
     use, skipped = resolve_policies(names, residual, scratch)
     for label, why in skipped.items():

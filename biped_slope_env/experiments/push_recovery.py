@@ -1,6 +1,6 @@
 """``biped-slope push-recovery``: the largest push each policy survives, at fixed gait phases, by bisection.
 
-    biped-slope push-recovery [--policies cop,residual,scratch] [--full] [--slopes -5 0 5]
+    biped-slope push-recovery [--policies cop,residual,residual_rand,scratch] [--full] [--slopes -5 0 5]
                               [--phases double_support early_single late_single]
                               [--directions left right forward backward] [--max-impulse 3]
                               [--iterations 8] [--window 5] [--out DIR] [--workers N] [--backend B]
@@ -520,7 +520,7 @@ def markdown(section: dict[str, Any], heading: str = "#") -> str:
 
 
 def push_recovery(
-    policies: str | Sequence[str] = "cop,residual,scratch",
+    policies: str | Sequence[str] | None = None,
     residual: str | Path = "models/residual",
     scratch: str | Path = "models/scratch",
     full: bool = False,
@@ -536,11 +536,12 @@ def push_recovery(
     ``options`` override the size (:data:`QUICK`, or :data:`FULL` with ``full``): ``slopes``,
     ``phases``, ``directions``, ``iterations``, ``max_impulse``, ``window_s``, ``seed``.
     """
-    from biped_slope_env.experiments.benchmark import resolve_policies
+    from biped_slope_env.experiments.benchmark import DEFAULT_POLICIES, resolve_policies
     from biped_slope_env.experiments.evaluate import check_backend, command_line, versions
 
     check_backend(backend, workers, address)
     opts = {**(FULL if full else QUICK), **{k: v for k, v in options.items() if v is not None}}
+    policies = DEFAULT_POLICIES if policies is None else policies
     names = policies.split(",") if isinstance(policies, str) else list(policies)
     use, skipped = resolve_policies(names, residual, scratch)
     for label, why in skipped.items():

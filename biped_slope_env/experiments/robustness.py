@@ -1,6 +1,7 @@
 """``biped-slope robustness``: success of each policy with each randomisation term alone, and all together.
 
-    biped-slope robustness [--policies cop,residual,scratch] [--full] [--terms friction mass_scale ...]
+    biped-slope robustness [--policies cop,residual,residual_rand,scratch] [--full]
+                           [--terms friction mass_scale ...]
                            [--slopes -5 0 5] [--seeds 2] [--seconds 12] [--out DIR] [--workers N]
 
 Rows (:func:`rows`): ``none`` (the nominal env, for reference), each term of
@@ -197,7 +198,7 @@ def markdown(section: dict[str, Any]) -> str:
 
 
 def robustness(
-    policies: str | Sequence[str] = "cop,residual,scratch",
+    policies: str | Sequence[str] | None = None,
     residual: str | Path = "models/residual",
     scratch: str | Path = "models/scratch",
     full: bool = False,
@@ -213,11 +214,12 @@ def robustness(
     ``options`` override the size (:data:`QUICK`, or :data:`FULL` with ``full``): ``slopes``, ``seeds``,
     ``seconds``, ``seed``, ``terms``, ``success_distance``.
     """
-    from biped_slope_env.experiments.benchmark import resolve_policies
+    from biped_slope_env.experiments.benchmark import DEFAULT_POLICIES, resolve_policies
     from biped_slope_env.experiments.evaluate import check_backend, command_line, versions
 
     kind = check_backend(backend, workers, address)
     opts = {**(FULL if full else QUICK), **{k: v for k, v in options.items() if v is not None}}
+    policies = DEFAULT_POLICIES if policies is None else policies
     names = policies.split(",") if isinstance(policies, str) else list(policies)
     use, skipped = resolve_policies(names, residual, scratch)
     for label, why in skipped.items():
