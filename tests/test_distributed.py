@@ -134,6 +134,14 @@ def test_sweep_of_two_tiny_trials_on_local_ray(local_ray, tmp_path):
     assert again[0] == results[0] and again[1]["trial"] == "trial001_seed1"
     assert again[1]["train_steps"] == 128 and (out / "sweep.json").is_file()
     assert "resume from step 128" in (out / "trial001_seed1" / "command.txt").read_text()
+    # A changed evaluation re-evaluates the trained models without training them again.
+    model_mtime = (out / "trial000_seed0" / "model.zip").stat().st_mtime_ns
+    cfg["eval"]["slopes"] = [0]
+    path.write_text(yaml.safe_dump(cfg))
+    third = sweep(path, workers=1)
+    assert [len(r["episodes"]) for r in third] == [1, 1] and third[0]["eval"]["slopes"] == [0]
+    assert (out / "trial000_seed0" / "model.zip").stat().st_mtime_ns == model_mtime
+    assert third[0]["train_steps"] == 128
     # A changed config does not silently reuse old trials.
     cfg["overrides"] = [o for o in cfg["overrides"] if o != "n_timesteps=128"] + ["n_timesteps=256"]
     path.write_text(yaml.safe_dump(cfg))

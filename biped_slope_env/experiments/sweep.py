@@ -11,7 +11,8 @@ Trials run as Ray tasks (:func:`biped_slope_env.distributed.parallel_map`): on a
 the package and ``out`` on a shared filesystem; with ``workers: 1`` and no address they run one after the
 other in this process, without Ray.
 
-Resumable: a trial with a ``result.json`` (of the same overrides) is done and skipped; one with a
+Resumable: a trial with a ``result.json`` (of the same overrides and evaluation) is done and skipped;
+one of the same overrides but another ``eval`` section has its trained model evaluated again; one with a
 checkpoint but no result is resumed from its last checkpoint (``train --resume``); one without a
 checkpoint starts again. The gathered table (final success rate by slope band, speed on flat ground,
 training wall time per trial, and the spread across trials) is written as ``sweep.json`` and
@@ -215,14 +216,18 @@ def run_trial(sweep: dict[str, Any], trial: dict[str, Any]) -> dict[str, Any]:
     run_dir = out / trial["name"]
     result_path = run_dir / "result.json"
     overrides = sweep["overrides"] + trial["overrides"]
+    ev = sweep["eval"]
+    ev_json = json.loads(json.dumps(ev))  # as result.json stores it (tuples become lists)
     if result_path.is_file():
         done = json.loads(result_path.read_text())
-        if done.get("overrides") == overrides:
+        if done.get("overrides") != overrides:
+            raise ConfigError(
+                f"trial {trial['name']} in {str(out)!r} was run with the overrides {done.get('overrides')}, "
+                f"the sweep config now gives {overrides}; use another 'out' or remove that trial's folder"
+            )
+        if done.get("eval") == ev_json:
             return done
-        raise ConfigError(
-            f"trial {trial['name']} in {str(out)!r} was run with the overrides {done.get('overrides')}, "
-            f"the sweep config now gives {overrides}; use another 'out' or remove that trial's folder"
-        )
+        # The same training, another evaluation: the trained model is evaluated again, not retrained.
     t0 = time.monotonic()
     if not (run_dir / "model.zip").is_file():
         if run_dir.exists() and latest_checkpoint(run_dir) is not None:
@@ -232,7 +237,6 @@ def run_trial(sweep: dict[str, Any], trial: dict[str, Any]) -> dict[str, Any]:
                 shutil.rmtree(run_dir)  # started but never checkpointed: nothing to keep
             argv = ["biped-slope", "train", "--config", sweep["base_config"], *overrides]
             train(sweep["base_config"], overrides, runs_dir=out, run_name=trial["name"], argv=argv)
-    ev = sweep["eval"]
     seconds = float(ev["seconds"])
     dist = ev["success_distance"] if ev["success_distance"] is not None else default_success_distance(seconds)
     tasks = [
@@ -249,6 +253,7 @@ def run_trial(sweep: dict[str, Any], trial: dict[str, Any]) -> dict[str, Any]:
         "trial": trial["name"],
         "params": trial["params"],
         "overrides": overrides,
+        "eval": ev_json,
         "success_by_band": _success_by_band(records, ev["bands"]),
         "success_overall": float(np.mean([r["success"] for r in records])),
         "flat_speed_mps": float(np.mean(walked)) if walked else None,
