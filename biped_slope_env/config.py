@@ -229,7 +229,7 @@ SCHEMA: dict[str, Any] = {
         "clip_reward": _float(0.0, lo_open=True),
     },
     "n_envs": _int(1),
-    "vec_env": _choice("subproc", "dummy"),
+    "vec_env": _choice("subproc", "batched", "dummy"),
     "n_timesteps": _int(1),
     "seed": _int(0),
     "checkpoint_freq": _int(1),

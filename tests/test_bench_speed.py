@@ -58,7 +58,7 @@ def test_bench_speed_smoke(tmp_path):
             _check_loop(name, loops[name])
     assert res["raw_mj_step_per_s"]["standing"] > 0
 
-    for kind in ("subproc", "async"):
+    for kind in ("subproc", "async", "batched"):
         w = res["workers"][kind]
         assert w["1"]["env_steps_per_s"] > 0 and w["2"]["env_steps_per_s"] > 0 and w["ratio_2_over_1"] > 0
         assert all(p > 0 for p in w["2"]["worker_peak_rss_mb"])
@@ -70,10 +70,12 @@ def test_bench_speed_smoke(tmp_path):
         "fraction_in_physics_with_cop_walking",
         "overhead_us_with_cop_walking",
         "worker_scaling_2_over_1_subproc",
+        "worker_scaling_2_over_1_batched",
         "ppo_env_steps_per_s",
     }
     text = md.read_text()
     assert "| zero_action | 100 |" in text and "walker2d_v5" in text and "| subproc |" in text
+    assert "| batched (4 envs per worker) |" in text
 
 
 @pytest.mark.parametrize(

@@ -20,7 +20,9 @@ One run measures, on this machine and in this process:
   time per block: on a machine whose cores other jobs keep busy, wall-clock blocks include time spent
   descheduled, CPU time does not.
 - **Workers** (``workers``): total env steps/s of SB3's ``SubprocVecEnv`` and Gymnasium's
-  ``AsyncVectorEnv`` with 1 and 2 worker processes (zero actions, autoreset), and the ratio.
+  ``AsyncVectorEnv`` with 1 and 2 worker processes (one env each), and of this package's
+  ``BatchedSubprocVecEnv`` with 1 and 2 workers of ``ENVS_PER_BATCHED_WORKER`` envs each (zero actions,
+  autoreset), and the ratios.
 - **PPO** (``ppo``): env steps/s of ``model.learn`` for the residual config
   (``configs/ppo_residual.yaml``, built by ``biped-slope train``'s own functions) over ``PPO_ROLLOUTS``
   rollouts, with the time split into collection and update.
@@ -48,6 +50,8 @@ from typing import Any
 
 import numpy as np
 
+WORKER_KINDS = ("subproc", "async", "batched")
+ENVS_PER_BATCHED_WORKER = 4  # BatchedSubprocVecEnv: 1 worker x 4 envs against 2 workers x 4 envs
 BLOCK = 50  # control steps per timed block (each followed by the raw replay of its states)
 MIN_BLOCKS = 3  # timed blocks per loop at the least (after one untimed warm-up block)
 PPO_ROLLOUTS = 2
@@ -328,7 +332,8 @@ def _worker_peaks(processes) -> list[float]:
 def measure_workers(
     kind: str, n: int, seconds: float, env_id: str = "BipedSlope-v0", start_method: str | None = None
 ) -> dict[str, Any]:
-    """Env steps/s of ``n`` worker processes (``kind`` "subproc": SB3, "async": Gymnasium).
+    """Env steps/s of ``n`` worker processes (``kind`` "subproc": SB3, "async": Gymnasium, "batched":
+    BatchedSubprocVecEnv with ``ENVS_PER_BATCHED_WORKER`` envs per worker).
 
     ``start_method`` of the processes (multiprocessing's): None for each library's default (SB3:
     forkserver, as ``biped-slope train`` uses; Gymnasium: the platform's).
@@ -346,6 +351,18 @@ def measure_workers(
             venv.step(actions)
 
         processes = venv.processes
+    elif kind == "batched":
+        from biped_slope_env.training.vec_env import BatchedSubprocVecEnv
+
+        venv = BatchedSubprocVecEnv(fns * ENVS_PER_BATCHED_WORKER, n_workers=n, start_method=start_method)
+        venv.seed(SEED)
+        venv.reset()
+        actions = np.zeros((venv.num_envs, *venv.action_space.shape), dtype=venv.action_space.dtype)
+
+        def step():
+            venv.step(actions)
+
+        processes = venv.processes
     elif kind == "async":
         from gymnasium.vector import AsyncVectorEnv
 
@@ -358,7 +375,7 @@ def measure_workers(
 
         processes = venv.processes
     else:
-        raise ValueError(f"kind must be 'subproc' or 'async', got {kind!r}")
+        raise ValueError(f"kind must be 'subproc', 'async' or 'batched', got {kind!r}")
     try:
         for _ in range(20):
             step()
@@ -368,7 +385,7 @@ def measure_workers(
             t0 = time.perf_counter()
             for _ in range(BLOCK):
                 step()
-            rates.append(n * BLOCK / (time.perf_counter() - t0))
+            rates.append(venv.num_envs * BLOCK / (time.perf_counter() - t0))
         peaks = _worker_peaks(processes)
     finally:
         venv.close()
@@ -377,7 +394,7 @@ def measure_workers(
 
 def _workers(seconds: float, start_method: str | None) -> dict[str, Any]:
     out: dict[str, Any] = {"env": "BipedSlope-v0, zero action", "start_method": start_method or "default"}
-    for kind in ("subproc", "async"):
+    for kind in WORKER_KINDS:
         try:
             one = measure_workers(kind, 1, seconds, start_method=start_method)
             two = measure_workers(kind, 2, seconds, start_method=start_method)
@@ -523,6 +540,12 @@ def _targets(res: dict[str, Any]) -> dict[str, Any]:
         sub["ratio_2_over_1"] if isinstance(sub, dict) else None,
         TARGETS["worker_scaling_2_over_1"],
     )
+    bat = res["workers"].get("batched")
+    check(
+        "worker_scaling_2_over_1_batched",
+        bat["ratio_2_over_1"] if isinstance(bat, dict) else None,
+        TARGETS["worker_scaling_2_over_1"],
+    )
     ppo = res["ppo"]
     check(
         "ppo_env_steps_per_s",
@@ -614,12 +637,14 @@ def to_markdown(res: dict[str, Any]) -> str:
         "",
         "| vec env | 1 worker | 2 workers | 2 / 1 |",
     ]
+    notes = {"batched": f"batched ({ENVS_PER_BATCHED_WORKER} envs per worker)"}
     lines.append("|---|---|---|---|")
-    for kind in ("subproc", "async"):
+    for kind in WORKER_KINDS:
         w = res["workers"].get(kind)
         if isinstance(w, dict):
             lines.append(
-                f"| {kind} | {_fmt(w['1']['env_steps_per_s'], 0)} | {_fmt(w['2']['env_steps_per_s'], 0)} | "
+                f"| {notes.get(kind, kind)} | {_fmt(w['1']['env_steps_per_s'], 0)} | "
+                f"{_fmt(w['2']['env_steps_per_s'], 0)} | "
                 f"{_fmt(w['ratio_2_over_1'], 2)} |"
             )
         else:

@@ -107,6 +107,12 @@ def make_vec_env(cfg: dict[str, Any], curriculum_ranges=None):
     fns = [fn] * cfg["n_envs"]
     if cfg["vec_env"] == "subproc" and cfg["n_envs"] > 1:
         return SubprocVecEnv(fns, start_method="forkserver")
+    if cfg["vec_env"] == "batched" and cfg["n_envs"] > 1:
+        # One worker process per core, each stepping a block of the envs (the same run as subproc).
+        from biped_slope_env.training.vec_env import BatchedSubprocVecEnv
+
+        workers = max(1, min(cfg["n_envs"], os.cpu_count() or 1))
+        return BatchedSubprocVecEnv(fns, n_workers=workers, start_method="forkserver")
     return DummyVecEnv(fns)
 
 
