@@ -130,7 +130,7 @@ def test_resume_continues_the_step_count(smoke_run, tmp_path):
     shutil.copytree(smoke_run, run)
     ckpt = latest_checkpoint(run)
     count0 = vecnormalize_count(ckpt.vecnormalize_path)
-    # vec_env=dummy: the same envs in one process (faster to start; resuming may change how envs run).
+    # vec_env=batched: the same envs in BatchedSubprocVecEnv workers (resuming may change how envs run).
     r = cli(
         "train",
         "--resume",
@@ -138,7 +138,7 @@ def test_resume_continues_the_step_count(smoke_run, tmp_path):
         "--runs-dir",
         tmp_path / "runs",
         f"n_timesteps={SMOKE_STEPS + 128}",
-        "vec_env=dummy",
+        "vec_env=batched",
         cwd=tmp_path,
     )
     assert r.returncode == 0, r.stderr
