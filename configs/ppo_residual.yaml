@@ -27,8 +27,8 @@ hyperparameters:
   vf_coef: 0.5
   max_grad_norm: 0.5
 normalize: {norm_obs: true, norm_reward: true, clip_obs: 10.0, clip_reward: 10.0}
-n_envs: 8                        # 8 env processes over the 2 cores: measured faster than 2
-vec_env: subproc
+n_envs: 8                        # 8 envs: measured faster than 2 on the 2 cores
+vec_env: batched                 # 2 worker processes (one per core) of 4 envs: the same run as subproc, faster
 n_timesteps: !!float 1e6         # <= 30 min wall on the 2-core machine (see models/*/README.md)
 seed: 0
 checkpoint_freq: 100000

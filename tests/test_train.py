@@ -325,3 +325,26 @@ def test_export_writes_a_model_folder_with_its_readme(smoke_run, tmp_path):
     assert f"| steps | {SMOKE_STEPS} |" in readme and f"{meta['wall_s']} s" in readme
     assert "biped-slope train --config" in readme
     assert SavedPolicy(out).env_id == "BipedSlopeResidual-v0"
+
+
+def test_batched_workers_train_the_same_model_as_subproc(smoke_run, tmp_path):
+    # vec_env says how the envs run, not what they compute: the smoke run (subproc) again on
+    # BatchedSubprocVecEnv gives the same weights, bit for bit.
+    import torch
+    from stable_baselines3 import PPO
+
+    r = cli(
+        "train",
+        "--config",
+        SMOKE,
+        "--runs-dir",
+        tmp_path / "runs",
+        "--run-name",
+        "batched",
+        "vec_env=batched",
+        cwd=tmp_path,
+    )
+    assert r.returncode == 0, r.stderr
+    a = PPO.load(smoke_run / "model.zip").policy.state_dict()
+    b = PPO.load(tmp_path / "runs" / "batched" / "model.zip").policy.state_dict()
+    assert a.keys() == b.keys() and all(torch.equal(a[k], b[k]) for k in a)
