@@ -333,7 +333,16 @@ def sweep(
     out.mkdir(parents=True, exist_ok=True)
     atomic_write_bytes(out / "sweep.yaml", Path(config).read_bytes())
     ts = trials(cfg)
-    done = sum((out / t["name"] / "result.json").is_file() for t in ts)
+    ev_json = json.loads(json.dumps(cfg["eval"]))
+
+    def finished(t) -> bool:  # has a result of this evaluation (run_trial skips it)
+        path = out / t["name"] / "result.json"
+        try:
+            return path.is_file() and json.loads(path.read_text()).get("eval") == ev_json
+        except (OSError, ValueError):
+            return False
+
+    done = sum(finished(t) for t in ts)
     if not wants_ray(cfg["workers"], address):
         how = "one after the other in this process"
     elif ray_address(address):
