@@ -94,10 +94,16 @@ def grid_cells(slopes: Sequence[float], cross_slopes: Sequence[float]) -> list[t
 
 
 def resolve_policies(
-    names: Sequence[str], residual: str | Path, scratch: str | Path
+    names: str | Sequence[str] | None, residual: str | Path, scratch: str | Path
 ) -> tuple[list[tuple[str, str]], dict[str, str]]:
-    """[(label, spec)] of the available policies, and {label: why it is left out} of the others."""
+    """[(label, spec)] of the available policies, and {label: why it is left out} of the others.
+
+    ``names``: a sequence, a comma-separated string, or None for :data:`DEFAULT_POLICIES`.
+    """
     from biped_slope_env.training.saved_policy import resolve_model_files
+
+    names = DEFAULT_POLICIES if names is None else names
+    names = names.split(",") if isinstance(names, str) else list(names)
 
     use, skipped = [], {}
     for name in names:
@@ -293,9 +299,7 @@ def benchmark(
     robust_opts = {**(rb.FULL if full else rb.QUICK), "seed": seed, **(robustness_options or {})}
     if push:
         push_opts = pr.check_options(push_opts)  # fail before the grid runs, not after
-    policies = DEFAULT_POLICIES if policies is None else policies
-    names = policies.split(",") if isinstance(policies, str) else list(policies)
-    use, skipped = resolve_policies(names, residual, scratch)
+    use, skipped = resolve_policies(policies, residual, scratch)
     for label, why in skipped.items():
         print(f"benchmark: leaving out {label!r}: {why}", file=sys.stderr)
     if not use:

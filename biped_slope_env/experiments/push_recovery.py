@@ -536,14 +536,12 @@ def push_recovery(
     ``options`` override the size (:data:`QUICK`, or :data:`FULL` with ``full``): ``slopes``,
     ``phases``, ``directions``, ``iterations``, ``max_impulse``, ``window_s``, ``seed``.
     """
-    from biped_slope_env.experiments.benchmark import DEFAULT_POLICIES, resolve_policies
+    from biped_slope_env.experiments.benchmark import resolve_policies
     from biped_slope_env.experiments.evaluate import check_backend, command_line, versions
 
     check_backend(backend, workers, address)
     opts = {**(FULL if full else QUICK), **{k: v for k, v in options.items() if v is not None}}
-    policies = DEFAULT_POLICIES if policies is None else policies
-    names = policies.split(",") if isinstance(policies, str) else list(policies)
-    use, skipped = resolve_policies(names, residual, scratch)
+    use, skipped = resolve_policies(policies, residual, scratch)
     for label, why in skipped.items():
         print(f"push-recovery: leaving out {label!r}: {why}", file=sys.stderr)
     if not use:

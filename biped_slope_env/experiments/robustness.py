@@ -214,14 +214,12 @@ def robustness(
     ``options`` override the size (:data:`QUICK`, or :data:`FULL` with ``full``): ``slopes``, ``seeds``,
     ``seconds``, ``seed``, ``terms``, ``success_distance``.
     """
-    from biped_slope_env.experiments.benchmark import DEFAULT_POLICIES, resolve_policies
+    from biped_slope_env.experiments.benchmark import resolve_policies
     from biped_slope_env.experiments.evaluate import check_backend, command_line, versions
 
     kind = check_backend(backend, workers, address)
     opts = {**(FULL if full else QUICK), **{k: v for k, v in options.items() if v is not None}}
-    policies = DEFAULT_POLICIES if policies is None else policies
-    names = policies.split(",") if isinstance(policies, str) else list(policies)
-    use, skipped = resolve_policies(names, residual, scratch)
+    use, skipped = resolve_policies(policies, residual, scratch)
     for label, why in skipped.items():
         print(f"robustness: leaving out {label!r}: {why}", file=sys.stderr)
     if not use:

@@ -206,6 +206,11 @@ def _success_by_band(records: list[dict[str, Any]], bands: dict[str, list[float]
     return out
 
 
+def _as_stored(value: Any) -> Any:
+    """``value`` as result.json stores it (tuples become lists), for comparisons with a stored one."""
+    return json.loads(json.dumps(value))
+
+
 def run_trial(sweep: dict[str, Any], trial: dict[str, Any]) -> dict[str, Any]:
     """Train (or resume) and evaluate one trial; returns and stores its result (``result.json``)."""
     from biped_slope_env.experiments.evaluate import default_success_distance, run_tasks, summarize
@@ -217,7 +222,7 @@ def run_trial(sweep: dict[str, Any], trial: dict[str, Any]) -> dict[str, Any]:
     result_path = run_dir / "result.json"
     overrides = sweep["overrides"] + trial["overrides"]
     ev = sweep["eval"]
-    ev_json = json.loads(json.dumps(ev))  # as result.json stores it (tuples become lists)
+    ev_json = _as_stored(ev)
     if result_path.is_file():
         done = json.loads(result_path.read_text())
         if done.get("overrides") != overrides:
@@ -333,7 +338,7 @@ def sweep(
     out.mkdir(parents=True, exist_ok=True)
     atomic_write_bytes(out / "sweep.yaml", Path(config).read_bytes())
     ts = trials(cfg)
-    ev_json = json.loads(json.dumps(cfg["eval"]))
+    ev_json = _as_stored(cfg["eval"])
 
     def finished(t) -> bool:  # has a result of this evaluation (run_trial skips it)
         path = out / t["name"] / "result.json"

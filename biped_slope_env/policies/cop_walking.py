@@ -107,22 +107,7 @@ class CoPWalkingPolicy:
             o = observation.tolist()
             if not math.isfinite(sum(o[: C.OBS_SENSOR_DIM])):
                 raise ValueError("observation row 0 holds a non-finite value (NaN or inf)")
-            t0, t1, t2, t3, t4, t5 = ctrls[0].update(o)
-            c0, c1, c2, c3, c4, c5 = self._inv_limit
-            return (
-                np.array(
-                    (
-                        _clip(t0 * c0),
-                        _clip(t1 * c1),
-                        _clip(t2 * c2),
-                        _clip(t3 * c3),
-                        _clip(t4 * c4),
-                        _clip(t5 * c5),
-                    ),
-                    dtype=np.float32,
-                ),
-                state,
-            )
+            return np.array(self._normalised(ctrls[0].update(o)), dtype=np.float32), state
         obs = observation if type(observation) is np.ndarray else np.asarray(observation, dtype=np.float64)
         single = obs.ndim == 1
         if obs.ndim not in (1, 2) or obs.shape[-1] != self.obs_dim:
@@ -151,21 +136,25 @@ class CoPWalkingPolicy:
                 if starts[i]:
                     ctrls[i].reset()
         out = np.empty((n, C.N_ACTUATORS), dtype=np.float32)
-        c0, c1, c2, c3, c4, c5 = self._inv_limit
         for i in range(n):
             o = rows[i]
             if not math.isfinite(sum(o[: C.OBS_SENSOR_DIM])):  # the sensors are bounded: no overflow
                 raise ValueError(f"observation row {i} holds a non-finite value (NaN or inf)")
-            t0, t1, t2, t3, t4, t5 = ctrls[i].update(o)
-            out[i] = (
-                _clip(t0 * c0),
-                _clip(t1 * c1),
-                _clip(t2 * c2),
-                _clip(t3 * c3),
-                _clip(t4 * c4),
-                _clip(t5 * c5),
-            )
+            out[i] = self._normalised(ctrls[i].update(o))
         return (out[0] if single else out), state
+
+    def _normalised(self, tau) -> tuple[float, ...]:
+        """Six motor torques [N m] as the normalised action, clipped to [-1, 1]."""
+        t0, t1, t2, t3, t4, t5 = tau
+        c0, c1, c2, c3, c4, c5 = self._inv_limit
+        return (
+            _clip(t0 * c0),
+            _clip(t1 * c1),
+            _clip(t2 * c2),
+            _clip(t3 * c3),
+            _clip(t4 * c4),
+            _clip(t5 * c5),
+        )
 
     def phase_features(self) -> np.ndarray:
         """``(n, 3)``: sin(2 pi phase), cos(2 pi phase), phase id, of the last ``predict`` call."""
