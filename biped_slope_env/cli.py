@@ -5,6 +5,8 @@ from __future__ import annotations
 import argparse
 import sys
 
+from biped_slope_env.outputs import output_folder
+
 
 def _demo(args: argparse.Namespace) -> int:
     from biped_slope_env.experiments.demo import run_demo
@@ -16,7 +18,8 @@ def _demo(args: argparse.Namespace) -> int:
 def _render(args: argparse.Namespace) -> int:
     from biped_slope_env.experiments.render import render_still
 
-    print(render_still(args.out, slope_deg=args.slope, cross_slope_deg=args.cross_slope))
+    out = args.out or output_folder(None, "render") / "standing_on_slope.png"
+    print(f"wrote {render_still(str(out), slope_deg=args.slope, cross_slope_deg=args.cross_slope)}")
     return 0
 
 
@@ -254,7 +257,7 @@ def _video(args: argparse.Namespace) -> int:
 
     try:
         r = record_video(
-            args.out,
+            args.out or output_folder(None, "video") / ("walk.gif" if args.gif else "walk.mp4"),
             policy=args.policy,
             slope_deg=args.slope,
             cross_slope_deg=args.cross_slope,
@@ -294,7 +297,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.set_defaults(func=_demo)
 
     p = sub.add_parser("render", help="save a still frame of the robot standing on a slope (PNG)")
-    p.add_argument("--out", default="docs/img/standing_on_slope.png", help="output PNG")
+    p.add_argument(
+        "--out", default=None, help="output PNG (default: a fresh runs/render/<time>/standing_on_slope.png)"
+    )
     p.add_argument("--slope", type=float, default=10.0, help="slope along the walking direction [deg]")
     p.add_argument("--cross-slope", type=float, default=0.0, help="slope across it [deg]")
     p.set_defaults(func=_render)
@@ -351,7 +356,11 @@ def build_parser() -> argparse.ArgumentParser:
     size = p.add_mutually_exclusive_group()
     size.add_argument("--quick", action="store_true", help="the small grid and sections (the default)")
     size.add_argument("--full", action="store_true", help="the full grid and sections (many times longer)")
-    p.add_argument("--out", default="docs/results/benchmark", help="folder for JSON, markdown and PNG")
+    p.add_argument(
+        "--out",
+        default=None,
+        help="folder for JSON, markdown and PNG (default: a fresh runs/benchmark/<time>)",
+    )
     _add_policies(p)
     p.add_argument("--slopes", type=float, nargs="+", default=None, help="override the slope sweep [deg]")
     p.add_argument(
@@ -370,7 +379,11 @@ def build_parser() -> argparse.ArgumentParser:
         "push-recovery", help="largest lateral and fore-aft push each policy survives at three gait phases"
     )
     p.add_argument("--full", action="store_true", help="slopes -5, 0, 5 and 8 halvings (default: flat, 5)")
-    p.add_argument("--out", default="docs/results/push_recovery", help="folder for JSON and markdown")
+    p.add_argument(
+        "--out",
+        default=None,
+        help="folder for JSON and markdown (default: a fresh runs/push_recovery/<time>)",
+    )
     _add_policies(p)
     p.add_argument("--slopes", type=float, nargs="+", default=None, help="slopes along the walk [deg]")
     p.add_argument(
@@ -398,7 +411,9 @@ def build_parser() -> argparse.ArgumentParser:
         "robustness", help="success with each randomisation term alone and all together, per policy"
     )
     p.add_argument("--full", action="store_true", help="5 slopes x 8 seeds x 20 s (default 3 x 2 x 12 s)")
-    p.add_argument("--out", default="docs/results/robustness", help="folder for JSON and markdown")
+    p.add_argument(
+        "--out", default=None, help="folder for JSON and markdown (default: a fresh runs/robustness/<time>)"
+    )
     _add_policies(p)
     p.add_argument("--terms", nargs="+", default=None, help="randomisation terms (default: every one)")
     p.add_argument("--slopes", type=float, nargs="+", default=None, help="slopes along the walk [deg]")
@@ -457,7 +472,7 @@ def build_parser() -> argparse.ArgumentParser:
         "reproduce", help="the paper's Fig. 5 (CoP sway on slopes) or Fig. 6 (with/without gravity term)"
     )
     p.add_argument("figure", choices=["fig5", "fig6"], help="which figure")
-    p.add_argument("--out", default=None, help="output folder (default docs/results/<figure>)")
+    p.add_argument("--out", default=None, help="output folder (default: a fresh runs/<figure>/<time>)")
     p.add_argument(
         "--slopes",
         type=float,
@@ -489,7 +504,9 @@ def build_parser() -> argparse.ArgumentParser:
         "--cross-slope", type=float, default=0.0, help="slope across it [deg] (positive: left higher)"
     )
     p.add_argument("--seconds", type=float, default=20.0, help="simulated time [s]")
-    p.add_argument("--out", default="walk.mp4", help="output file (.mp4, or .gif)")
+    p.add_argument(
+        "--out", default=None, help="output file, .mp4 or .gif (default: a fresh runs/video/<time>/walk.mp4)"
+    )
     p.add_argument("--gif", action="store_true", help="write a GIF (the suffix becomes .gif)")
     p.add_argument("--fps", type=float, default=20.0, help="frames per second of the clip")
     p.add_argument("--speed", type=float, default=1.0, help="playback speed relative to real time")

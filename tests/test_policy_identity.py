@@ -2,7 +2,9 @@
 
 ``tests/data/reference_policies.npz`` was recorded before ``CoPWalkingPolicy.predict`` and
 ``ResidualAction`` were optimised for speed; every later change to them must reproduce it bit for bit.
-Regenerate it (only for a deliberate change of behaviour, and say why in the commit) with::
+It stores the MuJoCo and NumPy releases it was recorded on; on other releases these tests skip and say
+so (see ``golden.py``). Regenerate it (only for a deliberate change of behaviour or of release, and say
+why in the commit) with::
 
     python tests/test_policy_identity.py
 """
@@ -11,6 +13,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
+import golden
 import gymnasium as gym
 import numpy as np
 import pytest
@@ -87,10 +90,7 @@ def _all() -> dict[str, np.ndarray]:
 
 @pytest.fixture(scope="module")
 def reference():
-    if not REFERENCE.is_file():
-        pytest.fail(f"missing {REFERENCE}; record it with `python {Path(__file__).name}`")
-    with np.load(REFERENCE) as f:
-        return dict(f)
+    return golden.load(REFERENCE, "python tests/test_policy_identity.py")
 
 
 @pytest.mark.parametrize("case", CASES, ids=[c[0] for c in CASES])
@@ -98,14 +98,15 @@ def test_policy_trajectory_is_bit_identical(case, reference):
     name, seed, env_id, kwargs, options, amp = case
     got = rollout(seed, env_id, kwargs, options, amp)
     for k, v in got.items():
-        np.testing.assert_array_equal(v, reference[f"{name}/{k}"], err_msg=f"{name}/{k}")
+        want = reference[f"{name}/{k}"]
+        assert np.array_equal(v, want), f"{name}/{k}: {golden.first_difference(v, want)}"
 
 
 def test_batched_predict_is_bit_identical(reference):
-    np.testing.assert_array_equal(batched_rollout()["action"], reference["batched/action"])
+    got, want = batched_rollout()["action"], reference["batched/action"]
+    assert np.array_equal(got, want), f"batched/action: {golden.first_difference(got, want)}"
 
 
 if __name__ == "__main__":
-    REFERENCE.parent.mkdir(exist_ok=True)
-    np.savez_compressed(REFERENCE, **_all())
+    golden.save(REFERENCE, _all())
     print(f"wrote {REFERENCE}")

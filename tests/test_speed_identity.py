@@ -1,8 +1,10 @@
 """Bit-identity of BipedSlope-v0 trajectories against a stored reference.
 
 The reference in ``tests/data/reference_trajectories.npz`` was recorded from the env before its step
-was optimised for speed; every later change to the step must reproduce it bit for bit. Regenerate it
-(only for a deliberate change of behaviour, and say why in the commit) with::
+was optimised for speed; every later change to the step must reproduce it bit for bit. It stores the
+MuJoCo and NumPy releases it was recorded on; on other releases these tests skip and say so (see
+``golden.py``). Regenerate it (only for a deliberate change of behaviour or of release, and say why in
+the commit) with::
 
     python tests/test_speed_identity.py
 """
@@ -11,6 +13,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
+import golden
 import gymnasium as gym
 import numpy as np
 import pytest
@@ -95,14 +98,12 @@ def regenerate(path: Path = REFERENCE) -> None:
     for name, seed, kwargs, options, kind, amp, dtype in CASES:
         for key, value in rollout(seed, kwargs, options, kind, amp, dtype).items():
             data[f"{name}/{key}"] = value
-    path.parent.mkdir(parents=True, exist_ok=True)
-    np.savez_compressed(path, **data)
+    golden.save(path, data)
 
 
 @pytest.fixture(scope="module")
 def reference():
-    with np.load(REFERENCE) as f:
-        return {k: f[k] for k in f.files}
+    return golden.load(REFERENCE, "python tests/test_speed_identity.py")
 
 
 @pytest.mark.parametrize("case", CASES, ids=[c[0] for c in CASES])
@@ -111,9 +112,10 @@ def test_trajectory_is_bit_identical(case, reference):
     got = rollout(seed, kwargs, options, kind, amp, dtype)
     for key in FIELDS:
         want = reference[f"{name}/{key}"]
-        assert got[key].shape == want.shape, f"{name}/{key}: shape {got[key].shape} != {want.shape}"
         equal_nan = want.dtype.kind == "f"
-        assert np.array_equal(got[key], want, equal_nan=equal_nan), f"{name}/{key} differs from the reference"
+        assert got[key].shape == want.shape and np.array_equal(got[key], want, equal_nan=equal_nan), (
+            f"{name}/{key}: {golden.first_difference(got[key], want)}"
+        )
 
 
 def test_reference_covers_falls_resets_and_nan_cop(reference):

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+import warnings
 from collections.abc import Mapping
 from typing import Any
 
@@ -70,6 +71,28 @@ def _check_range(name: str, value: Any) -> tuple[float, float]:
     if max(abs(lo), abs(hi)) > MAX_SLOPE_DEG:
         raise ValueError(f"{name} must lie within +-{MAX_SLOPE_DEG} degrees, got {value!r}")
     return lo, hi
+
+
+def require_display() -> None:
+    """Raise a clear error when ``render_mode="human"`` cannot open a window (no usable display).
+
+    Gymnasium's window viewer asks GLFW for the primary monitor and, without one, GLFW aborts the whole
+    interpreter (an assertion, SIGABRT). This asks GLFW first, quietly, and raises instead.
+    """
+    try:
+        import glfw
+
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")  # GLFW reports a missing display as a warning
+            usable = bool(glfw.init()) and glfw.get_primary_monitor() is not None
+    except Exception:  # no GLFW library, or one that cannot start
+        usable = False
+    if not usable:
+        raise RuntimeError(
+            "render_mode='human' needs a display (a window through GLFW), and none is usable here "
+            "(DISPLAY unset or no monitor); render headless instead: render_mode='rgb_array' with "
+            "MUJOCO_GL=egl"
+        )
 
 
 def _check_positive(name: str, value: Any, allow_zero: bool = True) -> float:
@@ -258,6 +281,8 @@ class BipedSlopeEnv(MujocoEnv, utils.EzPickle):
         if not isinstance(observe_randomization, bool | np.bool_):
             raise ValueError(f"observe_randomization must be True or False, got {observe_randomization!r}")
         self._observe_rand = bool(observe_randomization)
+        if render_mode == "human":
+            require_display()
 
         high = np.concatenate(
             [
@@ -488,11 +513,14 @@ class BipedSlopeEnv(MujocoEnv, utils.EzPickle):
     # --- internals --------------------------------------------------------------------------------
     def _option_angle(self, options: Mapping[str, Any], key: str, rng: tuple[float, float]) -> float:
         if key in options:
+            value = options[key]
             try:
-                deg = float(options[key])
+                if isinstance(value, str | bytes | bool | np.bool_):  # float("5") would pass a typo of type
+                    raise TypeError
+                deg = float(value)
             except (TypeError, ValueError):
                 raise ValueError(
-                    f"reset option {key} must be a number of degrees, got {options[key]!r}"
+                    f"reset option {key} must be a number of degrees, got {value!r} ({type(value).__name__})"
                 ) from None
             if not math.isfinite(deg) or abs(deg) > MAX_SLOPE_DEG:
                 raise ValueError(f"reset option {key} must lie within +-{MAX_SLOPE_DEG} degrees, got {deg}")

@@ -61,6 +61,7 @@ from biped_slope_env.experiments.evaluate import (
     versions,
     wilson_interval,
 )
+from biped_slope_env.outputs import output_folder
 
 FULL = {
     "slopes": [-15.0 + 2.5 * i for i in range(13)],
@@ -100,7 +101,7 @@ def resolve_policies(
 
     ``names``: a sequence, a comma-separated string, or None for :data:`DEFAULT_POLICIES`.
     """
-    from biped_slope_env.training.saved_policy import resolve_model_files
+    from biped_slope_env.training.saved_policy import SavedPolicy
 
     names = DEFAULT_POLICIES if names is None else names
     names = names.split(",") if isinstance(names, str) else list(names)
@@ -124,7 +125,7 @@ def resolve_policies(
         if name not in KNOWN and not path.exists():
             raise UsageError(f"unknown policy {name!r}: use {list(KNOWN)} or the folder of a trained model")
         try:
-            resolve_model_files(path)
+            SavedPolicy(path)  # loads the files: a corrupt or incompatible model is left out, named
         except (ValueError, OSError) as e:
             hint = f"; train it with `{TRAIN_HINT[name]}`" if name in TRAIN_HINT else ""
             skipped[name] = f"no model at {str(path)!r} ({e}){hint}"
@@ -247,7 +248,7 @@ def _overall_table(rows: Sequence[dict[str, Any]]) -> str:
 
 def benchmark(
     quick: bool = False,
-    out: str | Path = "docs/results/benchmark",
+    out: str | Path | None = None,
     policies: str | Sequence[str] | None = None,
     residual: str | Path = "models/residual",
     scratch: str | Path = "models/scratch",
@@ -359,8 +360,7 @@ def benchmark(
         "push_recovery": push_section,
         "robustness": robust_section,
     }
-    out = Path(out)
-    out.mkdir(parents=True, exist_ok=True)
+    out = output_folder(out, "benchmark")
     (out / "benchmark.json").write_text(json.dumps(result, indent=1) + "\n")
     plot_success(summary, labels, out / "success_vs_slope.png")
     skipped_md = "".join(f"- `{k}` left out: {v}\n" for k, v in skipped.items())

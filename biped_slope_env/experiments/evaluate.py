@@ -621,16 +621,26 @@ def _check_angles(name: str, values: Sequence[float]) -> list[float]:
 
 
 def _check_model_path(path: str) -> None:
-    from biped_slope_env.training.saved_policy import resolve_model_files
+    """UsageError unless ``path`` is a model folder whose files load (a corrupt zip names itself)."""
+    from biped_slope_env.training.saved_policy import SavedPolicy
 
     if not Path(path).exists():
         raise UsageError(
             f"policy must be one of {list(NAMED_POLICIES)} or the path of a trained model, got {path!r}"
         )
     try:
-        resolve_model_files(path)
+        saved = SavedPolicy(path)
+        env = saved.make_env()
     except ValueError as e:
         raise UsageError(str(e)) from None
+    for what in ("observation_space", "action_space"):
+        want, got = getattr(env, what).shape, getattr(saved.model, what).shape
+        if want != got:
+            raise UsageError(
+                f"{str(saved.model_path)!r} is incompatible with its env {saved.env_id}: {what} of shape "
+                f"{got}, the env has {want}"
+            )
+    env.close()
 
 
 def check_run_args(

@@ -56,6 +56,7 @@ import numpy as np
 
 from biped_slope_env.control.gait import LAND, PHASE_NAMES, SHIFT, SWING
 from biped_slope_env.experiments.evaluate import UsageError, _check_angles, cached_policy
+from biped_slope_env.outputs import output_folder
 
 WARMUP_S = 2.0
 STANCE = "left"  # the stance foot at the push (in double support: the foot the CoP moves to)
@@ -524,7 +525,7 @@ def push_recovery(
     residual: str | Path = "models/residual",
     scratch: str | Path = "models/scratch",
     full: bool = False,
-    out: str | Path = "docs/results/push_recovery",
+    out: str | Path | None = None,
     workers: int = 2,
     backend: str = "auto",
     address: str | None = None,
@@ -558,8 +559,7 @@ def push_recovery(
         },
         "push_recovery": section,
     }
-    out = Path(out)
-    out.mkdir(parents=True, exist_ok=True)
+    out = output_folder(out, "push_recovery")
     (out / "push_recovery.json").write_text(json.dumps(result, indent=1) + "\n")
     skipped_md = "".join(f"- `{k}` left out: {v}\n" for k, v in skipped.items())
     md = f"# Push recovery{'' if full else ' (quick)'}\n\nCommand: `{command}`\n\n{skipped_md}\n" + markdown(

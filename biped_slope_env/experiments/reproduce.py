@@ -50,6 +50,7 @@ from biped_slope_env.control.stability import (
     lqr_gains,
     stationary_state,
 )
+from biped_slope_env.outputs import output_folder
 
 T_START = 2.0  # [s] control starts (Section 4.2)
 FIG5_GAINS = CoPGains(K_d=0.0005, K_p=15.0, K_cop=300.0)
@@ -218,7 +219,7 @@ def lqr_design(dt: float = 0.01):
 
 # --- Fig. 5 -------------------------------------------------------------------------------------------
 def reproduce_fig5(
-    out: str | Path = "docs/results/fig5",
+    out: str | Path | None = None,
     slopes: Sequence[float] = (0.0, 2.0, -2.0),
     cross_slopes: Sequence[float] = (0.0, 2.0, -2.0),
     gains: str = "paper",
@@ -343,12 +344,12 @@ def reproduce_fig5(
         pairwise_rms_max_mm=pairwise,
         findings=findings,
     )
-    out = Path(out)
-    out.mkdir(parents=True, exist_ok=True)
+    out = output_folder(out, "fig5")
     stem = f"fig5_{gains}"
     _plot_fig5(trials, rows, g, out / f"{stem}.png")
     (out / f"{stem}.json").write_text(json.dumps(result, indent=2) + "\n")
     (out / f"{stem}.md").write_text(_fig5_markdown(result, ref.label))
+    print(f"wrote {out / stem}.png, .json, .md")
     return result
 
 
@@ -444,7 +445,7 @@ def step_metrics(tr: Trial, target: float, t0: float = T_START) -> dict:
 
 
 def reproduce_fig6(
-    out: str | Path = "docs/results/fig6",
+    out: str | Path | None = None,
     slopes: Sequence[float] = (0.0,),
     cross_slopes: Sequence[float] = (0.0,),
     K_p: Sequence[float] = FIG6_K_P,
@@ -511,11 +512,11 @@ def reproduce_fig6(
         rows=rows,
         findings=findings,
     )
-    out = Path(out)
-    out.mkdir(parents=True, exist_ok=True)
+    out = output_folder(out, "fig6")
     _plot_fig6(trials, grounds, K_p, out / "fig6.png")
     (out / "fig6.json").write_text(json.dumps(result, indent=2) + "\n")
     (out / "fig6.md").write_text(_fig6_markdown(result))
+    print(f"wrote {out / 'fig6'}.png, .json, .md")
     return result
 
 
@@ -679,9 +680,9 @@ def _plot_fig6(trials: dict, grounds, K_p, path: Path) -> None:
 def reproduce(figure: str, out: str | Path | None = None, gains: str = "paper", **kwargs) -> dict:
     """Dispatch for the CLI: ``figure`` is ``fig5`` or ``fig6``."""
     if figure == "fig5":
-        return reproduce_fig5(out or "docs/results/fig5", gains=gains, **kwargs)
+        return reproduce_fig5(out, gains=gains, **kwargs)
     if figure == "fig6":
         if gains != "paper":
             raise ValueError("fig6 reproduces the paper's K_p sweep; --gains lqr applies to fig5 only")
-        return reproduce_fig6(out or "docs/results/fig6", **kwargs)
+        return reproduce_fig6(out, **kwargs)
     raise ValueError(f"figure must be 'fig5' or 'fig6', got {figure!r}")

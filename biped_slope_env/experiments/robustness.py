@@ -45,6 +45,7 @@ from biped_slope_env.experiments.evaluate import (
     run_tasks,
     wilson_interval,
 )
+from biped_slope_env.outputs import output_folder
 from biped_slope_env.randomization import DEFAULT_RANGES, Randomization
 
 QUICK: dict[str, Any] = {"slopes": [-5.0, 0.0, 5.0], "seeds": 2, "seconds": 12.0}
@@ -202,7 +203,7 @@ def robustness(
     residual: str | Path = "models/residual",
     scratch: str | Path = "models/scratch",
     full: bool = False,
-    out: str | Path = "docs/results/robustness",
+    out: str | Path | None = None,
     workers: int = 2,
     backend: str = "auto",
     address: str | None = None,
@@ -237,8 +238,7 @@ def robustness(
         },
         "robustness": section,
     }
-    out = Path(out)
-    out.mkdir(parents=True, exist_ok=True)
+    out = output_folder(out, "robustness")
     (out / "robustness.json").write_text(json.dumps(result, indent=1) + "\n")
     skipped_md = "".join(f"- `{k}` left out: {v}\n" for k, v in skipped.items())
     md = (

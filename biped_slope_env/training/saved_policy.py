@@ -27,6 +27,10 @@ VECNORMALIZE_FILE = "vecnormalize.pkl"
 META_FILE = "meta.json"
 
 
+class ModelFileError(ValueError):
+    """A model folder whose files are missing, corrupt or incompatible (the message names the file)."""
+
+
 def resolve_model_files(path: str | Path) -> tuple[Path, Path | None, dict[str, Any]]:
     """(model zip, VecNormalize pickle or None, metadata) of a model folder, run folder or ``.zip`` file."""
     p = Path(path)
@@ -37,7 +41,7 @@ def resolve_model_files(path: str | Path) -> tuple[Path, Path | None, dict[str, 
         else:
             ckpt = latest_checkpoint(p)
             if ckpt is None:
-                raise ValueError(f"{str(p)!r} holds neither {MODEL_FILE} nor a complete checkpoint")
+                raise ModelFileError(f"{str(p)!r} holds neither {MODEL_FILE} nor a complete checkpoint")
             model, vn = ckpt.model_path, ckpt.vecnormalize_path
     elif p.is_file() and p.suffix == ".zip":
         model = p
@@ -51,11 +55,16 @@ def resolve_model_files(path: str | Path) -> tuple[Path, Path | None, dict[str, 
         )
     meta_path = folder / META_FILE
     if not meta_path.is_file():
-        raise ValueError(f"{str(meta_path)!r} is missing: it names the env the model was trained on")
-    meta = json.loads(meta_path.read_text())
+        raise ModelFileError(f"{str(meta_path)!r} is missing: it names the env the model was trained on")
+    try:
+        meta = json.loads(meta_path.read_text())
+    except (OSError, UnicodeDecodeError, json.JSONDecodeError) as e:
+        raise ModelFileError(f"{str(meta_path)!r} is not a readable JSON file ({e})") from None
+    if not isinstance(meta, dict):
+        raise ModelFileError(f"{str(meta_path)!r} must hold a JSON object, got {type(meta).__name__}")
     for key in ("env_id", "env_kwargs"):
         if key not in meta:
-            raise ValueError(f"{str(meta_path)!r} lacks {key!r}")
+            raise ModelFileError(f"{str(meta_path)!r} lacks {key!r}")
     return model, (vn if vn.is_file() else None), meta
 
 
@@ -76,12 +85,23 @@ class SavedPolicy:
         self.env_kwargs: dict[str, Any] = dict(self.meta["env_kwargs"])
         # Schedules are not needed to act; replacing them avoids unpickling training-only closures.
         custom = {"learning_rate": 0.0, "lr_schedule": lambda _: 0.0, "clip_range": lambda _: 0.0}
-        self.model = PPO.load(self.model_path, device=device, custom_objects=custom)
+        try:
+            self.model = PPO.load(self.model_path, device=device, custom_objects=custom)
+        except Exception as e:  # SB3 raises many kinds on a corrupt or foreign zip; name the file once
+            raise ModelFileError(
+                f"{str(self.model_path)!r} is not a loadable SB3 PPO model ({type(e).__name__}: {e})"
+            ) from None
         self.vec_normalize = None
         if self.vecnormalize_path is not None:
-            with open(self.vecnormalize_path, "rb") as f:
-                self.vec_normalize = pickle.load(f)
-            self.vec_normalize.training = False
+            try:
+                with open(self.vecnormalize_path, "rb") as f:
+                    self.vec_normalize = pickle.load(f)
+                self.vec_normalize.training = False
+            except Exception as e:  # unpickling a corrupt file can raise almost anything
+                raise ModelFileError(
+                    f"{str(self.vecnormalize_path)!r} is not loadable VecNormalize statistics "
+                    f"({type(e).__name__}: {e})"
+                ) from None
 
     def make_env(self, **overrides: Any) -> gym.Env:
         import biped_slope_env  # noqa: F401  (registers the env ids)
