@@ -2,7 +2,7 @@
 
 from gymnasium.envs.registration import register, registry
 
-from biped_slope_env.envs import BipedSlopeEnv
+from biped_slope_env.envs import BipedSlopeEnv, BipedSlopeResidualEnv
 from biped_slope_env.policies.cop_walking import CoPWalkingPolicy
 
 __version__ = "0.1.0"
@@ -15,13 +15,13 @@ if "BipedSlope-v0" not in registry:
         entry_point="biped_slope_env.envs:BipedSlopeEnv",
         max_episode_steps=EPISODE_STEPS,
     )
-# BipedSlope-v0 with a residual action on top of a base controller (biped_slope_env.wrappers.residual):
-# accepts every BipedSlope-v0 keyword argument plus residual_scale and base_policy.
+# BipedSlope-v0 with a residual action on top of a base controller (biped_slope_env.envs.
+# BipedSlopeResidualEnv): accepts every BipedSlope-v0 keyword argument plus residual_scale and base_policy.
 if "BipedSlopeResidual-v0" not in registry:
     register(
         id="BipedSlopeResidual-v0",
-        entry_point="biped_slope_env.wrappers.residual:make_residual_env",
+        entry_point="biped_slope_env.envs:BipedSlopeResidualEnv",
         max_episode_steps=EPISODE_STEPS,
     )
 
-__all__ = ["BipedSlopeEnv", "CoPWalkingPolicy", "EPISODE_STEPS", "__version__"]
+__all__ = ["BipedSlopeEnv", "BipedSlopeResidualEnv", "CoPWalkingPolicy", "EPISODE_STEPS", "__version__"]

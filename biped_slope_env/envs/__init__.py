@@ -1,3 +1,4 @@
+from biped_slope_env.envs.biped_slope_residual_v0 import BipedSlopeResidualEnv
 from biped_slope_env.envs.biped_slope_v0 import BipedSlopeEnv
 
-__all__ = ["BipedSlopeEnv"]
+__all__ = ["BipedSlopeEnv", "BipedSlopeResidualEnv"]

@@ -558,7 +558,10 @@ class BipedSlopeEnv(MujocoEnv, utils.EzPickle):
             except (TypeError, ValueError):
                 raise ValueError(f"action must be numeric, got {type(action).__name__}") from None
         if action.shape != (C.N_ACTUATORS,):
-            raise ValueError(f"action must have shape ({C.N_ACTUATORS},), got {action.shape}")
+            raise ValueError(
+                f"Action dimension mismatch. Expected {(C.N_ACTUATORS,)}, found {action.shape}: "
+                f"the action must have shape ({C.N_ACTUATORS},)"
+            )
         if not all(map(math.isfinite, action.tolist())):  # six scalars: cheaper than np.isfinite
             raise ValueError(f"action must be finite (no NaN or inf), got {action}")
         return _clip(action, self._ctrl_low, self._ctrl_high, out=self._ctrl)

@@ -1,0 +1,122 @@
+"""BipedSlopeResidual-v0: BipedSlope-v0 driven by a residual on top of the paper's walking gait."""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Mapping
+from typing import Any
+
+import numpy as np
+from gymnasium import spaces, utils
+
+from biped_slope_env import constants as C
+from biped_slope_env.envs.biped_slope_v0 import BipedSlopeEnv
+from biped_slope_env.policies.residual import (
+    BASE_POLICIES,
+    DEFAULT_RESIDUAL_SCALE,
+    PHASE_HIGH,
+    PHASE_LOW,
+    BasePolicy,
+    ResidualCore,
+    check_residual_scale,
+    resolve_base_policy,
+)
+
+
+class BipedSlopeResidualEnv(BipedSlopeEnv):
+    r"""
+    ## Description
+    `BipedSlope-v0` (same robot, floor, rewards, terminations, randomisation; every keyword argument of
+    `BipedSlopeEnv`) with residual control: the action is a correction added to what an
+    observation-only base controller commands, by default the paper's CoP-feedback walking gait
+    (`CoPWalkingPolicy`), residual policy learning style:
+
+    `a = clip(a_base(o) + residual_scale * clip(r, -1, 1), -1, 1)`
+
+    is what the motors receive. The base controller sees each of the robot's observations exactly
+    once, in order, as it would running on `BipedSlope-v0` directly, so with `residual_scale = 0` or
+    `r = 0` the trajectory is that of the base controller on `BipedSlope-v0`, bit for bit. The base's gait
+    phase is appended to the observation, so that a memoryless policy can act on it.
+
+    ## Action Space
+    `Box(-1, 1, (6,), float32)`: the residual, in `BipedSlope-v0`'s actuator order. Values outside
+    [-1, 1] are clipped; NaN, inf or a non-numeric value raise `ValueError`, a wrong shape raises
+    `ValueError("Action dimension mismatch ...")` as Gymnasium's MuJoCo envs do.
+
+    ## Observation Space
+    `BipedSlope-v0`'s observation (30, or more with `observe_slope` / `observe_randomization`) followed
+    by the base controller's 3 phase features:
+
+    | Index   | Observation                                              | Unit |
+    |---------|----------------------------------------------------------|------|
+    | 0-29    | as `BipedSlope-v0` (then its optional slope, privileged) |      |
+    | -3      | sin(2 pi phase) of the stride                            | -    |
+    | -2      | cos(2 pi phase)                                          | -    |
+    | -1      | phase id in [0, 16] (0 start, 1 shift, 2 lift, 3 swing, 4 land); zeros for "hold" | - |
+
+    ## Rewards, Starting State, Episode End
+    As `BipedSlope-v0`; the control cost is on the action the motors receive.
+
+    ## Info
+    `BipedSlope-v0`'s info plus `base_action` (6, the base controller's command this step),
+    `residual` (6, after clipping), `action` (6, what the motors received) and `phase_features` (3).
+
+    ## Arguments
+    | Argument         | Default | Meaning                                                          |
+    |------------------|---------|------------------------------------------------------------------|
+    | `residual_scale` | 0.3     | gain of the residual on the normalised torques, in [0, 2]        |
+    | `base_policy`    | "cop"   | "cop" (CoPWalkingPolicy), "hold" (HoldPolicy), a policy object   |
+    |                  |         | with predict() and phase_features(), or a callable env -> policy |
+    | `**env_kwargs`   |         | every `BipedSlopeEnv` argument                                   |
+
+    ## Version History
+    * v0: initial version (a `ResidualAction` wrapper registered as an id, an env of its own since).
+    """
+
+    def __init__(
+        self,
+        residual_scale: float = DEFAULT_RESIDUAL_SCALE,
+        base_policy: str | BasePolicy | Callable[[Any], BasePolicy] = "cop",
+        **env_kwargs: Any,
+    ):
+        residual_scale = check_residual_scale(residual_scale)
+        if isinstance(base_policy, str) and base_policy not in BASE_POLICIES:
+            raise ValueError(f"base_policy must be one of {BASE_POLICIES}, got {base_policy!r}")
+        super().__init__(**env_kwargs)
+        utils.EzPickle.__init__(self, residual_scale=residual_scale, base_policy=base_policy, **env_kwargs)
+        # The base controller is built on the plain env's spaces (it reads the sensor observation).
+        self.core = ResidualCore(*resolve_base_policy(base_policy, self), residual_scale)
+        inner = self.observation_space
+        self.sensor_observation_space = inner
+        self.observation_space = spaces.Box(
+            np.concatenate([inner.low, PHASE_LOW]), np.concatenate([inner.high, PHASE_HIGH]), dtype=np.float64
+        )
+        self.action_space = spaces.Box(-1.0, 1.0, (C.N_ACTUATORS,), np.float32)
+
+    @property
+    def base(self) -> BasePolicy:
+        """The base controller."""
+        return self.core.base
+
+    @property
+    def residual_scale(self) -> float:
+        return self.core.residual_scale
+
+    def reset(self, *, seed: int | None = None, options: Mapping[str, Any] | None = None):
+        obs, info = super().reset(seed=seed, options=options)
+        core = self.core
+        core.start(obs)
+        info["base_action"] = np.array(core.base_action)
+        info["phase_features"] = np.array(core.phase)
+        return np.concatenate([obs, core.phase]), info
+
+    def step(self, action):
+        core = self.core
+        base_action = core.base_action
+        residual, a = core.compose(action)
+        obs, reward, terminated, truncated, info = super().step(np.array(a))
+        core.observe(obs)
+        info["base_action"] = np.array(base_action)
+        info["residual"] = np.array(residual)
+        info["action"] = np.array(a)
+        info["phase_features"] = np.array(core.phase)
+        return np.concatenate([obs, core.phase]), reward, terminated, truncated, info

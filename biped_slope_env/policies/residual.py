@@ -1,0 +1,177 @@
+"""Residual action on top of an observation-only base controller: ``a = clip(a_base + s r, -1, 1)``.
+
+``ResidualCore`` is the one implementation of the residual composition, shared by the
+``BipedSlopeResidual-v0`` env (:mod:`biped_slope_env.envs.biped_slope_residual_v0`) and the
+``ResidualAction`` wrapper (:mod:`biped_slope_env.wrappers.residual`). It holds the base controller (by
+default the paper's CoP-feedback walking gait, ``CoPWalkingPolicy``), its last action and its gait phase
+(sin, cos of 2 pi phase and the phase id), which the env appends to the observation so that a memoryless
+policy can act on it.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from typing import Any, Protocol
+
+import gymnasium as gym
+import numpy as np
+
+from biped_slope_env import constants as C
+
+N_PHASE_FEATURES = 3  # sin(2 pi phase), cos(2 pi phase), phase id
+PHASE_ID_MAX = 16.0  # phase ids are small non-negative integers (the walking gait has 5)
+BASE_POLICIES = ("cop", "hold")
+DEFAULT_RESIDUAL_SCALE = 0.3
+PHASE_LOW = np.array([-1.0, -1.0, 0.0])
+PHASE_HIGH = np.array([1.0, 1.0, PHASE_ID_MAX])
+
+
+class BasePolicy(Protocol):
+    """What the residual needs of a base controller (``CoPWalkingPolicy``, ``HoldPolicy``)."""
+
+    def predict(self, observation, state=None, episode_start=None, deterministic: bool = True): ...
+
+    def phase_features(self) -> np.ndarray: ...
+
+
+def make_base_policy(name: str, env: gym.Env) -> BasePolicy:
+    """Build the named base controller for ``env``: ``"cop"`` (CoPWalkingPolicy) or ``"hold"``."""
+    if name == "cop":
+        from biped_slope_env.policies.cop_walking import CoPWalkingPolicy
+
+        return CoPWalkingPolicy(env)
+    if name == "hold":
+        from biped_slope_env.policies.hold import HoldPolicy
+
+        return HoldPolicy(env)
+    raise ValueError(f"base_policy must be one of {BASE_POLICIES} (or a policy object), got {name!r}")
+
+
+def check_residual_scale(value: Any) -> float:
+    """``residual_scale`` as a float in [0, 2]; ValueError naming the problem otherwise."""
+    if isinstance(value, bool):
+        raise ValueError(f"residual_scale must be a number in [0, 2], got {value!r}")
+    try:
+        v = float(value)
+    except (TypeError, ValueError):
+        raise ValueError(f"residual_scale must be a number in [0, 2], got {value!r}") from None
+    if not math.isfinite(v) or not 0.0 <= v <= 2.0:
+        raise ValueError(f"residual_scale must be a finite number in [0, 2], got {v}")
+    return v
+
+
+def resolve_base_policy(
+    base_policy: str | BasePolicy | Callable[[gym.Env], BasePolicy], env: gym.Env
+) -> tuple[BasePolicy, str]:
+    """``(policy, name)`` from a name in BASE_POLICIES, a policy object or a callable env -> policy."""
+    if isinstance(base_policy, str):
+        base, name = make_base_policy(base_policy, env), base_policy
+    elif isinstance(base_policy, type) or (callable(base_policy) and not hasattr(base_policy, "predict")):
+        base = base_policy(env)  # a class or factory: env -> policy
+        name = getattr(base_policy, "__name__", type(base).__name__)
+    elif hasattr(base_policy, "predict") and hasattr(base_policy, "phase_features"):
+        base, name = base_policy, type(base_policy).__name__
+    else:
+        raise ValueError(
+            f"base_policy must be one of {BASE_POLICIES}, a policy with predict() and phase_features(), "
+            f"or a callable env -> policy; got {base_policy!r}"
+        )
+    if not (hasattr(base, "predict") and hasattr(base, "phase_features")):
+        raise ValueError(f"base policy {base!r} lacks predict() or phase_features()")
+    return base, name
+
+
+def action_dimension_error(shape: tuple[int, ...], what: str) -> ValueError:
+    """A wrong-shaped action, in the words of Gymnasium's MuJoCo envs (``MujocoEnv.do_simulation``)."""
+    return ValueError(
+        f"Action dimension mismatch. Expected {(C.N_ACTUATORS,)}, found {shape}: "
+        f"the {what} must have shape ({C.N_ACTUATORS},)"
+    )
+
+
+class ResidualCore:
+    r"""The residual composition for one env: base controller, its last action and phase features.
+
+    - ``start(obs)`` at reset: the env's first observation goes to the base controller with
+      ``episode_start=True``.
+    - ``compose(r)`` before a step: ``a = clip(a_base + residual_scale * r, -1, 1)`` (lists of floats:
+      the clipped residual and the action).
+    - ``observe(obs)`` after a step: the base controller is evaluated once on the new observation (its
+      action is used on the next step).
+
+    The base controller sees each of the env's observations exactly once, in order, as it would running
+    on the env directly, so with ``residual_scale = 0`` or ``r = 0`` the trajectory is identical, bit for
+    bit, to running the base controller directly on the env.
+    """
+
+    def __init__(self, base: BasePolicy, name: str, residual_scale: float):
+        self.base = base
+        self.base_name = name
+        self.residual_scale = check_residual_scale(residual_scale)
+        self.base_action = [0.0] * C.N_ACTUATORS  # Python floats (see compose)
+        self.phase = [0.0] * N_PHASE_FEATURES
+
+    def start(self, obs: np.ndarray) -> None:
+        self._call_base(obs, episode_start=True)
+
+    def observe(self, obs: np.ndarray) -> None:
+        self._call_base(obs, episode_start=False)
+
+    def compose(self, residual) -> tuple[list[float], list[float]]:
+        # On Python floats (the 6-vectors cost less as floats than as NumPy calls), in the evaluation
+        # order of the NumPy expression they replace: bit-identical (tests/test_policy_identity.py).
+        r = self.checked_residual(residual)
+        scale = self.residual_scale
+        return r, [_clip1(x * scale + b) for x, b in zip(r, self.base_action, strict=True)]
+
+    def checked_residual(self, residual) -> list[float]:
+        if type(residual) is not np.ndarray or residual.dtype.kind != "f":
+            try:
+                residual = np.asarray(residual, dtype=np.float64)
+            except (TypeError, ValueError):
+                raise ValueError(f"residual must be numeric, got {type(residual).__name__}") from None
+        if residual.shape != (C.N_ACTUATORS,):
+            raise action_dimension_error(residual.shape, "residual")
+        values = residual.tolist()  # Python floats: exact for float16/32/64
+        if not all(map(math.isfinite, values)):
+            raise ValueError(f"residual must be finite (no NaN or inf), got {residual}")
+        return [_clip1(v) for v in values]
+
+    def _call_base(self, obs: np.ndarray, episode_start: bool) -> None:
+        action, _ = self.base.predict(obs, episode_start=_STARTS[episode_start], deterministic=True)
+        if type(action) is np.ndarray and action.shape == (C.N_ACTUATORS,):
+            values = action.tolist()
+        else:
+            values = np.asarray(action, dtype=np.float64).reshape(-1).tolist()
+        if len(values) != C.N_ACTUATORS or not all(map(_finite_float, values)):
+            raise RuntimeError(f"base policy {self.base_name} returned an invalid action {action!r}")
+        phase = self.base.phase_features()
+        p = phase.tolist() if type(phase) is np.ndarray else np.asarray(phase, dtype=np.float64).tolist()
+        if (
+            len(p) != 1
+            or not isinstance(p[0], list)
+            or len(p[0]) != N_PHASE_FEATURES
+            or not all(map(_finite_float, p[0]))
+            or not (abs(p[0][0]) <= 1.0 and abs(p[0][1]) <= 1.0)
+            or not 0.0 <= p[0][2] <= PHASE_ID_MAX
+        ):
+            raise RuntimeError(
+                f"base policy {self.base_name} returned phase features {phase!r}; expected shape "
+                f"(1, {N_PHASE_FEATURES}): sin and cos in [-1, 1], a phase id in [0, {PHASE_ID_MAX:g}]"
+            )
+        # The base action goes through the same clip the env applies (a no-op for a well-behaved base).
+        self.base_action = [_clip1(float(v)) for v in values]
+        self.phase = [float(v) for v in p[0]]
+
+
+def _clip1(x: float) -> float:
+    """np.clip(x, -1, 1) of a float that is not NaN."""
+    return 1.0 if x > 1.0 else -1.0 if x < -1.0 else x
+
+
+def _finite_float(x) -> bool:
+    return isinstance(x, int | float) and math.isfinite(x)
+
+
+_STARTS = {True: np.array([True]), False: np.array([False])}

@@ -1,0 +1,105 @@
+"""Both ids as Gymnasium envs in their own right: checkers, determinism, pickling, action dimensions."""
+
+import pickle
+import warnings
+
+import gymnasium as gym
+import numpy as np
+import pytest
+from gymnasium.utils.env_checker import check_env
+from stable_baselines3.common.env_checker import check_env as sb3_check_env
+
+import biped_slope_env  # noqa: F401
+from biped_slope_env import constants as C
+from biped_slope_env.envs import BipedSlopeEnv, BipedSlopeResidualEnv
+from biped_slope_env.randomization import DEFAULT_RANGES
+from biped_slope_env.wrappers import make_residual_env
+
+IDS = ["BipedSlope-v0", "BipedSlopeResidual-v0"]
+OBS_DIM = {"BipedSlope-v0": C.OBS_SENSOR_DIM, "BipedSlopeResidual-v0": C.OBS_SENSOR_DIM + 3}
+
+
+def _rollout(env, seed, actions):
+    obs, _ = env.reset(seed=seed)
+    out = [obs.copy()]
+    for a in actions:
+        obs, r, term, trunc, _ = env.step(a)
+        out.append(np.append(obs, r))
+        if term or trunc:
+            obs, _ = env.reset()
+            out.append(obs.copy())
+    return out
+
+
+@pytest.mark.parametrize("env_id", IDS)
+def test_unwrapped_is_the_env_with_its_own_spaces(env_id):
+    env = gym.make(env_id)
+    base = env.unwrapped
+    assert isinstance(base, BipedSlopeResidualEnv if env_id == IDS[1] else BipedSlopeEnv)
+    assert base.observation_space.shape == env.observation_space.shape == (OBS_DIM[env_id],)
+    assert base.action_space == env.action_space == gym.spaces.Box(-1.0, 1.0, (6,), np.float32)
+    obs, _ = env.reset(seed=0)
+    assert base.observation_space.contains(obs)
+    env.close()
+
+
+@pytest.mark.parametrize("env_id", IDS)
+def test_checkers_pass(env_id):
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        check_env(gym.make(env_id).unwrapped, skip_render_check=True)
+        sb3_check_env(gym.make(env_id).unwrapped, warn=True)
+
+
+@pytest.mark.parametrize("env_id", IDS)
+@pytest.mark.parametrize("randomization", [None, DEFAULT_RANGES], ids=["nominal", "randomised"])
+def test_seeded_runs_are_identical(env_id, randomization):
+    actions = np.random.default_rng(0).uniform(-1, 1, (150, 6)).astype(np.float32)
+    a = _rollout(gym.make(env_id, randomization=randomization), 7, actions)
+    b = _rollout(gym.make(env_id, randomization=randomization), 7, actions)
+    assert len(a) == len(b) and all(np.array_equal(x, y) for x, y in zip(a, b, strict=True))
+
+
+@pytest.mark.parametrize("env_id", IDS)
+def test_pickled_env_continues_identically(env_id):
+    env = gym.make(env_id).unwrapped
+    env.reset(seed=3)
+    clone = pickle.loads(pickle.dumps(env))
+    assert type(clone) is type(env)
+    actions = np.random.default_rng(1).uniform(-0.5, 0.5, (50, 6))
+    a, b = _rollout(env, 11, actions), _rollout(clone, 11, actions)
+    assert all(np.array_equal(x, y) for x, y in zip(a, b, strict=True))
+
+
+@pytest.mark.parametrize("env_id", IDS)
+@pytest.mark.parametrize(
+    "action",
+    [np.zeros(5), np.zeros(7), np.array(0.1), np.zeros((1, 6)), np.zeros((6, 1))],
+    ids=["short", "long", "scalar", "batched", "column"],
+)
+def test_wrong_action_dimension_raises_like_gymnasium_mujoco(env_id, action):
+    env = gym.make(env_id, disable_env_checker=True)
+    env.reset(seed=0)
+    with pytest.raises(ValueError, match=r"Action dimension mismatch\. Expected \(6,\), found"):
+        env.step(action)
+
+
+@pytest.mark.parametrize("env_id", IDS)
+def test_out_of_bound_actions_act_as_the_bound(env_id):
+    for scale in (1.0, -1.0):
+        envs = [gym.make(env_id).unwrapped for _ in range(2)]
+        obs = [e.reset(seed=5)[0] for e in envs]
+        for _ in range(20):
+            obs = [
+                e.step(a)[0] for e, a in zip(envs, (np.full(6, scale), np.full(6, 3.0 * scale)), strict=True)
+            ]
+            assert np.array_equal(*obs)
+
+
+def test_residual_env_equals_the_wrapper():
+    """The id's env and the ResidualAction wrapper run the same composition, bit for bit."""
+    actions = np.random.default_rng(2).uniform(-1.5, 1.5, (200, 6))
+    for kwargs in ({}, {"residual_scale": 0.0}, {"residual_scale": 1.0, "randomization": DEFAULT_RANGES}):
+        a = _rollout(gym.make("BipedSlopeResidual-v0", **kwargs).unwrapped, 4, actions)
+        b = _rollout(make_residual_env(**kwargs), 4, actions)
+        assert all(np.array_equal(x, y) for x, y in zip(a, b, strict=True))
