@@ -1,0 +1,263 @@
+"""N envs in one process, their physics stepped by a pool of threads.
+
+``mujoco.mj_step`` releases the GIL, so threads that each step their own envs run the physics on
+several cores at once, without the pickling and process wake-ups of a process per env. Each thread
+steps a contiguous block of the envs (every env's ``step`` runs ``mj_step(model, data,
+nstep=frame_skip)`` on its own MjData); while one thread is inside ``mj_step`` another runs the Python
+side of its envs (observation, reward, termination, the residual env's base controller). The calling
+thread steps the first block itself. Every env is the ordinary single env, stepped exactly as it would
+be alone, so env ``i`` seeded ``s`` gives bit-identical observations and rewards to a single env
+seeded ``s`` with the same actions (``tests/test_vector.py``).
+
+- :class:`ThreadedVecEnv`: SB3's ``DummyVecEnv`` (auto-reset with ``terminal_observation`` and
+  ``TimeLimit.truncated`` in the info, seeding ``seed(s)`` -> env ``i`` gets ``s + i``, options,
+  ``get_attr``/``set_attr``/``env_method``) whose ``step`` runs the envs in the thread pool.
+- :class:`BipedSlopeVecEnv`: a ``ThreadedVecEnv`` of ``BipedSlope-v0`` or ``BipedSlopeResidual-v0``.
+- :class:`ThreadedSyncVectorEnv`: Gymnasium's ``SyncVectorEnv`` (its autoreset modes) on the same
+  threads; :func:`make_vector_env` is the ``vector_entry_point`` of both ids, so
+  ``gym.make_vec(id, num_envs=N, vectorization_mode="vector_entry_point", **kwargs)`` returns it.
+"""
+
+from __future__ import annotations
+
+import functools
+import os
+from collections.abc import Callable, Sequence
+from concurrent.futures import ThreadPoolExecutor
+from typing import Any
+
+import gymnasium as gym
+import numpy as np
+from gymnasium.vector import AutoresetMode, SyncVectorEnv
+from gymnasium.vector.utils import concatenate, iterate
+from stable_baselines3.common.vec_env import DummyVecEnv
+from stable_baselines3.common.vec_env.base_vec_env import VecEnvStepReturn
+
+ENV_IDS = ("BipedSlope-v0", "BipedSlopeResidual-v0")
+
+
+def usable_cores() -> int:
+    """The CPU cores this process may run on."""
+    try:
+        return len(os.sched_getaffinity(0))
+    except AttributeError:  # not Linux
+        return os.cpu_count() or 1
+
+
+def _check_int(name: str, value: Any, low: int, high: int | None = None) -> int:
+    if isinstance(value, bool) or not isinstance(value, int | np.integer) or value < low:
+        raise ValueError(f"{name} must be an integer >= {low}, got {value!r}")
+    if high is not None and value > high:
+        raise ValueError(f"{name} must be an integer in [{low}, {high}], got {value!r}")
+    return int(value)
+
+
+def split_blocks(n_envs: int, n_blocks: int) -> list[range]:
+    """Contiguous blocks of env indices, sizes differing by at most one."""
+    q, r = divmod(n_envs, n_blocks)
+    blocks, lo = [], 0
+    for b in range(n_blocks):
+        hi = lo + q + (b < r)
+        blocks.append(range(lo, hi))
+        lo = hi
+    return blocks
+
+
+class EnvThreads:
+    """Runs ``fn(i)`` for every env index ``i``, each block of indices in its own thread.
+
+    ``n_threads`` (default: the usable cores, at most ``n_envs``) threads in all: the calling thread
+    runs the first block, a pool of ``n_threads - 1`` the others.
+    """
+
+    def __init__(self, n_envs: int, n_threads: int | None = None):
+        n_envs = _check_int("num_envs", n_envs, 1)
+        if n_threads is None:
+            n_threads = min(n_envs, usable_cores())
+        self.n_threads = _check_int("n_threads", n_threads, 1, n_envs)
+        self.blocks = split_blocks(n_envs, self.n_threads)
+        self._pool = (
+            ThreadPoolExecutor(self.n_threads - 1, thread_name_prefix="env") if self.n_threads > 1 else None
+        )
+
+    def run(self, fn: Callable[[int], None]) -> None:
+        def block(indices: range) -> None:
+            for i in indices:
+                fn(i)
+
+        if self._pool is None:
+            block(self.blocks[0])
+            return
+        futures = [self._pool.submit(block, b) for b in self.blocks[1:]]
+        try:
+            block(self.blocks[0])
+        finally:
+            for f in futures:
+                f.result()  # re-raises an env's exception here
+
+    def close(self) -> None:
+        if self._pool is not None:
+            self._pool.shutdown(wait=True)
+            self._pool = None
+
+
+class ThreadedVecEnv(DummyVecEnv):
+    """SB3's ``DummyVecEnv`` with ``step`` run by :class:`EnvThreads` (see the module docstring).
+
+    ``ThreadedVecEnv(env_fns, n_threads=None)``: ``env_fns`` as for ``DummyVecEnv``; every env must be
+    independent of the others (its own MjData), which holds for any env made by ``gym.make``.
+    """
+
+    def __init__(self, env_fns: Sequence[Callable[[], gym.Env]], n_threads: int | None = None):
+        env_fns = list(env_fns)
+        self.threads = EnvThreads(len(env_fns), n_threads)
+        super().__init__(env_fns)
+
+    @property
+    def n_threads(self) -> int:
+        return self.threads.n_threads
+
+    def step_wait(self) -> VecEnvStepReturn:
+        envs, actions, infos = self.envs, self.actions, [{}] * self.num_envs
+        rews, dones = self.buf_rews, self.buf_dones
+
+        def step(i: int) -> None:  # DummyVecEnv.step_wait's loop body, env i
+            env = envs[i]
+            obs, rews[i], terminated, truncated, info = env.step(actions[i])
+            dones[i] = done = terminated or truncated
+            info["TimeLimit.truncated"] = truncated and not terminated
+            if done:
+                info["terminal_observation"] = obs
+                obs, self.reset_infos[i] = env.reset()
+            self._save_obs(i, obs)
+            infos[i] = info
+
+        self.threads.run(step)
+        self.buf_infos = infos  # a new list of the envs' new dicts each step: no copy needed
+        return self._obs_from_buf(), np.copy(rews), np.copy(dones), list(infos)
+
+    def close(self) -> None:
+        super().close()
+        self.threads.close()
+
+
+def _check_env_id(env_id: Any) -> str:
+    if env_id not in ENV_IDS:
+        raise ValueError(f"env_id must be one of {ENV_IDS}, got {env_id!r}")
+    return env_id
+
+
+def _env_fns(env_id: str, num_envs: int, max_episode_steps: int | None, env_kwargs: dict[str, Any]):
+    # Without Gymnasium's passive env checker: both ids pass the full checkers (tests/test_gym_api.py).
+    fn = functools.partial(
+        gym.make,
+        _check_env_id(env_id),
+        max_episode_steps=max_episode_steps,
+        disable_env_checker=True,
+        **env_kwargs,
+    )
+    return [fn] * _check_int("num_envs", num_envs, 1)
+
+
+class BipedSlopeVecEnv(ThreadedVecEnv):
+    """``num_envs`` envs of ``env_id`` (``BipedSlope-v0`` or ``BipedSlopeResidual-v0``) in one process.
+
+    ``BipedSlopeVecEnv(num_envs, env_id="BipedSlope-v0", seed=None, n_threads=None,
+    max_episode_steps=None, **env_kwargs)``: each env is ``gym.make(env_id, **env_kwargs)`` (every
+    keyword argument of the id: slopes, randomisation, ``residual_scale`` ...; ``max_episode_steps``
+    defaults to the registration's). ``seed``: env ``i``'s first reset is seeded ``seed + i`` (SB3's
+    ``VecEnv.seed``). ``n_threads``: threads stepping the physics, default the usable cores.
+    """
+
+    def __init__(
+        self,
+        num_envs: int,
+        env_id: str = "BipedSlope-v0",
+        seed: int | None = None,
+        n_threads: int | None = None,
+        max_episode_steps: int | None = None,
+        **env_kwargs: Any,
+    ):
+        if max_episode_steps is not None:
+            _check_int("max_episode_steps", max_episode_steps, 1)
+        if seed is not None:
+            _check_int("seed", seed, 0)
+        super().__init__(_env_fns(env_id, num_envs, max_episode_steps, env_kwargs), n_threads=n_threads)
+        self.env_id = env_id
+        if seed is not None:
+            self.seed(seed)
+
+
+class ThreadedSyncVectorEnv(SyncVectorEnv):
+    """Gymnasium's ``SyncVectorEnv`` with ``step`` run by :class:`EnvThreads`, every autoreset mode.
+
+    ``ThreadedSyncVectorEnv(env_fns, n_threads=None, **sync_vector_env_kwargs)``.
+    """
+
+    def __init__(self, env_fns: Sequence[Callable[[], gym.Env]], n_threads: int | None = None, **kwargs: Any):
+        env_fns = list(env_fns)
+        self.threads = EnvThreads(len(env_fns), n_threads)
+        super().__init__(env_fns, **kwargs)
+
+    def step(self, actions):
+        mode = self.autoreset_mode
+        actions = list(iterate(self.action_space, actions))
+        env_infos: list[dict[str, Any]] = [{}] * self.num_envs
+        final: list[tuple[Any, dict[str, Any]] | None] = [None] * self.num_envs
+        obs, rews, terms, truncs = self._env_obs, self._rewards, self._terminations, self._truncations
+
+        def step(i: int) -> None:  # SyncVectorEnv.step's loop body, env i
+            env = self.envs[i]
+            if mode == AutoresetMode.NEXT_STEP and self._autoreset_envs[i]:
+                obs[i], env_infos[i] = env.reset()
+                rews[i], terms[i], truncs[i] = 0.0, False, False
+                return
+            if mode == AutoresetMode.DISABLED and self._autoreset_envs[i]:
+                raise RuntimeError(f"env {i} is done: reset it before stepping (autoreset mode DISABLED)")
+            obs[i], rews[i], terms[i], truncs[i], env_infos[i] = env.step(actions[i])
+            if mode == AutoresetMode.SAME_STEP and (terms[i] or truncs[i]):
+                final[i] = (obs[i], env_infos[i])
+                obs[i], env_infos[i] = env.reset()
+
+        self.threads.run(step)
+        infos: dict[str, Any] = {}
+        for i in range(self.num_envs):  # merged in env order, as SyncVectorEnv does
+            if final[i] is not None:
+                infos = self._add_info(infos, {"final_obs": final[i][0], "final_info": final[i][1]}, i)
+            infos = self._add_info(infos, env_infos[i], i)
+        self._observations = concatenate(self.single_observation_space, obs, self._observations)
+        self._autoreset_envs = np.logical_or(terms, truncs)
+        return (
+            self._observations.copy() if self.copy else self._observations,
+            np.copy(rews),
+            np.copy(terms),
+            np.copy(truncs),
+            infos,
+        )
+
+    def close_extras(self, **kwargs: Any) -> None:
+        super().close_extras(**kwargs)
+        self.threads.close()
+
+
+def make_vector_env(
+    env_id: str,
+    num_envs: int = 1,
+    n_threads: int | None = None,
+    max_episode_steps: int | None = None,
+    autoreset_mode: str | AutoresetMode = AutoresetMode.NEXT_STEP,
+    **env_kwargs: Any,
+) -> ThreadedSyncVectorEnv:
+    """``num_envs`` envs of ``env_id`` as a Gymnasium ``VectorEnv`` (:class:`ThreadedSyncVectorEnv`)."""
+    fns = _env_fns(env_id, num_envs, max_episode_steps, env_kwargs)
+    try:
+        autoreset_mode = AutoresetMode(autoreset_mode)
+    except ValueError:
+        allowed = [m.value for m in AutoresetMode]
+        raise ValueError(f"autoreset_mode must be one of {allowed}, got {autoreset_mode!r}") from None
+    return ThreadedSyncVectorEnv(fns, n_threads=n_threads, autoreset_mode=autoreset_mode)
+
+
+# The vector entry points of the two ids (biped_slope_env/__init__.py registers them).
+make_biped_slope_vector_env = functools.partial(make_vector_env, "BipedSlope-v0")
+make_biped_slope_residual_vector_env = functools.partial(make_vector_env, "BipedSlopeResidual-v0")
