@@ -24,6 +24,10 @@ import yaml
 
 ENV_IDS = ("BipedSlope-v0", "BipedSlopeResidual-v0")
 ACTIVATIONS = ("tanh", "relu", "elu", "leaky_relu")
+# How the training envs run (biped_slope_env.experiments.train.make_vec_env): "threaded" (one process,
+# physics in threads: biped_slope_env.vector), "subproc" (SB3 SubprocVecEnv), "dummy" (one thread);
+# "batched" (the retired BatchedSubprocVecEnv) still loads, as "threaded", for one release.
+VEC_ENVS = ("threaded", "subproc", "dummy", "batched")
 RESIDUAL_ONLY_KWARGS = ("residual_scale", "base_policy")
 # Env kwargs that make no sense in a training config (rendering of the workers).
 FORBIDDEN_ENV_KWARGS = ("render_mode", "width", "height", "camera_name", "camera_id", "default_camera_config")
@@ -62,7 +66,7 @@ DEFAULTS: dict[str, Any] = {
     },
     "normalize": {"norm_obs": True, "norm_reward": True, "clip_obs": 10.0, "clip_reward": 10.0},
     "n_envs": 2,
-    "vec_env": "subproc",
+    "vec_env": "threaded",
     "n_timesteps": 1_000_000,
     "seed": 0,
     "checkpoint_freq": 100_000,
@@ -229,7 +233,7 @@ SCHEMA: dict[str, Any] = {
         "clip_reward": _float(0.0, lo_open=True),
     },
     "n_envs": _int(1),
-    "vec_env": _choice("subproc", "batched", "dummy"),
+    "vec_env": _choice(*VEC_ENVS),
     "n_timesteps": _int(1),
     "seed": _int(0),
     "checkpoint_freq": _int(1),

@@ -11,7 +11,8 @@ seeded ``s`` with the same actions (``tests/test_vector.py``).
 
 - :class:`ThreadedVecEnv`: SB3's ``DummyVecEnv`` (auto-reset with ``terminal_observation`` and
   ``TimeLimit.truncated`` in the info, seeding ``seed(s)`` -> env ``i`` gets ``s + i``, options,
-  ``get_attr``/``set_attr``/``env_method``) whose ``step`` runs the envs in the thread pool.
+  ``get_attr``/``set_attr``/``env_method``; rewards in float64, as ``SubprocVecEnv`` gives them) whose
+  ``step`` runs the envs in the thread pool.
 - :class:`BipedSlopeVecEnv`: a ``ThreadedVecEnv`` of ``BipedSlope-v0`` or ``BipedSlopeResidual-v0``.
 - :class:`ThreadedSyncVectorEnv`: Gymnasium's ``SyncVectorEnv`` (its autoreset modes) on the same
   threads; :func:`make_vector_env` is the ``vector_entry_point`` of both ids, so
@@ -112,6 +113,9 @@ class ThreadedVecEnv(DummyVecEnv):
         env_fns = list(env_fns)
         self.threads = EnvThreads(len(env_fns), n_threads)
         super().__init__(env_fns)
+        # The rewards as the envs return them (float64, as SubprocVecEnv stacks them; DummyVecEnv rounds
+        # them to float32): a run on it is the same run as on SubprocVecEnv.
+        self.buf_rews = np.zeros(self.num_envs, dtype=np.float64)
 
     @property
     def n_threads(self) -> int:

@@ -30,7 +30,7 @@ hyperparameters:
   max_grad_norm: 0.5
 normalize: {norm_obs: true, norm_reward: true, clip_obs: 10.0, clip_reward: 10.0}
 n_envs: 8                        # 8 envs: measured faster than 2 on the 2 cores
-vec_env: batched                 # 2 worker processes (one per core) of 4 envs: the same run as subproc, faster
+vec_env: threaded                # one process, the physics of the 8 envs in one thread per core: the same run as subproc
 n_timesteps: !!float 1e6         # <= 30 min wall on the 2-core machine (see models/*/README.md)
 seed: 0
 checkpoint_freq: 100000

@@ -130,7 +130,7 @@ def test_resume_continues_the_step_count(smoke_run, tmp_path):
     shutil.copytree(smoke_run, run)
     ckpt = latest_checkpoint(run)
     count0 = vecnormalize_count(ckpt.vecnormalize_path)
-    # vec_env=batched: the same envs in BatchedSubprocVecEnv workers (resuming may change how envs run).
+    # vec_env=threaded: the same envs in one process, physics in threads (resuming may change how envs run).
     r = cli(
         "train",
         "--resume",
@@ -138,7 +138,7 @@ def test_resume_continues_the_step_count(smoke_run, tmp_path):
         "--runs-dir",
         tmp_path / "runs",
         f"n_timesteps={SMOKE_STEPS + 128}",
-        "vec_env=batched",
+        "vec_env=threaded",
         cwd=tmp_path,
     )
     assert r.returncode == 0, r.stderr
@@ -327,9 +327,9 @@ def test_export_writes_a_model_folder_with_its_readme(smoke_run, tmp_path):
     assert SavedPolicy(out).env_id == "BipedSlopeResidual-v0"
 
 
-def test_batched_workers_train_the_same_model_as_subproc(smoke_run, tmp_path):
+def test_threaded_envs_train_the_same_model_as_subproc(smoke_run, tmp_path):
     # vec_env says how the envs run, not what they compute: the smoke run (subproc) again on
-    # BatchedSubprocVecEnv gives the same weights, bit for bit.
+    # ThreadedVecEnv gives the same weights, bit for bit.
     import torch
     from stable_baselines3 import PPO
 
@@ -340,11 +340,11 @@ def test_batched_workers_train_the_same_model_as_subproc(smoke_run, tmp_path):
         "--runs-dir",
         tmp_path / "runs",
         "--run-name",
-        "batched",
-        "vec_env=batched",
+        "threaded",
+        "vec_env=threaded",
         cwd=tmp_path,
     )
     assert r.returncode == 0, r.stderr
     a = PPO.load(smoke_run / "model.zip").policy.state_dict()
-    b = PPO.load(tmp_path / "runs" / "batched" / "model.zip").policy.state_dict()
+    b = PPO.load(tmp_path / "runs" / "threaded" / "model.zip").policy.state_dict()
     assert a.keys() == b.keys() and all(torch.equal(a[k], b[k]) for k in a)

@@ -1,4 +1,4 @@
-"""BatchedSubprocVecEnv: the same run as SB3's SubprocVecEnv on the same seeds, and its API."""
+"""The deprecated BatchedSubprocVecEnv (a ThreadedVecEnv now): the same run as SubprocVecEnv; its API."""
 
 from __future__ import annotations
 
@@ -50,10 +50,11 @@ def test_same_run_as_subproc_vec_env():
         expected = _run(ref)
     finally:
         ref.close()
-    venv = BatchedSubprocVecEnv(fns, n_workers=2)
+    with pytest.warns(DeprecationWarning, match="ThreadedVecEnv"):
+        venv = BatchedSubprocVecEnv(fns, n_workers=2)
     try:
         got = _run(venv)
-        assert venv.n_workers == 2 and venv.num_envs == 5
+        assert venv.n_threads == 2 and venv.num_envs == 5
         # The API with indices, across the two workers, in the order asked for.
         assert venv.get_attr("dt") == [0.01] * 5
         venv.env_method("reset", indices=[4, 1], seed=3)

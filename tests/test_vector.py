@@ -79,7 +79,7 @@ def test_env_i_is_the_single_env_seeded_s_plus_i(env_id, kwargs):
         assert np.array_equal(obs0[i], ref_obs0)
         for (o, r, d, infos), (ro, rr, rd, rterm) in zip(got, ref, strict=True):
             assert np.array_equal(o[i], ro)
-            assert r[i] == np.float32(rr)  # SB3 VecEnvs hold rewards as float32
+            assert r[i] == rr and r.dtype == np.float64
             assert d[i] == rd
             if rd:
                 resets += 1
@@ -97,7 +97,7 @@ def test_same_run_as_dummy_vec_env():
         out = [venv.reset()]
         for a in _actions(4, seed=1):
             o, r, d, infos = venv.step(a)
-            out += [o, r, d, infos]
+            out += [o, r.astype(np.float32), d, infos]  # DummyVecEnv rounds rewards to float32
             out += [
                 (k, i["terminal_observation"], i["TimeLimit.truncated"]) for k, i in enumerate(infos) if d[k]
             ]

@@ -32,6 +32,7 @@ import platform
 import shutil
 import sys
 import time
+import warnings
 from pathlib import Path
 from typing import Any
 
@@ -101,18 +102,25 @@ def build_env(
 def make_vec_env(cfg: dict[str, Any], curriculum_ranges=None):
     from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv
 
+    from biped_slope_env.vector import ThreadedVecEnv, usable_cores
+
     fn = functools.partial(
         build_env, cfg["env_id"], cfg["env_kwargs"], cfg["max_episode_steps"], curriculum_ranges
     )
     fns = [fn] * cfg["n_envs"]
-    if cfg["vec_env"] == "subproc" and cfg["n_envs"] > 1:
+    kind = cfg["vec_env"]
+    if kind == "batched":
+        warnings.warn(
+            "vec_env: batched (BatchedSubprocVecEnv) is retired; running vec_env: threaded, the same run",
+            DeprecationWarning,
+            stacklevel=2,
+        )
+        kind = "threaded"
+    if kind == "subproc" and cfg["n_envs"] > 1:
         return SubprocVecEnv(fns, start_method="forkserver")
-    if cfg["vec_env"] == "batched" and cfg["n_envs"] > 1:
-        # One worker process per core, each stepping a block of the envs (the same run as subproc).
-        from biped_slope_env.training.vec_env import BatchedSubprocVecEnv
-
-        workers = max(1, min(cfg["n_envs"], os.cpu_count() or 1))
-        return BatchedSubprocVecEnv(fns, n_workers=workers, start_method="forkserver")
+    if kind == "threaded" and cfg["n_envs"] > 1:
+        # One process, the physics of the envs in one thread per core (the same run as subproc).
+        return ThreadedVecEnv(fns, n_threads=min(cfg["n_envs"], usable_cores()))
     return DummyVecEnv(fns)
 
 
