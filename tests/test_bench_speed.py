@@ -58,24 +58,36 @@ def test_bench_speed_smoke(tmp_path):
             _check_loop(name, loops[name])
     assert res["raw_mj_step_per_s"]["standing"] > 0
 
-    for kind in ("subproc", "async", "batched"):
+    for kind in ("subproc", "async"):
         w = res["workers"][kind]
         assert w["1"]["env_steps_per_s"] > 0 and w["2"]["env_steps_per_s"] > 0 and w["ratio_2_over_1"] > 0
         assert all(p > 0 for p in w["2"]["worker_peak_rss_mb"])
-    ppo = res["ppo"]
-    assert ppo["env_steps"] == 32 * ppo["n_envs"]
-    assert ppo["env_steps_per_s"] > 0 and ppo["wall_s"] > 0 and ppo["collect_env_steps_per_s"] > 0
+    vec = res["vector"]
+    for case in ("zero_action", "cop_gait_in_env", "cop_gait_batched_predict", "zero_action_one_thread"):
+        r = vec[case]
+        assert isinstance(r, dict), f"{case}: {r}"
+        assert r["n_envs"] == 16 and r["env_steps_per_s"] > 0 and r["raw_control_steps_per_s_one_thread"] > 0
+        assert r["physical_limit_env_steps_per_s"] == pytest.approx(
+            r["cores"] * r["raw_control_steps_per_s_one_thread"]
+        )
+        assert 0 < r["fraction_of_limit"] < 2.0
+    assert vec["zero_action_one_thread"]["n_threads"] == 1 and vec["thread_scaling"] > 0
+    for ppo, env_id in ((res["ppo"], "BipedSlopeResidual-v0"), (res["ppo_walker2d"], "Walker2d-v5")):
+        assert ppo["env_id"] == env_id and ppo["env_steps"] == 32 * ppo["n_envs"]
+        assert ppo["env_steps_per_s"] > 0 and ppo["wall_s"] > 0 and ppo["collect_env_steps_per_s"] > 0
     assert res["memory"]["rss_mb_per_env"] > 0
     assert set(res["targets"]) == {
         "fraction_in_physics_with_cop_walking",
         "overhead_us_with_cop_walking",
         "worker_scaling_2_over_1_subproc",
-        "worker_scaling_2_over_1_batched",
         "ppo_env_steps_per_s",
+        "vector_zero_action_fraction_of_limit",
+        "vector_cop_gait_fraction_of_limit",
+        "ppo_residual_over_walker2d",
     }
     text = md.read_text()
     assert "| zero_action | 100 |" in text and "walker2d_v5" in text and "| subproc |" in text
-    assert "| batched (4 envs per worker) |" in text
+    assert "| zero_action | BipedSlope-v0 | zero |" in text and "| Walker2d-v5 | 8 envs DummyVecEnv |" in text
 
 
 @pytest.mark.parametrize(

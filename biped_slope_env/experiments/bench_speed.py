@@ -19,13 +19,23 @@ One run measures, on this machine and in this process:
   given alone. ``cpu_fraction_of_raw`` and ``cpu_overhead_us`` are the same from the thread's CPU
   time per block: on a machine whose cores other jobs keep busy, wall-clock blocks include time spent
   descheduled, CPU time does not.
+- **Vector env** (``vector``): env steps/s of ``BipedSlopeVecEnv`` (``VECTOR_ENVS`` envs in one
+  process, the physics in one thread per usable core) against the physical limit, ``cores x raw
+  single-thread control steps/s`` (``mj_step(nstep=frame_skip)``). The raw rate is measured in the same
+  run, after each timed block, on copies of the envs' states at the end of the block (each stepped
+  ``RAW_STEPS`` control steps on one thread with its last control), so the load of a shared machine hits
+  both sides alike. Cases: zero action; the CoP gait in the loop (``BipedSlopeResidual-v0`` at zero
+  residual: the gait runs in each env's step, in the env's thread, bit for bit the gait on
+  ``BipedSlope-v0``); the CoP gait as one batched ``CoPWalkingPolicy.predict`` on all the observations
+  in the calling thread; zero action on one thread (the thread scaling).
 - **Workers** (``workers``): total env steps/s of SB3's ``SubprocVecEnv`` and Gymnasium's
-  ``AsyncVectorEnv`` with 1 and 2 worker processes (one env each), and of this package's
-  ``BatchedSubprocVecEnv`` with 1 and 2 workers of ``ENVS_PER_BATCHED_WORKER`` envs each (zero actions,
-  autoreset), and the ratios.
-- **PPO** (``ppo``): env steps/s of ``model.learn`` for the residual config
-  (``configs/ppo_residual.yaml``, built by ``biped-slope train``'s own functions) over ``PPO_ROLLOUTS``
-  rollouts, with the time split into collection and update.
+  ``AsyncVectorEnv`` with 1 and 2 worker processes (one env each, zero actions, autoreset), and the
+  ratios.
+- **PPO** (``ppo``, ``ppo_walker2d``): env steps/s of ``model.learn`` for the residual config
+  (``configs/ppo_residual.yaml``, built by ``biped-slope train``'s own functions, on its ``vec_env``)
+  over ``PPO_ROLLOUTS`` rollouts, with the time split into collection and update; and the same PPO (the
+  same config and hyperparameters, built the same way) on Gymnasium's ``Walker2d-v5`` in SB3's
+  ``DummyVecEnv``, as the peer.
 - **Memory** (``memory``): RSS growth per env created in this process, and the peak RSS of each
   worker process.
 
@@ -50,8 +60,9 @@ from typing import Any
 
 import numpy as np
 
-WORKER_KINDS = ("subproc", "async", "batched")
-ENVS_PER_BATCHED_WORKER = 4  # BatchedSubprocVecEnv: 1 worker x 4 envs against 2 workers x 4 envs
+WORKER_KINDS = ("subproc", "async")
+VECTOR_ENVS = 16  # envs of the BipedSlopeVecEnv measured
+RAW_STEPS = 5  # control steps of bare mj_step per env copy after each vector block (the raw rate)
 BLOCK = 50  # control steps per timed block (each followed by the raw replay of its states)
 MIN_BLOCKS = 3  # timed blocks per loop at the least (after one untimed warm-up block)
 PPO_ROLLOUTS = 2
@@ -63,6 +74,9 @@ TARGETS = {
     "overhead_above_walker2d_us": 15.0,
     "worker_scaling_2_over_1": 1.7,
     "ppo_env_steps_per_s": 3000.0,
+    "vector_zero_action_fraction_of_limit": 0.75,
+    "vector_cop_gait_fraction_of_limit": 0.6,
+    "ppo_residual_over_walker2d": 1.2,
 }
 
 
@@ -332,8 +346,7 @@ def _worker_peaks(processes) -> list[float]:
 def measure_workers(
     kind: str, n: int, seconds: float, env_id: str = "BipedSlope-v0", start_method: str | None = None
 ) -> dict[str, Any]:
-    """Env steps/s of ``n`` worker processes (``kind`` "subproc": SB3, "async": Gymnasium, "batched":
-    BatchedSubprocVecEnv with ``ENVS_PER_BATCHED_WORKER`` envs per worker).
+    """Env steps/s of ``n`` worker processes (``kind`` "subproc": SB3, "async": Gymnasium).
 
     ``start_method`` of the processes (multiprocessing's): None for each library's default (SB3:
     forkserver, as ``biped-slope train`` uses; Gymnasium: the platform's).
@@ -351,18 +364,6 @@ def measure_workers(
             venv.step(actions)
 
         processes = venv.processes
-    elif kind == "batched":
-        from biped_slope_env.training.vec_env import BatchedSubprocVecEnv
-
-        venv = BatchedSubprocVecEnv(fns * ENVS_PER_BATCHED_WORKER, n_workers=n, start_method=start_method)
-        venv.seed(SEED)
-        venv.reset()
-        actions = np.zeros((venv.num_envs, *venv.action_space.shape), dtype=venv.action_space.dtype)
-
-        def step():
-            venv.step(actions)
-
-        processes = venv.processes
     elif kind == "async":
         from gymnasium.vector import AsyncVectorEnv
 
@@ -375,7 +376,7 @@ def measure_workers(
 
         processes = venv.processes
     else:
-        raise ValueError(f"kind must be 'subproc', 'async' or 'batched', got {kind!r}")
+        raise ValueError(f"kind must be one of {WORKER_KINDS}, got {kind!r}")
     try:
         for _ in range(20):
             step()
@@ -409,11 +410,120 @@ def _workers(seconds: float, start_method: str | None) -> dict[str, Any]:
     return out
 
 
+# --- vector env ------------------------------------------------------------------------------------
+def measure_vector(
+    seconds: float,
+    env_id: str = "BipedSlope-v0",
+    n_envs: int = VECTOR_ENVS,
+    n_threads: int | None = None,
+    batched_cop: bool = False,
+    **env_kwargs: Any,
+) -> dict[str, Any]:
+    """Env steps/s of ``BipedSlopeVecEnv(n_envs, env_id)`` against the physical limit (module docstring).
+
+    Zero actions, or with ``batched_cop`` the actions of one ``CoPWalkingPolicy.predict`` on all the
+    observations (``episode_start`` from the dones). Medians over blocks of ``BLOCK`` vector steps.
+    """
+    import mujoco
+
+    from biped_slope_env.vector import BipedSlopeVecEnv, usable_cores
+
+    venv = BipedSlopeVecEnv(n_envs, env_id=env_id, seed=SEED, n_threads=n_threads, **env_kwargs)
+    try:
+        obs = venv.reset()
+        zero = np.zeros((n_envs, *venv.action_space.shape), dtype=venv.action_space.dtype)
+        starts = np.ones(n_envs, dtype=bool)
+        if batched_cop:
+            from biped_slope_env.policies.cop_walking import CoPWalkingPolicy
+
+            policy = CoPWalkingPolicy(venv)
+        models, datas = venv.get_attr("model"), venv.get_attr("data")
+        frame_skip = int(venv.get_attr("frame_skip")[0])
+        spec = int(mujoco.mjtState.mjSTATE_INTEGRATION)
+        replays = [mujoco.MjData(m) for m in models]
+        state = [np.empty(mujoco.mj_stateSize(m, spec)) for m in models]
+        resets, rates, raw_rates, pc = 0, [], [], time.perf_counter
+        t_end = pc() + seconds
+        n_blocks = 0
+        while n_blocks <= MIN_BLOCKS or pc() < t_end:
+            t0 = pc()
+            for _ in range(BLOCK):
+                actions = policy.predict(obs, episode_start=starts)[0] if batched_cop else zero
+                obs, _, starts, _ = venv.step(actions)
+                resets += int(starts.sum())
+            t_vec = pc() - t0
+            for m, d, r, st in zip(models, datas, replays, state, strict=True):
+                mujoco.mj_getState(m, d, st, spec)
+                mujoco.mj_setState(m, r, st, spec)
+            t0 = pc()
+            for m, r in zip(models, replays, strict=True):
+                for _ in range(RAW_STEPS):
+                    mujoco.mj_step(m, r, nstep=frame_skip)
+            t_raw = pc() - t0
+            if n_blocks > 0:  # the first block warms the caches up
+                rates.append(n_envs * BLOCK / t_vec)
+                raw_rates.append(n_envs * RAW_STEPS / t_raw)
+            n_blocks += 1
+        threads = venv.n_threads
+    finally:
+        venv.close()
+    cores = usable_cores()
+    ratios = [v / (cores * r) for v, r in zip(rates, raw_rates, strict=True)]
+    return {
+        "env_id": env_id,
+        "env_kwargs": env_kwargs,
+        "n_envs": n_envs,
+        "n_threads": threads,
+        "actions": "CoPWalkingPolicy.predict, batched" if batched_cop else "zero",
+        "cores": cores,
+        "frame_skip": frame_skip,
+        "blocks": len(rates),
+        "resets": resets,
+        "env_steps_per_s": statistics.median(rates),
+        "raw_control_steps_per_s_one_thread": statistics.median(raw_rates),
+        "physical_limit_env_steps_per_s": cores * statistics.median(raw_rates),
+        "fraction_of_limit": statistics.median(ratios),
+    }
+
+
+VECTOR_CASES: dict[str, dict[str, Any]] = {
+    "zero_action": {},
+    "cop_gait_in_env": {"env_id": "BipedSlopeResidual-v0", "residual_scale": 0.0},
+    "cop_gait_batched_predict": {"batched_cop": True},
+    "zero_action_one_thread": {"n_threads": 1},
+}
+
+
+def _vector(seconds: float) -> dict[str, Any]:
+    out: dict[str, Any] = {}
+    for name, kwargs in VECTOR_CASES.items():
+        try:
+            out[name] = measure_vector(seconds, **kwargs)
+        except Exception as exc:
+            out[name] = _not_available(exc)
+    zero, one = out.get("zero_action"), out.get("zero_action_one_thread")
+    if isinstance(zero, dict) and isinstance(one, dict):
+        out["thread_scaling"] = zero["env_steps_per_s"] / one["env_steps_per_s"]
+    return out
+
+
 # --- PPO -------------------------------------------------------------------------------------------
+def _walker2d_vec_env(n_envs: int):
+    """The PPO peer's envs: Gymnasium's Walker2d-v5 in SB3's DummyVecEnv."""
+    import gymnasium as gym
+    from stable_baselines3.common.vec_env import DummyVecEnv
+
+    return DummyVecEnv([functools.partial(gym.make, "Walker2d-v5")] * n_envs)
+
+
 def measure_ppo(
-    config: str | Path, overrides: list[str], rollouts: int = PPO_ROLLOUTS
+    config: str | Path, overrides: list[str], rollouts: int = PPO_ROLLOUTS, walker2d: bool = False
 ) -> dict[str, Any] | str:
-    """Env steps/s of ``model.learn`` for the config, over ``rollouts`` whole rollouts."""
+    """Env steps/s of ``model.learn`` for the config, over ``rollouts`` whole rollouts.
+
+    ``walker2d``: the same PPO (config, hyperparameters, normalisation, seed) on Walker2d-v5 in a
+    DummyVecEnv of the config's ``n_envs`` instead of the config's env.
+    """
     try:
         import torch
         from stable_baselines3.common.callbacks import BaseCallback
@@ -440,7 +550,10 @@ def measure_ppo(
             return True
 
     torch.set_num_threads(int(cfg.get("torch_threads", 1)))
-    venv = make_vec_env(cfg)
+    try:
+        venv = _walker2d_vec_env(cfg["n_envs"]) if walker2d else make_vec_env(cfg)
+    except Exception as exc:
+        return _not_available(exc)
     try:
         with tempfile.TemporaryDirectory() as run_dir:
             model, venv = build_model(cfg, Path(run_dir), venv)
@@ -455,10 +568,10 @@ def measure_ppo(
     return {
         "config": str(config),
         "overrides": list(overrides),
-        "env_id": cfg["env_id"],
-        "env_kwargs": cfg["env_kwargs"],
+        "env_id": "Walker2d-v5" if walker2d else cfg["env_id"],
+        "env_kwargs": {} if walker2d else cfg["env_kwargs"],
         "n_envs": cfg["n_envs"],
-        "vec_env": cfg["vec_env"],
+        "vec_env": "DummyVecEnv" if walker2d else cfg["vec_env"],
         "n_steps": cfg["hyperparameters"]["n_steps"],
         "n_epochs": cfg["hyperparameters"]["n_epochs"],
         "batch_size": cfg["hyperparameters"]["batch_size"],
@@ -540,11 +653,21 @@ def _targets(res: dict[str, Any]) -> dict[str, Any]:
         sub["ratio_2_over_1"] if isinstance(sub, dict) else None,
         TARGETS["worker_scaling_2_over_1"],
     )
-    bat = res["workers"].get("batched")
+    vec = res["vector"]
+    for case, name in (("zero_action", "vector_zero_action"), ("cop_gait_in_env", "vector_cop_gait")):
+        r = vec.get(case)
+        check(
+            f"{name}_fraction_of_limit",
+            r["fraction_of_limit"] if isinstance(r, dict) else None,
+            TARGETS[f"{name}_fraction_of_limit"],
+        )
+    ppo, walker_ppo = res["ppo"], res["ppo_walker2d"]
     check(
-        "worker_scaling_2_over_1_batched",
-        bat["ratio_2_over_1"] if isinstance(bat, dict) else None,
-        TARGETS["worker_scaling_2_over_1"],
+        "ppo_residual_over_walker2d",
+        ppo["env_steps_per_s"] / walker_ppo["env_steps_per_s"]
+        if isinstance(ppo, dict) and isinstance(walker_ppo, dict)
+        else None,
+        TARGETS["ppo_residual_over_walker2d"],
     )
     ppo = res["ppo"]
     check(
@@ -596,6 +719,36 @@ def _fmt(v: Any, nd: int = 1) -> str:
     return str(v)
 
 
+def _vector_markdown(vec: dict[str, Any]) -> list[str]:
+    lines = [
+        "",
+        f"Vector env (`BipedSlopeVecEnv`, {VECTOR_ENVS} envs in one process), env steps/s against the "
+        "physical limit = cores x raw single-thread control steps/s (`mj_step(nstep=frame_skip)`, measured "
+        "after each block on copies of the envs' states):",
+        "",
+        "| case | env | actions | threads | env steps/s | raw control steps/s (1 thread) | cores | limit "
+        "| fraction of limit |",
+        "|---|---|---|---|---|---|---|---|---|",
+    ]
+    for name in VECTOR_CASES:
+        r = vec.get(name)
+        if not isinstance(r, dict):
+            lines.append(f"| {name} | {r} |" + " |" * 7)
+            continue
+        env = r["env_id"] + (f" {r['env_kwargs']}" if r["env_kwargs"] else "")
+        lines.append(
+            f"| {name} | {env} | {r['actions']} | {r['n_threads']} | {_fmt(r['env_steps_per_s'], 0)} | "
+            f"{_fmt(r['raw_control_steps_per_s_one_thread'], 0)} | {r['cores']} | "
+            f"{_fmt(r['physical_limit_env_steps_per_s'], 0)} | {_fmt(r['fraction_of_limit'], 3)} |"
+        )
+    if "thread_scaling" in vec:
+        lines += [
+            "",
+            f"Thread scaling (zero action, all threads over one): {_fmt(vec['thread_scaling'], 2)}.",
+        ]
+    return lines
+
+
 def to_markdown(res: dict[str, Any]) -> str:
     """The result as markdown tables."""
     lines = [
@@ -637,7 +790,7 @@ def to_markdown(res: dict[str, Any]) -> str:
         "",
         "| vec env | 1 worker | 2 workers | 2 / 1 |",
     ]
-    notes = {"batched": f"batched ({ENVS_PER_BATCHED_WORKER} envs per worker)"}
+    notes: dict[str, str] = {}
     lines.append("|---|---|---|---|")
     for kind in WORKER_KINDS:
         w = res["workers"].get(kind)
@@ -649,23 +802,31 @@ def to_markdown(res: dict[str, Any]) -> str:
             )
         else:
             lines.append(f"| {kind} | {w} | | |")
+    lines += _vector_markdown(res["vector"])
+    lines += ["", "PPO training throughput (the same config and hyperparameters on both envs):", ""]
+    lines += [
+        "| env | vec env | env steps | wall s | env steps/s | collection env steps/s "
+        "| update s per rollout |",
+        "|---|---|---|---|---|---|---|",
+    ]
+    for ppo in (res["ppo"], res["ppo_walker2d"]):
+        if isinstance(ppo, dict):
+            lines.append(
+                f"| {ppo['env_id']} | {ppo['n_envs']} envs {ppo['vec_env']} | {ppo['env_steps']} | "
+                f"{_fmt(ppo['wall_s'], 2)} | {_fmt(ppo['env_steps_per_s'], 0)} | "
+                f"{_fmt(ppo['collect_env_steps_per_s'], 0)} | {_fmt(ppo['update_s_per_rollout'], 2)} |"
+            )
+        else:
+            lines.append(f"| {ppo} | | | | | | |")
     ppo = res["ppo"]
-    lines += ["", "PPO training throughput:", ""]
     if isinstance(ppo, dict):
         lines += [
-            f"`{ppo['config']}` ({ppo['env_id']}, {ppo['env_kwargs']}, "
-            f"{ppo['n_envs']} envs {ppo['vec_env']}, "
-            f"n_steps {ppo['n_steps']}, n_epochs {ppo['n_epochs']}, batch {ppo['batch_size']}"
-            + (f"; overrides {', '.join(ppo['overrides'])}" if ppo["overrides"] else "")
-            + "):",
             "",
-            "| env steps | wall s | env steps/s | collection env steps/s | update s per rollout |",
-            "|---|---|---|---|---|",
-            f"| {ppo['env_steps']} | {_fmt(ppo['wall_s'], 2)} | {_fmt(ppo['env_steps_per_s'], 0)} | "
-            f"{_fmt(ppo['collect_env_steps_per_s'], 0)} | {_fmt(ppo['update_s_per_rollout'], 2)} |",
+            f"`{ppo['config']}` ({ppo['env_kwargs']}, n_steps {ppo['n_steps']}, n_epochs {ppo['n_epochs']}, "
+            f"batch {ppo['batch_size']}"
+            + (f"; overrides {', '.join(ppo['overrides'])}" if ppo["overrides"] else "")
+            + ").",
         ]
-    else:
-        lines.append(ppo)
     mem = res["memory"]
     sub = res["workers"].get("subproc")
     peaks = sub["2"]["worker_peak_rss_mb"] if isinstance(sub, dict) else []
@@ -735,8 +896,10 @@ def bench_speed(
         "walking": walk["raw_physics_steps_per_s"] if isinstance(walk, dict) else walk,
     }
     res["controller_us_per_call"] = {"cop_walking": walk["controller_us"] if isinstance(walk, dict) else walk}
+    res["vector"] = _vector(seconds)
     res["workers"] = _workers(seconds, start_method)
     res["ppo"] = measure_ppo(config, list(ppo_overrides), ppo_rollouts)
+    res["ppo_walker2d"] = measure_ppo(config, list(ppo_overrides), ppo_rollouts, walker2d=True)
     res["targets"] = _targets(res)
     res["load_average_at_end"] = _load()
 
