@@ -70,7 +70,8 @@ def test_bench_speed_smoke(tmp_path):
         assert r["physical_limit_env_steps_per_s"] == pytest.approx(
             r["cores"] * r["raw_control_steps_per_s_one_thread"]
         )
-        assert 0 < r["fraction_of_limit"] < 2.0
+        assert 0 < r["fraction_of_limit"] < 2.0 and 0 < r["cpu_fraction_of_limit"] < 2.0
+        assert r["cpu_us_per_env_step"] > 0 and 0 < r["cores_in_use"] <= r["n_threads"] + 0.5
     assert vec["zero_action_one_thread"]["n_threads"] == 1 and vec["thread_scaling"] > 0
     for ppo, env_id in ((res["ppo"], "BipedSlopeResidual-v0"), (res["ppo_walker2d"], "Walker2d-v5")):
         assert ppo["env_id"] == env_id and ppo["env_steps"] == 32 * ppo["n_envs"]

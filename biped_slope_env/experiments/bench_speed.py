@@ -442,33 +442,35 @@ def measure_vector(
         spec = int(mujoco.mjtState.mjSTATE_INTEGRATION)
         replays = [mujoco.MjData(m) for m in models]
         state = [np.empty(mujoco.mj_stateSize(m, spec)) for m in models]
-        resets, rates, raw_rates, pc = 0, [], [], time.perf_counter
+        resets, rows, pc, cpu, thread_cpu = 0, [], time.perf_counter, time.process_time, time.thread_time
         t_end = pc() + seconds
         n_blocks = 0
         while n_blocks <= MIN_BLOCKS or pc() < t_end:
-            t0 = pc()
+            t0, c0 = pc(), cpu()
             for _ in range(BLOCK):
                 actions = policy.predict(obs, episode_start=starts)[0] if batched_cop else zero
                 obs, _, starts, _ = venv.step(actions)
                 resets += int(starts.sum())
-            t_vec = pc() - t0
+            t_vec, c_vec = pc() - t0, cpu() - c0
             for m, d, r, st in zip(models, datas, replays, state, strict=True):
                 mujoco.mj_getState(m, d, st, spec)
                 mujoco.mj_setState(m, r, st, spec)
-            t0 = pc()
+            t0, c0 = pc(), thread_cpu()
             for m, r in zip(models, replays, strict=True):
                 for _ in range(RAW_STEPS):
                     mujoco.mj_step(m, r, nstep=frame_skip)
-            t_raw = pc() - t0
+            t_raw, c_raw = pc() - t0, thread_cpu() - c0
             if n_blocks > 0:  # the first block warms the caches up
-                rates.append(n_envs * BLOCK / t_vec)
-                raw_rates.append(n_envs * RAW_STEPS / t_raw)
+                # per block: env steps/s, raw control steps/s, CPU s per env step (all threads), CPU s
+                # per raw control step, cores in use (CPU time over wall time)
+                n_vec, n_raw = n_envs * BLOCK, n_envs * RAW_STEPS
+                rows.append((n_vec / t_vec, n_raw / t_raw, c_vec / n_vec, c_raw / n_raw, c_vec / t_vec))
             n_blocks += 1
         threads = venv.n_threads
     finally:
         venv.close()
     cores = usable_cores()
-    ratios = [v / (cores * r) for v, r in zip(rates, raw_rates, strict=True)]
+    rates, raw_rates = [r[0] for r in rows], [r[1] for r in rows]
     return {
         "env_id": env_id,
         "env_kwargs": env_kwargs,
@@ -482,7 +484,15 @@ def measure_vector(
         "env_steps_per_s": statistics.median(rates),
         "raw_control_steps_per_s_one_thread": statistics.median(raw_rates),
         "physical_limit_env_steps_per_s": cores * statistics.median(raw_rates),
-        "fraction_of_limit": statistics.median(ratios),
+        "fraction_of_limit": statistics.median(v / (cores * r) for v, r, *_ in rows),
+        # From CPU time (blind to time descheduled while other jobs hold the cores): the CPU per env
+        # step of all the threads against the raw CPU per control step, i.e. the fraction of the limit
+        # reached with every core free and the threads scaling perfectly; and how many cores the
+        # process had (CPU time over wall time).
+        "cpu_us_per_env_step": 1e6 * statistics.median(r[2] for r in rows),
+        "raw_cpu_us_per_control_step": 1e6 * statistics.median(r[3] for r in rows),
+        "cpu_fraction_of_limit": statistics.median(r[3] / r[2] for r in rows),
+        "cores_in_use": statistics.median(r[4] for r in rows),
     }
 
 
@@ -655,12 +665,16 @@ def _targets(res: dict[str, Any]) -> dict[str, Any]:
     )
     vec = res["vector"]
     for case, name in (("zero_action", "vector_zero_action"), ("cop_gait_in_env", "vector_cop_gait")):
-        r = vec.get(case)
-        check(
-            f"{name}_fraction_of_limit",
-            r["fraction_of_limit"] if isinstance(r, dict) else None,
-            TARGETS[f"{name}_fraction_of_limit"],
-        )
+        r, goal = vec.get(case), TARGETS[f"{name}_fraction_of_limit"]
+        if isinstance(r, dict):
+            check(
+                f"{name}_fraction_of_limit",
+                r["fraction_of_limit"],
+                goal,
+                cpu=(r["cpu_fraction_of_limit"], goal),
+            )
+        else:
+            check(f"{name}_fraction_of_limit", None, goal)
     ppo, walker_ppo = res["ppo"], res["ppo_walker2d"]
     check(
         "ppo_residual_over_walker2d",
@@ -727,19 +741,21 @@ def _vector_markdown(vec: dict[str, Any]) -> list[str]:
         "after each block on copies of the envs' states):",
         "",
         "| case | env | actions | threads | env steps/s | raw control steps/s (1 thread) | cores | limit "
-        "| fraction of limit |",
-        "|---|---|---|---|---|---|---|---|---|",
+        "| fraction of limit | CPU us per env step | raw CPU us | fraction (CPU time) | cores in use |",
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|",
     ]
     for name in VECTOR_CASES:
         r = vec.get(name)
         if not isinstance(r, dict):
-            lines.append(f"| {name} | {r} |" + " |" * 7)
+            lines.append(f"| {name} | {r} |" + " |" * 11)
             continue
         env = r["env_id"] + (f" {r['env_kwargs']}" if r["env_kwargs"] else "")
         lines.append(
             f"| {name} | {env} | {r['actions']} | {r['n_threads']} | {_fmt(r['env_steps_per_s'], 0)} | "
             f"{_fmt(r['raw_control_steps_per_s_one_thread'], 0)} | {r['cores']} | "
-            f"{_fmt(r['physical_limit_env_steps_per_s'], 0)} | {_fmt(r['fraction_of_limit'], 3)} |"
+            f"{_fmt(r['physical_limit_env_steps_per_s'], 0)} | {_fmt(r['fraction_of_limit'], 3)} | "
+            f"{_fmt(r['cpu_us_per_env_step'])} | {_fmt(r['raw_cpu_us_per_control_step'])} | "
+            f"{_fmt(r['cpu_fraction_of_limit'], 3)} | {_fmt(r['cores_in_use'], 2)} |"
         )
     if "thread_scaling" in vec:
         lines += [
