@@ -73,6 +73,8 @@ def test_bench_speed_smoke(tmp_path):
         assert 0 < r["fraction_of_limit"] < 2.0 and 0 < r["cpu_fraction_of_limit"] < 2.0
         assert r["cpu_us_per_env_step"] > 0 and 0 < r["cores_in_use"] <= r["n_threads"] + 0.5
     assert vec["zero_action_one_thread"]["n_threads"] == 1 and vec["thread_scaling"] > 0
+    cop = res["cop_predict"]
+    assert all(cop[str(n)]["vectorised_us"] > 0 and cop[str(n)]["per_row_us"] > 0 for n in (8, 16, 48, 128))
     for ppo, env_id in ((res["ppo"], "BipedSlopeResidual-v0"), (res["ppo_walker2d"], "Walker2d-v5")):
         assert ppo["env_id"] == env_id and ppo["env_steps"] == 32 * ppo["n_envs"]
         assert ppo["env_steps_per_s"] > 0 and ppo["wall_s"] > 0 and ppo["collect_env_steps_per_s"] > 0

@@ -28,6 +28,8 @@ One run measures, on this machine and in this process:
   residual: the gait runs in each env's step, in the env's thread, bit for bit the gait on
   ``BipedSlope-v0``); the CoP gait as one batched ``CoPWalkingPolicy.predict`` on all the observations
   in the calling thread; zero action on one thread (the thread scaling).
+- **Batched controller** (``cop_predict``): us per ``CoPWalkingPolicy.predict`` call on ``n`` rows of
+  walking observations, vectorised over the rows against one ``WalkingGait`` per row.
 - **Workers** (``workers``): total env steps/s of SB3's ``SubprocVecEnv`` and Gymnasium's
   ``AsyncVectorEnv`` with 1 and 2 worker processes (one env each, zero actions, autoreset), and the
   ratios.
@@ -517,6 +519,47 @@ def _vector(seconds: float) -> dict[str, Any]:
     return out
 
 
+COP_BATCH_SIZES = (8, 16, 48, 128)  # rows of the CoPWalkingPolicy.predict batches timed
+
+
+def measure_cop_predict(sizes: tuple[int, ...] = COP_BATCH_SIZES, steps: int = 200) -> dict[str, Any]:
+    """us per ``CoPWalkingPolicy.predict`` call on ``n`` rows: vectorised over the rows, and one
+    WalkingGait per row, on the observations of 8 walking robots (repeated to ``n`` rows)."""
+    import gymnasium as gym
+
+    import biped_slope_env  # noqa: F401
+    from biped_slope_env.policies.cop_walking import VECTORIZE_FROM, CoPWalkingPolicy
+
+    envs = [gym.make("BipedSlope-v0") for _ in range(8)]
+    obs = np.stack([e.reset(seed=SEED + i)[0] for i, e in enumerate(envs)])
+    policy, starts, trajectory = CoPWalkingPolicy(envs[0]), np.ones(8, dtype=bool), []
+    for _ in range(steps):
+        trajectory.append(obs.copy())
+        action, _ = policy.predict(obs, episode_start=starts)
+        for i, e in enumerate(envs):
+            obs[i], _, term, trunc, _ = e.step(action[i])
+            starts[i] = term or trunc
+            if starts[i]:
+                obs[i] = e.reset()[0]
+    out: dict[str, Any] = {"vectorize_from": VECTORIZE_FROM, "steps": steps}
+    for n in sizes:
+        rows = np.concatenate([np.array(trajectory)] * math.ceil(n / 8), axis=1)[:, :n]
+        us = {}
+        for name, vectorize_from in (("vectorised", 2), ("per_row", n + 1)):
+            pi = CoPWalkingPolicy(envs[0], vectorize_from=vectorize_from)
+            t0 = time.perf_counter()
+            for o in rows:
+                pi.predict(o)
+            us[name] = 1e6 * (time.perf_counter() - t0) / steps
+        out[str(n)] = {
+            **{f"{k}_us": v for k, v in us.items()},
+            "per_row_over_vectorised": us["per_row"] / us["vectorised"],
+        }
+    for e in envs:
+        e.close()
+    return out
+
+
 # --- PPO -------------------------------------------------------------------------------------------
 def _walker2d_vec_env(n_envs: int):
     """The PPO peer's envs: Gymnasium's Walker2d-v5 in SB3's DummyVecEnv."""
@@ -819,6 +862,22 @@ def to_markdown(res: dict[str, Any]) -> str:
         else:
             lines.append(f"| {kind} | {w} | | |")
     lines += _vector_markdown(res["vector"])
+    cop = res.get("cop_predict")
+    if isinstance(cop, dict):
+        lines += [
+            "",
+            "`CoPWalkingPolicy.predict` on n rows of walking observations, us per call (the policy runs the "
+            f"vectorised gait from {cop['vectorize_from']} rows):",
+            "",
+            "| rows | vectorised us | one WalkingGait per row us | per row / vectorised |",
+            "|---|---|---|---|",
+        ]
+        for n in COP_BATCH_SIZES:
+            r = cop[str(n)]
+            lines.append(
+                f"| {n} | {_fmt(r['vectorised_us'])} | {_fmt(r['per_row_us'])} | "
+                f"{_fmt(r['per_row_over_vectorised'], 2)} |"
+            )
     lines += ["", "PPO training throughput (the same config and hyperparameters on both envs):", ""]
     lines += [
         "| env | vec env | env steps | wall s | env steps/s | collection env steps/s "
@@ -913,6 +972,10 @@ def bench_speed(
     }
     res["controller_us_per_call"] = {"cop_walking": walk["controller_us"] if isinstance(walk, dict) else walk}
     res["vector"] = _vector(seconds)
+    try:
+        res["cop_predict"] = measure_cop_predict()
+    except Exception as exc:
+        res["cop_predict"] = _not_available(exc)
     res["workers"] = _workers(seconds, start_method)
     res["ppo"] = measure_ppo(config, list(ppo_overrides), ppo_rollouts)
     res["ppo_walker2d"] = measure_ppo(config, list(ppo_overrides), ppo_rollouts, walker2d=True)
