@@ -17,7 +17,7 @@ same seeds for every policy (the seed draws the small initial root velocity):
     default (= --quick)  slopes -15, -10, -5, 0, 5, 10, 15, cross slopes -10, 10; 3 seeds; 20 s episodes
     --full               slopes -15..15 in 2.5 deg steps, cross slopes -10, -5, 5, 10; 5 seeds; 60 s
 
-Every episode runs through :func:`biped_slope_env.experiments.evaluate.run_episode`; the summaries and
+Every episode runs through :func:`biped_slope_env.experiments.evaluate.run_episodes`; the summaries and
 their 95 % intervals are those of ``biped-slope evaluate``. Success: no fall and at least 0.6 m per 60 s
 along the slope (``--success-distance`` to change).
 

@@ -23,9 +23,12 @@ Success: no fall, the full episode, and at least ``--success-distance`` along th
 term at its default range) or the names of terms, each at its default range; each episode's draw is in
 its record (``randomization``, ``friction_insufficient``).
 
-Episodes are independent (each reset with its seed), so they are sharded over ``--workers``: local
-processes by default, Ray tasks with ``--backend ray`` or an ``--address`` / ``RAY_ADDRESS``
-(:mod:`biped_slope_env.distributed`); the records are the same on every backend.
+Episodes are independent (each reset with its seed). They run ``EPISODE_BATCH`` at a time side by
+side in one process (:func:`run_episodes`: one batched policy forward per control step, the physics in
+threads), and the batches are sharded over ``--workers``: local processes by default, Ray tasks with
+``--backend ray`` or an ``--address`` / ``RAY_ADDRESS`` (:mod:`biped_slope_env.distributed`); the records
+are the same on every backend and, for the analytic controllers, bit for bit those of one episode at a
+time (a network's batched forward pass may differ in the last bits).
 
 Cost of transport (mechanical, positive work only): ``CoT = W+ / (m g d)`` with ``W+`` the sum, over
 control steps and the six drives, of ``max(tau_i * dq_i, 0)``, ``tau_i`` the drive's output torque
@@ -35,7 +38,8 @@ the slope. Negative work (braking) is not credited; ``cost_of_transport_abs`` co
 The CoT is undefined (null) below 1 cm of progress. It is the work at the output shafts, not the
 electrical energy (no winding losses).
 
-:func:`run_episode` is the one episode runner, shared with ``biped-slope benchmark``.
+:func:`run_episodes` is the one episode runner (:func:`run_episode` for one), shared with
+``biped-slope benchmark``, ``robustness`` and ``sweep`` through :func:`run_tasks`.
 """
 
 from __future__ import annotations
@@ -273,57 +277,127 @@ def run_episode(
 
     ``policy`` has the SB3 ``predict(obs, state, episode_start, deterministic)`` interface and gets
     ``episode_start=True`` on the first observation. Returns the record documented in ``DEFINITIONS``.
+    (:func:`run_episodes` with one env.)
     """
-    obs, info = env.reset(
-        seed=int(seed), options={"slope_deg": slope_deg, "cross_slope_deg": cross_slope_deg}
-    )
-    drawn = info.get("randomization")
-    insufficient = info.get("friction_insufficient")
-    meter = EpisodeMeter(env)
-    meter.start()
-    state, start, ret = None, True, 0.0
-    end_reason = "time_limit"
-    for _ in range(steps):
-        action, state = policy.predict(obs, state=state, episode_start=np.array([start]), deterministic=True)
-        start = False
-        obs, reward, terminated, truncated, info = env.step(action)
-        ret += float(reward)
-        meter.step(info)
+    return run_episodes([env], policy, [(slope_deg, cross_slope_deg, seed)], steps, success_distance)[0]
+
+
+class _Row:
+    """One env of :func:`run_episodes` and the episode it is running."""
+
+    def __init__(self, env: gym.Env):
+        self.env = env
+        self.job: int | None = None  # index of the episode running, None when idle
+
+    def start(self, job: int, slope: float, cross: float, seed: int) -> np.ndarray:
+        self.job, self.slope, self.cross, self.seed = job, slope, cross, seed
+        obs, info = self.env.reset(seed=int(seed), options={"slope_deg": slope, "cross_slope_deg": cross})
+        self.drawn, self.insufficient = info.get("randomization"), info.get("friction_insufficient")
+        self.meter = EpisodeMeter(self.env)
+        self.meter.start()
+        self.ret, self.info, self.end_reason, self.done = 0.0, info, "time_limit", False
+        return obs
+
+    def step(self, action: np.ndarray, steps: int) -> np.ndarray:
+        obs, reward, terminated, truncated, info = self.env.step(action)
+        self.ret += float(reward)
+        self.meter.step(info)
+        self.info = info
         if terminated:
-            end_reason = str(info["termination_reason"])
-            break
-        if truncated:
-            end_reason = str(info.get("truncation_reason") or "time_limit")
-            break
-    duration = meter.steps * meter.dt
-    distance = float(info["distance"])
-    fell = end_reason in ("tilt", "height", "contact")
-    weight_distance = meter.mass * meter.g * distance
-    cot_ok = distance >= MIN_COT_DISTANCE
-    margins = np.array(meter.margins)
-    return {
-        "slope_deg": float(slope_deg),
-        "cross_slope_deg": float(cross_slope_deg),
-        "seed": int(seed),
-        "steps": meter.steps,
-        "duration_s": duration,
-        "distance_m": distance,
-        "mean_speed_mps": distance / duration if duration > 0 else 0.0,
-        "fell": fell,
-        "end_reason": end_reason,
-        "success": end_reason == "time_limit" and meter.steps == steps and distance >= success_distance,
-        "heading_drift_deg": meter.heading_drift_deg(),
-        "cop_margin_min_m": float(margins.min()) if len(margins) else None,
-        "cop_margin_mean_m": float(margins.mean()) if len(margins) else None,
-        "cop_margin_p05_m": float(np.percentile(margins, 5)) if len(margins) else None,
-        "positive_work_j": meter.work_pos,
-        "cost_of_transport": meter.work_pos / weight_distance if cot_ok else None,
-        "cost_of_transport_abs": meter.work_abs / weight_distance if cot_ok else None,
-        "saturation_fraction": meter.saturated / max(meter.steps, 1),
-        "return": ret,
-        "friction_insufficient": None if insufficient is None else bool(insufficient),
-        "randomization": _jsonable(drawn) if drawn is not None else None,
-    }
+            self.end_reason, self.done = str(info["termination_reason"]), True
+        elif truncated:
+            self.end_reason, self.done = str(info.get("truncation_reason") or "time_limit"), True
+        elif self.meter.steps >= steps:
+            self.done = True
+        return obs
+
+    def record(self, steps: int, success_distance: float) -> dict[str, Any]:
+        meter, end_reason = self.meter, self.end_reason
+        duration = meter.steps * meter.dt
+        distance = float(self.info["distance"])
+        fell = end_reason in ("tilt", "height", "contact")
+        weight_distance = meter.mass * meter.g * distance
+        cot_ok = distance >= MIN_COT_DISTANCE
+        margins = np.array(meter.margins)
+        return {
+            "slope_deg": float(self.slope),
+            "cross_slope_deg": float(self.cross),
+            "seed": int(self.seed),
+            "steps": meter.steps,
+            "duration_s": duration,
+            "distance_m": distance,
+            "mean_speed_mps": distance / duration if duration > 0 else 0.0,
+            "fell": fell,
+            "end_reason": end_reason,
+            "success": end_reason == "time_limit" and meter.steps == steps and distance >= success_distance,
+            "heading_drift_deg": meter.heading_drift_deg(),
+            "cop_margin_min_m": float(margins.min()) if len(margins) else None,
+            "cop_margin_mean_m": float(margins.mean()) if len(margins) else None,
+            "cop_margin_p05_m": float(np.percentile(margins, 5)) if len(margins) else None,
+            "positive_work_j": meter.work_pos,
+            "cost_of_transport": meter.work_pos / weight_distance if cot_ok else None,
+            "cost_of_transport_abs": meter.work_abs / weight_distance if cot_ok else None,
+            "saturation_fraction": meter.saturated / max(meter.steps, 1),
+            "return": self.ret,
+            "friction_insufficient": None if self.insufficient is None else bool(self.insufficient),
+            "randomization": _jsonable(self.drawn) if self.drawn is not None else None,
+        }
+
+
+def run_episodes(
+    envs: Sequence[gym.Env],
+    policy,
+    jobs: Sequence[tuple[float, float, int]],
+    steps: int,
+    success_distance: float,
+    n_threads: int = 1,
+) -> list[dict[str, Any]]:
+    """Run the episodes ``jobs`` (slope [deg], cross slope [deg], seed) side by side on ``envs``.
+
+    Each env runs one episode at a time, taking the next job when its episode ends; every control step,
+    one batched ``policy.predict`` on the observations of all the envs (``episode_start`` true on a
+    row's first observation of an episode; an idle row's action is not used), then the running envs
+    step, in ``n_threads`` threads (:class:`biped_slope_env.vector.EnvThreads`). Each episode is what
+    :func:`run_episode` alone gives for its job (the env reset with the job's seed, the policy's row
+    restarted): bit for bit for a policy whose rows are independent (the analytic controllers), up to
+    the last bits of a batched matrix product for a network. Returns the records in job order.
+    """
+    from biped_slope_env.vector import EnvThreads
+
+    rows = [_Row(env) for env in envs]
+    records: list[dict[str, Any] | None] = [None] * len(jobs)
+    pending = iter(enumerate(jobs))
+    obs = np.zeros((len(rows), *envs[0].observation_space.shape))
+    starts = np.zeros(len(rows), dtype=bool)
+
+    def next_job(i: int) -> None:
+        job = next(pending, None)
+        rows[i].job = None
+        if job is not None:
+            obs[i] = rows[i].start(job[0], *job[1])
+            starts[i] = True
+
+    for i in range(len(rows)):
+        next_job(i)
+    threads = EnvThreads(len(rows), min(n_threads, len(rows)))
+    actions = np.zeros((len(rows), *envs[0].action_space.shape))
+
+    def step(i: int) -> None:
+        if rows[i].job is not None:
+            obs[i] = rows[i].step(actions[i], steps)
+
+    try:
+        while any(r.job is not None for r in rows):
+            actions[:] = policy.predict(obs, state=None, episode_start=starts.copy(), deterministic=True)[0]
+            starts[:] = False
+            threads.run(step)
+            for i, r in enumerate(rows):
+                if r.job is not None and r.done:
+                    records[r.job] = r.record(steps, success_distance)
+                    next_job(i)
+    finally:
+        threads.close()
+    return records  # type: ignore[return-value]
 
 
 def _jsonable(x: Any) -> Any:
@@ -393,18 +467,24 @@ def build_policy(spec: str, env_kwargs: dict[str, Any] | None = None) -> tuple[g
     randomisation is evaluated without it unless ``env_kwargs`` asks for it: every policy meets the
     same env).
     """
+    envs, policy = build_policy_envs(spec, env_kwargs, 1)
+    return envs[0], policy
+
+
+def build_policy_envs(spec: str, env_kwargs: dict[str, Any] | None, n: int) -> tuple[list[gym.Env], Any]:
+    """``n`` envs (as :func:`build_policy` makes them) and one policy for the batch of their observations."""
     env_kwargs = dict(env_kwargs or {})
     if spec in NAMED_POLICIES:
-        env = gym.make("BipedSlope-v0", max_episode_steps=NO_TIME_LIMIT, **env_kwargs)
+        envs = [gym.make("BipedSlope-v0", max_episode_steps=NO_TIME_LIMIT, **env_kwargs) for _ in range(n)]
         if spec == "cop":
             from biped_slope_env.policies.cop_walking import CoPWalkingPolicy
 
-            return env, CoPWalkingPolicy(env)
+            return envs, CoPWalkingPolicy(envs[0])
         if spec == "hold":
             from biped_slope_env.policies.hold import HoldPolicy
 
-            return env, HoldPolicy(env)
-        return env, ZeroPolicy()
+            return envs, HoldPolicy(envs[0])
+        return envs, ZeroPolicy()
     if not Path(spec).exists():
         raise UsageError(
             f"policy must be one of {list(NAMED_POLICIES)} or the path of a trained model, got {spec!r}"
@@ -420,7 +500,7 @@ def build_policy(spec: str, env_kwargs: dict[str, Any] | None = None) -> tuple[g
     policy = _MODELS[key]
     if "randomization" in policy.env_kwargs:
         env_kwargs.setdefault("randomization", None)
-    return policy.make_env(max_episode_steps=NO_TIME_LIMIT, **env_kwargs), policy
+    return [policy.make_env(max_episode_steps=NO_TIME_LIMIT, **env_kwargs) for _ in range(n)], policy
 
 
 _MODELS: dict[tuple[str, int], Any] = {}  # SavedPolicy by model file, shared by the envs of variants
@@ -434,42 +514,51 @@ def _model_key(spec: str) -> tuple[str, int]:
     return str(Path(model).resolve()), model.stat().st_mtime_ns
 
 
-# (env, policy) pairs of this process, by (spec, env kwargs); the few most recent are kept, since a
-# job's tasks come grouped by policy and variant.
-_CACHE: OrderedDict[tuple, tuple[gym.Env, Any]] = OrderedDict()
+# (envs, policy) of this process, by (spec, env kwargs, number of envs); the few most recent are kept,
+# since a job's tasks come grouped by policy and variant.
+_CACHE: OrderedDict[tuple, tuple[list[gym.Env], Any]] = OrderedDict()
 _CACHE_SIZE = 4
+EPISODE_BATCH = 8  # episodes run side by side in one process by run_tasks (run_episodes)
 
 
 def cached_policy(spec: str, env_kwargs: dict[str, Any] | None = None) -> tuple[gym.Env, Any]:
     """:func:`build_policy`, built once per process for each (spec, env kwargs)."""
-    key = (spec, json.dumps(env_kwargs or {}, sort_keys=True))
+    envs, policy = cached_policy_envs(spec, env_kwargs, 1)
+    return envs[0], policy
+
+
+def cached_policy_envs(spec: str, env_kwargs: dict[str, Any] | None, n: int) -> tuple[list[gym.Env], Any]:
+    """:func:`build_policy_envs`, built once per process for each (spec, env kwargs, n)."""
+    key = (spec, json.dumps(env_kwargs or {}, sort_keys=True), n)
     if spec not in NAMED_POLICIES:
         key += _model_key(spec)
     if key in _CACHE:
         _CACHE.move_to_end(key)
         return _CACHE[key]
-    _CACHE[key] = build_policy(spec, env_kwargs)
+    _CACHE[key] = build_policy_envs(spec, env_kwargs, n)
     while len(_CACHE) > _CACHE_SIZE:
-        _, (env, _) = _CACHE.popitem(last=False)
-        env.close()
+        _, (envs, _) = _CACHE.popitem(last=False)
+        for env in envs:
+            env.close()
     return _CACHE[key]
 
 
-def _episode_task(
+def _episodes_task(
     spec: str,
-    slope: float,
-    cross: float,
-    seed: int,
+    jobs: list[tuple[float, float, int]],
     seconds: float,
     success_distance: float,
     env_kwargs: dict[str, Any] | None = None,
-) -> dict[str, Any]:
-    env, policy = cached_policy(spec, env_kwargs)
-    steps = max(1, int(round(seconds / env.unwrapped.dt)))
-    rec = run_episode(env, policy, slope, cross, seed, steps, success_distance)
-    if not (env_kwargs and env_kwargs.get("randomization")):
-        rec["randomization"] = None  # nominal values only: left out of the records
-    return {"policy": spec, **rec}
+    n_threads: int = 1,
+) -> list[dict[str, Any]]:
+    """The episodes ``jobs`` of one policy and variant, side by side (:func:`run_episodes`)."""
+    envs, policy = cached_policy_envs(spec, env_kwargs, len(jobs))
+    steps = max(1, int(round(seconds / envs[0].unwrapped.dt)))
+    records = run_episodes(envs, policy, jobs, steps, success_distance, n_threads=n_threads)
+    for rec in records:
+        if not (env_kwargs and env_kwargs.get("randomization")):
+            rec["randomization"] = None  # nominal values only: left out of the records
+    return [{"policy": spec, **rec} for rec in records]
 
 
 def run_tasks(
@@ -480,33 +569,54 @@ def run_tasks(
     desc: str = "episodes",
     backend: str = "auto",
     address: str | None = None,
+    batch: int = EPISODE_BATCH,
 ) -> list[dict[str, Any]]:
     """Run episodes ``(policy spec, slope, cross slope, seed[, env kwargs])`` with a progress bar.
 
-    Sharded over ``workers`` on ``backend`` (:func:`biped_slope_env.distributed.parallel_map`: "auto"
-    = local processes, or Ray with an address). Each episode depends only on its task (the env is reset
-    with the seed, the policy with ``episode_start``), so the records do not depend on the backend or
-    the number of workers. Returned in task order.
+    Consecutive tasks of the same policy and env kwargs run ``batch`` at a time side by side
+    (:func:`run_episodes`: one batched policy forward per control step, the physics in threads when
+    the episodes run in this process); the batches are sharded over ``workers`` on ``backend``
+    (:func:`biped_slope_env.distributed.parallel_map`: "auto" = local processes, or Ray with an address).
+    Each episode depends only on its task (the env is reset with the seed, the policy's row with
+    ``episode_start``), so the records do not depend on the backend, the number of workers or (but for
+    the last bits of a network's batched forward pass) the batch. Returned in task order.
     """
     from tqdm.auto import tqdm
 
     from biped_slope_env.distributed import parallel_map
+    from biped_slope_env.vector import usable_cores
 
     if isinstance(workers, bool) or not isinstance(workers, int) or workers < 1:
         raise UsageError(f"workers must be >= 1, got {workers}")
-    args = []
+    if isinstance(batch, bool) or not isinstance(batch, int) or batch < 1:
+        raise UsageError(f"batch must be an integer >= 1, got {batch!r}")
+    groups: list[tuple[str, dict[str, Any] | None, list[tuple[float, float, int]]]] = []
     for t in tasks:
         if len(t) not in (4, 5):
             raise ValueError(f"a task is (spec, slope, cross slope, seed[, env kwargs]), got {t!r}")
         spec, slope, cross, seed = t[:4]
-        args.append((spec, slope, cross, seed, seconds, success_distance, t[4] if len(t) == 5 else None))
-    with tqdm(total=len(args), desc=desc, unit="ep", file=sys.stderr) as bar:
+        kwargs = t[4] if len(t) == 5 else None
+        if not groups or groups[-1][:2] != (spec, kwargs) or len(groups[-1][2]) == batch:
+            groups.append((spec, kwargs, []))
+        groups[-1][2].append((slope, cross, seed))
+    # The physics of a batch in threads only where the batches run in this process, one at a time.
+    threads = usable_cores() if check_backend(backend, workers, address) == "serial" else 1
+    args = [(spec, jobs, seconds, success_distance, kw, threads) for spec, kw, jobs in groups]
+    sizes = [len(a[1]) for a in args]
+    with tqdm(total=len(tasks), desc=desc, unit="ep", file=sys.stderr) as bar:
         try:
-            return parallel_map(
-                _episode_task, args, workers=workers, address=address, backend=backend, progress=bar.update
+            done = iter(sizes)  # results arrive in order on the serial backend; elsewhere roughly
+            out = parallel_map(
+                _episodes_task,
+                args,
+                workers=workers,
+                address=address,
+                backend=backend,
+                progress=lambda n: bar.update(next(done, 0) * n),
             )
         except ImportError as e:  # Ray asked for but not installed: the message says how to install it
             raise UsageError(str(e)) from None
+    return [rec for records in out for rec in records]
 
 
 # --- summaries ----------------------------------------------------------------------------------------
