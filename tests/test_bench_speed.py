@@ -51,12 +51,16 @@ def test_bench_speed_smoke(tmp_path):
         _check_loop(name, loops[name])
     assert loops["zero_action"]["frame_skip"] == 10 and loops["zero_action"]["control_hz"] == 100
     assert loops["walker2d_v5"]["frame_skip"] == 4
-    for name in ("cop_walking", "residual_sb3"):  # may be missing from a checkout, then said so
+    for name in ("cop_walking", "cop_walking_ramps", "residual_sb3"):  # may be missing, then said so
         if isinstance(loops[name], str):
             assert loops[name].startswith("not available")
         else:
             _check_loop(name, loops[name])
     assert res["raw_mj_step_per_s"]["standing"] > 0
+    cost = res["terrain_cost"]
+    if isinstance(cost, dict):
+        assert "ramps" in loops["cop_walking_ramps"]["what"]
+        assert cost["loop_ratio"] == pytest.approx(cost["ramps"]["loop_us"] / cost["plane"]["loop_us"])
 
     for kind in ("subproc", "async", "batched"):
         w = res["workers"][kind]
@@ -76,6 +80,7 @@ def test_bench_speed_smoke(tmp_path):
     text = md.read_text()
     assert "| zero_action | 100 |" in text and "walker2d_v5" in text and "| subproc |" in text
     assert "| batched (4 envs per worker) |" in text
+    assert "| cop_walking_ramps |" in text and "Terrain cost" in text
 
 
 @pytest.mark.parametrize(

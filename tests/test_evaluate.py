@@ -167,6 +167,21 @@ def test_records_do_not_depend_on_the_number_of_workers():
     assert one == two
 
 
+def test_ramps_tasks_draw_or_set_their_profile():
+    ramps = {"terrain": "ramps", "slope_range_deg": (-6.0, 6.0)}
+    profile = [[0.3, 4.0], [1.0, -4.0]]
+    tasks = [
+        ("hold", None, 0.0, 0, ramps),  # a profile drawn from the env's kwargs and the seed
+        ("hold", None, 2.0, 0, ramps, {"profile": profile, "cross_slope_deg": 2.0}),
+        ("hold", 3.0, 0.0, 0),  # the plane: no profile in the record
+    ]
+    drawn, given, plane = run_tasks(tasks, seconds=0.2, success_distance=0.0)
+    assert drawn["slope_deg"] is None and len(drawn["profile"]) > 1
+    assert all(abs(g) <= 6.0 for _, g in drawn["profile"])
+    assert given["profile"] == profile and given["cross_slope_deg"] == 2.0
+    assert "profile" not in plane and plane["slope_deg"] == 3.0
+
+
 def test_summary_counts():
     rows = [
         {"policy": "p", "slope_deg": 0.0, "cross_slope_deg": 0.0, "success": s, "fell": f, "end_reason": e}

@@ -21,6 +21,15 @@ from biped_slope_env.randomization import (
     sample,
 )
 from biped_slope_env.sim.accessors import BipedIndex, cop_xy, dot3, slope_rotation
+from biped_slope_env.sim.ramps import RampFloor, ramps_model
+from biped_slope_env.terrain import (
+    DEFAULT_RAMP_LENGTH_M,
+    FLOOR_AHEAD_M,
+    RampTerrain,
+    check_length_range,
+    check_profile,
+    sample_profile,
+)
 
 try:  # the ufunc behind np.clip, without np.clip's Python-level argument handling (~3 us a call)
     from numpy._core.umath import clip as _clip
@@ -33,7 +42,8 @@ except ImportError:  # NumPy < 2
 MAX_SLOPE_DEG = 30.0  # the largest |gradient| the model supports (joint ranges, contact geometry)
 MAX_PUSH_IMPULSE = 20.0  # [N s]: 5 m/s for the 4.12 kg robot, far past any survivable push
 PRIVILEGED_BOUND = 20.0  # bound of every entry of the privileged vector (randomization.Sample.vector)
-RESET_OPTIONS = frozenset({"slope_deg", "cross_slope_deg"})
+RESET_OPTIONS = frozenset({"slope_deg", "cross_slope_deg", "profile"})
+TERRAINS = ("plane", "ramps")
 
 # Physical bounds of the sensors (the observation is clipped to them): encoder angles, encoder
 # velocities, load cells (one cell can carry at most ~25 times the weight on impact), gyro,
@@ -93,6 +103,15 @@ class BipedSlopeEnv(MujocoEnv, utils.EzPickle):
     every episode and is not observed (unless `observe_slope=True`). The floor itself tilts; gravity
     stays vertical.
 
+    With `terrain="ramps"` the floor is a chain of planar segments along world +x whose gradient
+    changes along the walk, joined at kinks without steps or gaps (`biped_slope_env.terrain`): each
+    episode draws the segments' lengths from `ramp_length_m` and their gradients from
+    `slope_range_deg`, until the floor's 24 m ahead of the start are covered (at most 64 segments; the
+    last runs to the end of the floor; behind the start the first segment continues). The cross slope
+    is one per episode: every segment has the same gradient along world y, the first segment's
+    cross slope being the episode's `cross_slope_deg`. The slope frame (CoP, height, pushes,
+    `observe_slope`) is then that of the segment under the ankles' midpoint.
+
     ## Action Space
     `Box(-1, 1, (6,), float32)`: motor torques normalised by each drive's peak torque (maxon RE25 data
     sheet x gear x efficiency x 2, see `biped_slope_env.motor`). Values outside [-1, 1] are clipped;
@@ -147,6 +166,13 @@ class BipedSlopeEnv(MujocoEnv, utils.EzPickle):
     cross slope from `cross_slope_range_deg`; `reset(options={"slope_deg": a, "cross_slope_deg": b})`
     sets them exactly.
 
+    On ramps the robot stands so on the first segment, and `reset(options={"profile": [[length_m,
+    slope_deg], ...]})` sets the segments exactly: lengths along the surface, forward from the ankles'
+    midpoint at reset (each in [0.05, 24] m, 24 m in all, at most 64 segments, gradients within
+    +-30 deg; otherwise ValueError). It combines with `cross_slope_deg`; with `slope_deg` it is a
+    ValueError (`slope_deg` alone is one segment to the end of the floor); on the plane it is a
+    ValueError.
+
     ## Episode End
     Terminated on a fall: the hip structure tilts more than `max_tilt_deg` from the vertical, its
     height above the floor falls below `min_height`, or anything but the sole pads touches the floor
@@ -158,6 +184,10 @@ class BipedSlopeEnv(MujocoEnv, utils.EzPickle):
     `slope_deg`, `cross_slope_deg`, `cop` (measured CoP from the load cells, eq. (D.2) in 2-D,
     `[x_forward, y_left]` in m in the slope frame at the ankle midpoint; NaN without load), `distance`
     (m along the slope), the reward terms, `termination_reason`, `truncation_reason`, `push_active`.
+    On ramps `slope_deg` is the gradient of the segment under the ankles' midpoint at every step,
+    `distance` is along the surface (the profile's arc length between the CoM's world x at reset and
+    now), and `profile` (the episode's `[[length_m, slope_deg], ...]`) and `segment` (the index of the
+    segment under the ankles) are added.
     At reset also `randomization` (the values sampled for the episode, or None when it is off) and
     `friction_insufficient` (the sampled friction cannot hold the floor's steepest gradient:
     mu < tan(gradient) + margin).
@@ -186,9 +216,11 @@ class BipedSlopeEnv(MujocoEnv, utils.EzPickle):
     | `reset_noise_scale`      | 0.01      | half-width of the initial root-velocity noise              |
     | `randomization`          | None      | domain randomisation: None, "default" or a dict of ranges  |
     | `observe_randomization`  | False     | append the sampled values to the observation               |
+    | `terrain`                | "plane"   | "plane" (one gradient per episode) or "ramps" (segments)   |
+    | `ramp_length_m`          | (0.3, 1.0)| range of the ramps' segment lengths along the surface [m]  |
 
     ## Version History
-    * v0: initial version.
+    * v0: initial version; `terrain="ramps"` added (the plane env unchanged).
     """
 
     metadata = {"render_modes": ["human", "rgb_array", "depth_array"]}
@@ -214,6 +246,8 @@ class BipedSlopeEnv(MujocoEnv, utils.EzPickle):
         camera_name: str | None = None,
         camera_id: int | None = None,
         default_camera_config: dict[str, Any] | None = None,
+        terrain: str = "plane",
+        ramp_length_m: tuple[float, float] = DEFAULT_RAMP_LENGTH_M,
     ):
         utils.EzPickle.__init__(
             self,
@@ -236,7 +270,14 @@ class BipedSlopeEnv(MujocoEnv, utils.EzPickle):
             camera_name,
             camera_id,
             default_camera_config,
+            terrain,
+            ramp_length_m,
         )
+        if terrain not in TERRAINS:
+            raise ValueError(f"terrain must be one of {list(TERRAINS)}, got {terrain!r}")
+        self._terrain_kind = terrain
+        self._ramps = terrain == "ramps"
+        self._ramp_length_m = check_length_range(ramp_length_m)
         self._slope_range_deg = _check_range("slope_range_deg", slope_range_deg)
         self._cross_slope_range_deg = _check_range("cross_slope_range_deg", cross_slope_range_deg)
         self._observe_slope = bool(observe_slope)
@@ -294,7 +335,13 @@ class BipedSlopeEnv(MujocoEnv, utils.EzPickle):
         self._ctrl_low, self._ctrl_high = np.full(self.model.nu, -1.0), np.full(self.model.nu, 1.0)
         self._dt = self.dt  # read again at every reset (self.dt costs an MjOption wrapper per call)
         self._obs_buf_dim = len(high)
+        self._floor_offset = 0.0  # d of the floor plane n . p = d under the robot (0 for the plane)
         self._set_slope(0.0, 0.0)
+        self._ramp_floor = RampFloor(self.model) if self._ramps else None
+        self._terrain: RampTerrain | None = None
+        self._segment = 0
+        self._s0 = 0.0
+        self._profile_info: list[list[float]] | None = None
         self._com0 = np.zeros(3)
         self._com0_list = [0.0, 0.0, 0.0]
         self._distance = 0.0
@@ -305,7 +352,7 @@ class BipedSlopeEnv(MujocoEnv, utils.EzPickle):
         self._model_rand = ModelRandomizer(
             self.model,
             np.array([self.model.body(n).id for n in C.BODIES]),
-            np.concatenate([[self.index.floor], self.index.pads]),
+            np.concatenate([self._ramp_floor.geoms if self._ramps else [self.index.floor], self.index.pads]),
             self.index.joint_dof,
         )
         self._sensors = SensorPipeline(
@@ -334,20 +381,53 @@ class BipedSlopeEnv(MujocoEnv, utils.EzPickle):
         """Rotation of the slope frame (x walking direction, z floor normal) in the world frame."""
         return self._r_slope
 
+    @property
+    def terrain(self) -> RampTerrain | None:
+        """This episode's ramps (:class:`biped_slope_env.terrain.RampTerrain`); None on the plane."""
+        return self._terrain
+
+    def _initialize_simulation(self) -> tuple[mujoco.MjModel, mujoco.MjData]:
+        # MujocoEnv's hook: on ramps the scene's floor plane becomes the segment boxes (sim.ramps).
+        if not self._ramps:
+            return super()._initialize_simulation()
+        model = ramps_model(self.fullpath)
+        model.vis.global_.offwidth = max(model.vis.global_.offwidth, self.width)
+        model.vis.global_.offheight = max(model.vis.global_.offheight, self.height)
+        return model, mujoco.MjData(model)
+
     # --- Gymnasium API ----------------------------------------------------------------------------
     def reset(self, *, seed: int | None = None, options: Mapping[str, Any] | None = None):
         options = dict(options or {})
         unknown = set(options) - RESET_OPTIONS
         if unknown:
             raise ValueError(f"unknown reset options {sorted(unknown)}; allowed: {sorted(RESET_OPTIONS)}")
+        if "profile" in options:
+            if not self._ramps:
+                raise ValueError("reset option profile needs terrain='ramps'; this env has terrain='plane'")
+            if "slope_deg" in options:
+                raise ValueError("reset options profile and slope_deg exclude each other: give one")
+            profile = check_profile(options["profile"])
         super(MujocoEnv, self).reset(seed=seed)
-        slope = self._option_angle(options, "slope_deg", self._slope_range_deg)
+        if not self._ramps:
+            slope = self._option_angle(options, "slope_deg", self._slope_range_deg)
+            steepest = slope
+        else:
+            if "profile" not in options:
+                if "slope_deg" in options:  # one segment to the end of the floor
+                    deg = math.degrees(self._option_angle(options, "slope_deg", (0.0, 0.0)))
+                    profile = ((FLOOR_AHEAD_M, deg),)
+                else:
+                    profile = sample_profile(self.np_random, self._slope_range_deg, self._ramp_length_m)
+            slope = math.radians(profile[0][1])
+            steepest = math.radians(max((g for _, g in profile), key=abs))
         cross = self._option_angle(options, "cross_slope_deg", self._cross_slope_range_deg)
         if self._views.data is not self.data:
             self._bind_views()
         mujoco.mj_resetData(self.model, self.data)
-        self._randomize(slope, cross)
+        self._randomize(slope, cross, steepest)
         obs = self._reset_on_slope(slope, cross)
+        if self._ramps:
+            obs = self._place_ramps(profile, cross)
         if self.render_mode == "human":
             self.render()
         return obs, self._info(reset=True)
@@ -376,6 +456,8 @@ class BipedSlopeEnv(MujocoEnv, utils.EzPickle):
         mujoco.mj_step(self.model, self.data, nstep=self.frame_skip)
 
         sensors, xpos = views.sensordata.tolist(), views.xpos.tolist()
+        if self._ramps:
+            self._track_segment(views.ankles_of(xpos))
         termination_reason, truncation_reason = self._check(sensors, xpos)
         reward_forward = self.reward_forward(d_prev, self._distance)
         reward_healthy = self.reward_healthy()
@@ -398,6 +480,9 @@ class BipedSlopeEnv(MujocoEnv, utils.EzPickle):
             "truncation_reason": truncation_reason,
             "push_active": self._push_left > 0,
         }
+        if self._ramps:
+            info["profile"] = self._profile_info
+            info["segment"] = self._segment
         if self.render_mode == "human":
             self.render()
         if truncation_reason is not None:
@@ -453,11 +538,14 @@ class BipedSlopeEnv(MujocoEnv, utils.EzPickle):
         self._push_at, self._push_n, self._push_left = -1, 0, 0
         self._push_force = np.zeros(3)
 
-    def _randomize(self, slope: float, cross: float) -> None:
-        """Sample this episode's randomisation (nothing is drawn for terms that are off) and apply it."""
+    def _randomize(self, slope: float, cross: float, steepest: float) -> None:
+        """Sample this episode's randomisation (nothing is drawn for terms that are off) and apply it.
+
+        ``slope``: the gradient at the start [rad]; ``steepest``: the steepest one of the floor (for the
+        friction check; = slope on the plane)."""
         self._clear_push()
         cfg = self._rand
-        s = sample(cfg, self.np_random, self._model_rand.nominal_friction, slope, cross)
+        s = sample(cfg, self.np_random, self._model_rand.nominal_friction, steepest, cross)
         self._friction_insufficient = s.friction_insufficient
         if not cfg.active:
             self._sample, self._perturbed = None, False
@@ -507,6 +595,7 @@ class BipedSlopeEnv(MujocoEnv, utils.EzPickle):
     def _set_slope(self, slope: float, cross: float) -> None:
         """The episode's slope and everything derived from it that the step reads."""
         self._slope, self._cross_slope = slope, cross
+        self._floor_offset = 0.0
         self._slope_deg, self._cross_slope_deg = math.degrees(slope), math.degrees(cross)
         r = slope_rotation(slope, cross)
         self._r_slope = r
@@ -551,6 +640,36 @@ class BipedSlopeEnv(MujocoEnv, utils.EzPickle):
         self._warnings = 0
         return self._get_obs()
 
+    def _place_ramps(self, profile: tuple[tuple[float, float], ...], cross: float) -> np.ndarray:
+        """After the robot stands on the first segment: lay the ramps from its ankles' midpoint on."""
+        ankles = self.data.xpos[self.index.feet]
+        terrain = RampTerrain(profile, cross, x0=0.5 * float(ankles[0, 0] + ankles[1, 0]))
+        self._ramp_floor.apply(self.model, self.data, terrain)
+        mujoco.mj_forward(self.model, self.data)
+        self._terrain = terrain
+        self._profile_info = [list(p) for p in profile]
+        self._segment = -1
+        self._track_segment(self._views.ankles_of(self._views.xpos.tolist()))
+        self._s0 = terrain.arc_length(float(self._com0[0]))
+        return self._get_obs()
+
+    def _track_segment(self, ankles: tuple[float, ...]) -> None:
+        """Ramps: make the segment under the ankles' midpoint the slope of the step's reads."""
+        i = self._terrain.segment_at(0.5 * (ankles[0] + ankles[3]))
+        if i == self._segment:
+            return
+        t = self._terrain
+        self._segment = i
+        self._slope = float(t.slopes[i])
+        self._slope_deg = t.slopes_deg[i]
+        r = t.frames[i]
+        self._r_slope = r
+        self._r_list = r.ravel().tolist()
+        self._normal_list = r[:, 2].tolist()
+        self._floor_offset = t.plane_offset(i)
+        if self._observe_slope:
+            self._obs_buf[C.OBS_SLOPE] = (self._slope, self._cross_slope)
+
     def _checked_action(self, action) -> np.ndarray:
         if type(action) is not np.ndarray or action.dtype.kind != "f":
             try:
@@ -588,11 +707,14 @@ class BipedSlopeEnv(MujocoEnv, utils.EzPickle):
         # Distance of the CoM along the walking direction since reset [m], w . (c - c_0), in the order
         # of np.dot (accessors.dot3).
         c, c0, w = views.torso_com.tolist(), self._com0_list, self._walk_dir_list
-        self._distance = ((0.0 + w[0] * (c[0] - c0[0])) + w[1] * (c[1] - c0[1])) + w[2] * (c[2] - c0[2])
+        if self._ramps:  # along the surface: the profile's arc length from the start CoM's x
+            self._distance = self._terrain.arc_length(c[0]) - self._s0
+        else:
+            self._distance = ((0.0 + w[0] * (c[0] - c0[0])) + w[1] * (c[1] - c0[1])) + w[2] * (c[2] - c0[2])
         # Falls
         if views.torso_xmat[8] < self._cos_max_tilt:
             return "tilt", None
-        if dot3(self._normal_list, views.torso_xpos_of(xpos)) < self._min_height:
+        if dot3(self._normal_list, views.torso_xpos_of(xpos)) - self._floor_offset < self._min_height:
             return "height", None
         if any(sensors[C.SENSOR_FALL_CONTACTS]):  # = self.index.non_sole_contact(self.data)
             return "contact", None
@@ -636,4 +758,7 @@ class BipedSlopeEnv(MujocoEnv, utils.EzPickle):
             info["push_active"] = False
             info["randomization"] = None if self._sample is None else self._sample.as_info()
             info["friction_insufficient"] = self._friction_insufficient
+        if self._ramps:
+            info["profile"] = self._profile_info
+            info["segment"] = self._segment
         return info

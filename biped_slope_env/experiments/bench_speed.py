@@ -16,7 +16,9 @@ One run measures, on this machine and in this process:
   control step); the figures are medians over the blocks, so the load of a shared machine hits both
   sides of a ratio alike. ``loop`` is the controller (or SB3 forward pass) plus ``env.step`` of the
   ``gym.make`` env (with Gymnasium's wrappers, as a user runs it); the controller's cost is also
-  given alone. ``cpu_fraction_of_raw`` and ``cpu_overhead_us`` are the same from the thread's CPU
+  given alone. The walking loop runs a second time on ``terrain="ramps"`` (segments of
+  ``RAMPS_KWARGS``): ``terrain_cost`` is its loop and raw time per control step over the plane's.
+  ``cpu_fraction_of_raw`` and ``cpu_overhead_us`` are the same from the thread's CPU
   time per block: on a machine whose cores other jobs keep busy, wall-clock blocks include time spent
   descheduled, CPU time does not.
 - **Workers** (``workers``): total env steps/s of SB3's ``SubprocVecEnv`` and Gymnasium's
@@ -58,6 +60,7 @@ PPO_ROLLOUTS = 2
 START_METHODS = ("fork", "forkserver", "spawn")
 DEFAULT_CONFIG = "configs/ppo_residual.yaml"
 SEED = 0
+RAMPS_KWARGS = {"terrain": "ramps", "slope_range_deg": (-10.0, 10.0)}
 TARGETS = {
     "fraction_in_physics_with_cop_walking": 0.85,
     "overhead_above_walker2d_us": 15.0,
@@ -218,12 +221,15 @@ def _loop_zero(seconds: float) -> dict[str, Any]:
         env.close()
 
 
-def _loop_policy(seconds: float, which: str) -> dict[str, Any] | str:
+def _loop_policy(
+    seconds: float, which: str, env_kwargs: dict[str, Any] | None = None
+) -> dict[str, Any] | str:
     import gymnasium as gym
 
     import biped_slope_env  # noqa: F401
 
-    env = gym.make("BipedSlope-v0")
+    env_kwargs = dict(env_kwargs or {})
+    env = gym.make("BipedSlope-v0", **env_kwargs)
     try:
         if which == "hold":
             from biped_slope_env.policies import HoldPolicy
@@ -236,10 +242,22 @@ def _loop_policy(seconds: float, which: str) -> dict[str, Any] | str:
                 policy = CoPWalkingPolicy(env)
             except Exception as exc:  # the walking controller may not exist in this checkout
                 return _not_available(exc)
-            what = "BipedSlope-v0, CoPWalkingPolicy (walking)"
+            what = "BipedSlope-v0, CoPWalkingPolicy (walking)" + (f", {env_kwargs}" if env_kwargs else "")
         return {"what": what, **measure_loop(env, _policy_act(policy), seconds)}
     finally:
         env.close()
+
+
+def _terrain_cost(plane: dict[str, Any] | str, ramps: dict[str, Any] | str) -> dict[str, Any] | str:
+    """Walking on ramps against the plane: loop, env.step and raw mj_step time per control step."""
+    if isinstance(plane, str) or isinstance(ramps, str):
+        return plane if isinstance(plane, str) else ramps
+    keys = ("loop_us", "env_step_us", "raw_mj_step_us")
+    return {
+        "plane": {k: plane[k] for k in keys},
+        "ramps": {k: ramps[k] for k in keys},
+        **{f"{k[:-3]}_ratio": ramps[k] / plane[k] for k in keys},
+    }
 
 
 def _cop_walking_importable() -> bool:
@@ -631,6 +649,14 @@ def to_markdown(res: dict[str, Any]) -> str:
         f"Raw mj_step/s of the model on the visited states: standing {_fmt(raw['standing'], 0)}, walking "
         f"{_fmt(raw['walking'], 0)}. CoPWalkingPolicy.predict: {_fmt(ctrl)} us per call (in the loop).",
     ]
+    cost = res.get("terrain_cost")
+    if isinstance(cost, dict):
+        lines += [
+            "",
+            f"Terrain cost (walking, ramps {RAMPS_KWARGS['slope_range_deg']} deg over the plane): loop "
+            f"{_fmt(cost['loop_ratio'], 3)}x, env.step {_fmt(cost['env_step_ratio'], 3)}x, raw mj_step "
+            f"{_fmt(cost['raw_mj_step_ratio'], 3)}x.",
+        ]
     lines += [
         "",
         f"Workers ({res['workers']['env']}), env steps/s:",
@@ -726,6 +752,7 @@ def bench_speed(
         "zero_action": _loop_zero(seconds),
         "standing_hold": _loop_policy(seconds, "hold"),
         "cop_walking": _loop_policy(seconds, "cop"),
+        "cop_walking_ramps": _loop_policy(seconds, "cop", RAMPS_KWARGS),
         "residual_sb3": _loop_residual(seconds, config),
         "walker2d_v5": _loop_walker(seconds),
     }
@@ -735,6 +762,7 @@ def bench_speed(
         "walking": walk["raw_physics_steps_per_s"] if isinstance(walk, dict) else walk,
     }
     res["controller_us_per_call"] = {"cop_walking": walk["controller_us"] if isinstance(walk, dict) else walk}
+    res["terrain_cost"] = _terrain_cost(walk, res["loops"]["cop_walking_ramps"])
     res["workers"] = _workers(seconds, start_method)
     res["ppo"] = measure_ppo(config, list(ppo_overrides), ppo_rollouts)
     res["targets"] = _targets(res)

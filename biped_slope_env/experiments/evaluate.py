@@ -263,20 +263,28 @@ class EpisodeMeter:
 def run_episode(
     env: gym.Env,
     policy,
-    slope_deg: float,
+    slope_deg: float | None,
     cross_slope_deg: float,
     seed: int,
     steps: int,
     success_distance: float,
+    reset_options: dict[str, Any] | None = None,
 ) -> dict[str, Any]:
     """Run one episode of at most ``steps`` control steps on the given slope and measure it.
 
     ``policy`` has the SB3 ``predict(obs, state, episode_start, deterministic)`` interface and gets
     ``episode_start=True`` on the first observation. Returns the record documented in ``DEFINITIONS``.
+    The env is reset with ``reset_options`` if given (e.g. a ramps ``profile``; ``slope_deg`` and
+    ``cross_slope_deg`` then only label the record), else with the slope and cross slope; a
+    ``slope_deg`` of None leaves the slope to the env (on ramps: a profile drawn from its kwargs).
+    On ramps the record also holds the episode's ``profile``.
     """
-    obs, info = env.reset(
-        seed=int(seed), options={"slope_deg": slope_deg, "cross_slope_deg": cross_slope_deg}
-    )
+    if reset_options is None:
+        reset_options = {"cross_slope_deg": cross_slope_deg}
+        if slope_deg is not None:
+            reset_options["slope_deg"] = slope_deg
+    obs, info = env.reset(seed=int(seed), options=reset_options)
+    profile = info.get("profile")
     drawn = info.get("randomization")
     insufficient = info.get("friction_insufficient")
     meter = EpisodeMeter(env)
@@ -301,8 +309,8 @@ def run_episode(
     weight_distance = meter.mass * meter.g * distance
     cot_ok = distance >= MIN_COT_DISTANCE
     margins = np.array(meter.margins)
-    return {
-        "slope_deg": float(slope_deg),
+    rec = {
+        "slope_deg": None if slope_deg is None else float(slope_deg),
         "cross_slope_deg": float(cross_slope_deg),
         "seed": int(seed),
         "steps": meter.steps,
@@ -324,6 +332,9 @@ def run_episode(
         "friction_insufficient": None if insufficient is None else bool(insufficient),
         "randomization": _jsonable(drawn) if drawn is not None else None,
     }
+    if profile is not None:
+        rec["profile"] = profile
+    return rec
 
 
 def _jsonable(x: Any) -> Any:
@@ -463,10 +474,11 @@ def _episode_task(
     seconds: float,
     success_distance: float,
     env_kwargs: dict[str, Any] | None = None,
+    reset_options: dict[str, Any] | None = None,
 ) -> dict[str, Any]:
     env, policy = cached_policy(spec, env_kwargs)
     steps = max(1, int(round(seconds / env.unwrapped.dt)))
-    rec = run_episode(env, policy, slope, cross, seed, steps, success_distance)
+    rec = run_episode(env, policy, slope, cross, seed, steps, success_distance, reset_options)
     if not (env_kwargs and env_kwargs.get("randomization")):
         rec["randomization"] = None  # nominal values only: left out of the records
     return {"policy": spec, **rec}
@@ -481,7 +493,8 @@ def run_tasks(
     backend: str = "auto",
     address: str | None = None,
 ) -> list[dict[str, Any]]:
-    """Run episodes ``(policy spec, slope, cross slope, seed[, env kwargs])`` with a progress bar.
+    """Run episodes ``(policy spec, slope, cross slope, seed[, env kwargs[, reset options]])`` with a
+    progress bar (the reset options as :func:`run_episode`'s ``reset_options``).
 
     Sharded over ``workers`` on ``backend`` (:func:`biped_slope_env.distributed.parallel_map`: "auto"
     = local processes, or Ray with an address). Each episode depends only on its task (the env is reset
@@ -496,10 +509,13 @@ def run_tasks(
         raise UsageError(f"workers must be >= 1, got {workers}")
     args = []
     for t in tasks:
-        if len(t) not in (4, 5):
-            raise ValueError(f"a task is (spec, slope, cross slope, seed[, env kwargs]), got {t!r}")
+        if len(t) not in (4, 5, 6):
+            raise ValueError(
+                f"a task is (spec, slope, cross slope, seed[, env kwargs[, reset options]]), got {t!r}"
+            )
         spec, slope, cross, seed = t[:4]
-        args.append((spec, slope, cross, seed, seconds, success_distance, t[4] if len(t) == 5 else None))
+        env_kwargs, options = (tuple(t[4:]) + (None, None))[:2]
+        args.append((spec, slope, cross, seed, seconds, success_distance, env_kwargs, options))
     with tqdm(total=len(args), desc=desc, unit="ep", file=sys.stderr) as bar:
         try:
             return parallel_map(

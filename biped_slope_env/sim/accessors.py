@@ -16,20 +16,9 @@ import mujoco
 import numpy as np
 
 from biped_slope_env import constants as C
+from biped_slope_env.terrain import slope_rotation
 
-
-def slope_rotation(slope: float, cross_slope: float) -> np.ndarray:
-    """Rotation matrix of the slope frame in the world frame, angles in radians.
-
-    The slope frame's x axis is the walking direction, rising by ``slope`` (positive = uphill when
-    walking forward); its y axis points left, rising by ``cross_slope`` (positive = left side higher);
-    its z axis is the floor normal. R = R_y(-slope) R_x(cross_slope).
-    """
-    cs, ss = math.cos(slope), math.sin(slope)
-    cc, sc = math.cos(cross_slope), math.sin(cross_slope)
-    r_y = np.array([[cs, 0.0, -ss], [0.0, 1.0, 0.0], [ss, 0.0, cs]])
-    r_x = np.array([[1.0, 0.0, 0.0], [0.0, cc, -sc], [0.0, sc, cc]])
-    return r_y @ r_x
+__all__ = ["BipedIndex", "BipedViews", "cop_xy", "dot3", "slope_rotation"]
 
 
 # --- Scalar kernels ---------------------------------------------------------------------------
