@@ -31,12 +31,34 @@ k_e omega) / R``, capped by the current limit) would lift it.
 The MJCF (``assets/biped.xml``) carries these values in its default classes; ``tests/test_model.py``
 checks that the compiled model matches :func:`drive_parameters`, so this module is the derivation and
 the XML the single place the simulator reads them from.
+
+Thermal load (:class:`WindingThermalModel`): the data sheet's two-node model of the motor, winding
+(w) and housing (h), from the same catalogue page (thermal data of the RE25, 118752):
+
+    thermal resistance housing-ambient                          R_th1 = 14.0 K/W
+    thermal resistance winding-housing                          R_th2 = 3.1 K/W
+    thermal time constant winding        tau_w = C_w R_th2     = 12.5 s
+    thermal time constant motor          tau_m = C_h R_th1     = 612 s
+    max. winding temperature             T_max = 125 deg C (graphite brushes)
+
+    C_w dT_w/dt = P - (T_w - T_h) / R_th2                         (winding node)
+    C_h dT_h/dt = (T_w - T_h) / R_th2 - (T_h - T_a) / R_th1       (housing node)
+    P = I^2 R_25 (1 + alpha_Cu (T_w - 25 deg C))                  (Joule losses, copper alpha = 0.0039/K)
+    I = tau / (N eta k_t)                                         (tau the joint-side torque)
+
+so that the steady state of a constant loss P is T_w = T_a + P (R_th1 + R_th2). The winding's
+continuous rating is its thermal limit: T_c is the torque at which a winding at 25 deg C ambient
+settles near T_max.
 """
 
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
+
+import numpy as np
+import scipy.linalg
 
 # maxon RE25, 20 W, 24 V winding (order no. 118752), catalogue data sheet.
 K_T = 23.5e-3  # torque constant [N m / A]
@@ -46,6 +68,15 @@ T_CONTINUOUS = 28.8e-3  # max. continuous torque [N m]
 I_NO_LOAD = 0.0319  # no-load current [A]
 OMEGA_NO_LOAD = 9660.0 * 2.0 * math.pi / 60.0  # no-load speed [rad/s]
 PEAK_FACTOR = 2.0  # short-term overload the drivers allow, relative to T_CONTINUOUS
+# Thermal data, same data sheet.
+R_TH_HOUSING_AMBIENT = 14.0  # R_th1 [K/W]
+R_TH_WINDING_HOUSING = 3.1  # R_th2 [K/W]
+TAU_WINDING = 12.5  # thermal time constant of the winding, C_w R_th2 [s]
+TAU_MOTOR = 612.0  # thermal time constant of the motor, C_h R_th1 [s]
+T_WINDING_MAX = 125.0  # max. winding temperature [deg C]
+ALPHA_CU = 0.0039  # temperature coefficient of copper's resistance [1/K]
+T_REFERENCE = 25.0  # temperature of the data sheet's terminal resistance [deg C]
+T_AMBIENT = 25.0  # [deg C], the data sheet's rating conditions
 
 # Reduction ratios, Section 2.3, and the gearhead efficiency of their stage count.
 GEAR_HIP = 111.0
@@ -87,3 +118,125 @@ def drive_parameters(gear: float, peak_factor: float = PEAK_FACTOR) -> DrivePara
 HIP = drive_parameters(GEAR_HIP)
 ANKLE_PITCH = drive_parameters(GEAR_ANKLE_PITCH)
 ANKLE_ROLL = drive_parameters(GEAR_ANKLE_ROLL)
+# The six drives in the action order (constants.ACTUATORS).
+DRIVES = (HIP, HIP, ANKLE_PITCH, ANKLE_ROLL, ANKLE_PITCH, ANKLE_ROLL)
+
+
+def winding_current(torque: float, drive: DriveParameters) -> float:
+    """Motor current I = tau / (N eta k_t) [A] of the joint-side torque ``tau`` [N m]."""
+    return torque / (drive.gear * drive.efficiency * K_T)
+
+
+@dataclass(frozen=True)
+class ThermalParameters:
+    """The two-node thermal model's figures (module docstring; data sheet values by default)."""
+
+    r_th1: float = R_TH_HOUSING_AMBIENT  # housing-ambient [K/W]
+    r_th2: float = R_TH_WINDING_HOUSING  # winding-housing [K/W]
+    tau_winding: float = TAU_WINDING  # [s]
+    tau_motor: float = TAU_MOTOR  # [s]
+    resistance: float = R_TERMINAL  # at t_reference [ohm]
+    alpha: float = ALPHA_CU  # [1/K]
+    t_reference: float = T_REFERENCE  # [deg C]
+    ambient: float = T_AMBIENT  # [deg C]
+    t_max: float = T_WINDING_MAX  # [deg C]
+
+    def __post_init__(self):
+        for name in ("r_th1", "r_th2", "tau_winding", "tau_motor", "resistance"):
+            v = getattr(self, name)
+            if not (math.isfinite(v) and v > 0):
+                raise ValueError(f"ThermalParameters.{name} must be a finite number > 0, got {v!r}")
+        for name in ("alpha", "t_reference", "ambient", "t_max"):
+            if not math.isfinite(getattr(self, name)):
+                raise ValueError(f"ThermalParameters.{name} must be finite, got {getattr(self, name)!r}")
+        if self.ambient >= self.t_max:
+            raise ValueError(f"ambient ({self.ambient}) must be below t_max ({self.t_max}) deg C")
+
+    @property
+    def c_winding(self) -> float:
+        """Heat capacity of the winding C_w = tau_w / R_th2 [J/K]."""
+        return self.tau_winding / self.r_th2
+
+    @property
+    def c_housing(self) -> float:
+        """Heat capacity of the housing C_h = tau_m / R_th1 [J/K]."""
+        return self.tau_motor / self.r_th1
+
+    def system(self) -> tuple[np.ndarray, np.ndarray]:
+        """(A, b) of dx/dt = A x + b P, x = (T_w - T_a, T_h - T_a) [K], P the winding's loss [W]."""
+        cw, ch, r1, r2 = self.c_winding, self.c_housing, self.r_th1, self.r_th2
+        a = np.array([[-1 / (r2 * cw), 1 / (r2 * cw)], [1 / (r2 * ch), -1 / (r2 * ch) - 1 / (r1 * ch)]])
+        return a, np.array([1 / cw, 0.0])
+
+    def loss(self, current: float, t_winding: float) -> float:
+        """Joule loss P = I^2 R_25 (1 + alpha (T_w - 25)) [W]."""
+        return current * current * self.resistance * (1.0 + self.alpha * (t_winding - self.t_reference))
+
+    def steady_state(self, current: float) -> tuple[float, float]:
+        """(T_w, T_h) [deg C] at a constant current [A]: T_w = T_a + P(T_w) (R_th1 + R_th2), solved for T_w
+        with the resistance's rise (inf where the losses outgrow the cooling: thermal runaway)."""
+        k = current * current * self.resistance * (self.r_th1 + self.r_th2)
+        denom = 1.0 - k * self.alpha
+        if denom <= 0:
+            return math.inf, math.inf
+        t_w = (self.ambient + k * (1.0 - self.alpha * (self.t_reference))) / denom
+        p = self.loss(current, t_w)
+        return t_w, self.ambient + p * self.r_th1
+
+    def continuous_current(self) -> float:
+        """The current [A] whose steady state is T_w = t_max."""
+        p = (self.t_max - self.ambient) / (self.r_th1 + self.r_th2)
+        return math.sqrt(p / (self.resistance * (1.0 + self.alpha * (self.t_max - self.t_reference))))
+
+
+class WindingThermalModel:
+    """Winding and housing temperatures of ``n`` motors, stepped at ``dt`` [s] (module docstring).
+
+    Exact for a loss held over each step (zero-order hold: x' = A_d x + B_d P with A_d = exp(A dt)), the
+    loss taken at the step's start temperature. :meth:`step` works on Python floats: it runs in the
+    env's step, where NumPy's per-call overhead would dwarf these 2 x 6 states.
+    """
+
+    def __init__(self, n: int, dt: float, params: ThermalParameters | None = None):
+        if isinstance(n, bool) or not isinstance(n, int) or n < 1:
+            raise ValueError(f"n must be a positive integer, got {n!r}")
+        if not (math.isfinite(dt) and dt > 0):
+            raise ValueError(f"dt must be a finite number > 0 s, got {dt!r}")
+        self.params = p = params or ThermalParameters()
+        self.n, self.dt = n, float(dt)
+        a, b = p.system()
+        a_d = scipy.linalg.expm(a * dt)
+        b_d = np.linalg.solve(a, (a_d - np.eye(2)) @ b)
+        (self._a11, self._a12), (self._a21, self._a22) = a_d.tolist()
+        self._b1, self._b2 = b_d.tolist()
+        self._k = p.resistance
+        self._alpha, self._t_ref, self._ambient = p.alpha, p.t_reference, p.ambient
+        self.reset()
+
+    def reset(self, winding: Sequence[float] | None = None, housing: Sequence[float] | None = None) -> None:
+        """Temperatures [deg C] at the start (ambient by default)."""
+        self.winding = [self._ambient] * self.n if winding is None else [float(t) for t in winding]
+        self.housing = [self._ambient] * self.n if housing is None else [float(t) for t in housing]
+        if len(self.winding) != self.n or len(self.housing) != self.n:
+            raise ValueError(f"winding and housing temperatures must be {self.n} values each")
+
+    def step(self, currents: Sequence[float]) -> list[float]:
+        """Advance one ``dt`` with these motor currents [A] (held over the step); the winding temperatures."""
+        ta, a11, a12, a21, a22, b1, b2 = (
+            self._ambient,
+            self._a11,
+            self._a12,
+            self._a21,
+            self._a22,
+            self._b1,
+            self._b2,
+        )
+        k, alpha, t_ref = self._k, self._alpha, self._t_ref
+        w, h = self.winding, self.housing
+        for i, current in enumerate(currents):
+            tw, th = w[i], h[i]
+            p = current * current * k * (1.0 + alpha * (tw - t_ref))  # Joule loss at T_w
+            xw, xh = tw - ta, th - ta
+            w[i] = ta + a11 * xw + a12 * xh + b1 * p
+            h[i] = ta + a21 * xw + a22 * xh + b2 * p
+        return w

@@ -5,6 +5,7 @@ import json
 import subprocess
 import sys
 
+import numpy as np
 import pytest
 
 from biped_slope_env.cli import build_parser
@@ -70,8 +71,14 @@ def test_benchmark_smoke_run(tmp_path):
         seeds[(e["policy"], e["slope_deg"], e["cross_slope_deg"])].append(e["seed"])
     assert all(s == [0, 1] for s in seeds.values())
     assert {r["policy"] for r in data["overall"]} == {"hold", "zero"}
+    for r in data["overall"]:  # the thermal load per policy, from the episodes
+        eps = [e for e in data["episodes"] if e["policy"] == r["policy"]]
+        assert r["winding_temp_max_c"] == max(e["winding_temp_max_c"] for e in eps) >= 25.0
+        assert r["rms_torque_over_continuous_mean"] == pytest.approx(
+            np.mean([e["rms_torque_over_continuous"] for e in eps])
+        )
     md = (out / "benchmark.md").read_text()
-    assert "## Success" in md and "`hold`" in md and "left out" in md
+    assert "## Success" in md and "`hold`" in md and "left out" in md and "hottest winding" in md
     png = (out / "success_vs_slope.png").read_bytes()
     assert png[:8] == b"\x89PNG\r\n\x1a\n" and len(png) > 5000
     assert data["push_recovery"] is None and data["robustness"] is None and not data["meta"]["full"]

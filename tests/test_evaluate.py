@@ -141,6 +141,14 @@ def test_saturation_fall_and_heading():
 
     rec = run_episode(env, Full(), 0.0, 0.0, seed=0, steps=400, success_distance=0.0)
     assert rec["saturation_fraction"] == 1.0
+    # Every drive at its peak torque all along: RMS 1 of the peak, twice the continuous rating; the
+    # windings heat up from ambient, the hottest being the one the env reports at the end.
+    np.testing.assert_allclose(rec["rms_torque_normalised"], np.ones(6), rtol=1e-9)
+    assert rec["rms_torque_over_continuous"] == pytest.approx(2.0)
+    assert (
+        rec["winding_temp_max_c"] == pytest.approx(max(rec["winding_temp_end_c"]))
+        and rec["winding_temp_max_c"] > 25.5
+    )
     rec = run_episode(env, ZeroPolicy(), 8.0, 0.0, seed=0, steps=1000, success_distance=0.0)
     assert rec["fell"] and rec["end_reason"] in ("tilt", "height", "contact") and not rec["success"]
     assert rec["steps"] < 1000 and rec["duration_s"] == pytest.approx(rec["steps"] * 0.01)

@@ -12,6 +12,7 @@ from gymnasium import spaces, utils
 from gymnasium.envs.mujoco.mujoco_env import MujocoEnv
 
 from biped_slope_env import constants as C
+from biped_slope_env import motor
 from biped_slope_env.randomization import (
     PRIVILEGED_DIM,
     ActionPipeline,
@@ -178,12 +179,16 @@ class BipedSlopeEnv(MujocoEnv, utils.EzPickle):
     height above the floor falls below `min_height`, or anything but the sole pads touches the floor
     (`info["termination_reason"]`: "tilt", "height" or "contact"; None while alive). Truncated by the
     `max_episode_steps` of the registration (2000 steps = 20 s), or when MuJoCo warns of an unstable
-    simulation or the state diverges (`info["truncation_reason"]`).
+    simulation or the state diverges (`info["truncation_reason"]`), or with
+    `truncate_on_overheat=True` when a motor winding passes the data sheet's 125 deg C ("overheated").
 
     ## Info
     `slope_deg`, `cross_slope_deg`, `cop` (measured CoP from the load cells, eq. (D.2) in 2-D,
     `[x_forward, y_left]` in m in the slope frame at the ankle midpoint; NaN without load), `distance`
-    (m along the slope), the reward terms, `termination_reason`, `truncation_reason`, `push_active`.
+    (m along the slope), the reward terms, `termination_reason`, `truncation_reason`, `push_active`,
+    `winding_temp_c` (the six motors' winding temperatures [deg C], actuator order: the maxon RE25's
+    two-node thermal model of `biped_slope_env.motor`, from `ambient_temp_c` at every reset, driven by
+    the current joint torque / (gear x efficiency x k_t), the resistance rising with temperature).
     On ramps `slope_deg` is the gradient of the segment under the ankles' midpoint at every step,
     `distance` is along the surface (the profile's arc length between the CoM's world x at reset and
     now), and `profile` (the episode's `[[length_m, slope_deg], ...]`) and `segment` (the index of the
@@ -218,6 +223,8 @@ class BipedSlopeEnv(MujocoEnv, utils.EzPickle):
     | `observe_randomization`  | False     | append the sampled values to the observation               |
     | `terrain`                | "plane"   | "plane" (one gradient per episode) or "ramps" (segments)   |
     | `ramp_length_m`          | (0.3, 1.0)| range of the ramps' segment lengths along the surface [m]  |
+    | `ambient_temp_c`         | 25.0      | ambient (and start) temperature of the motors [deg C]      |
+    | `truncate_on_overheat`   | False     | truncate ("overheated") past the max winding temperature   |
 
     ## Version History
     * v0: initial version; `terrain="ramps"` added (the plane env unchanged).
@@ -248,6 +255,8 @@ class BipedSlopeEnv(MujocoEnv, utils.EzPickle):
         default_camera_config: dict[str, Any] | None = None,
         terrain: str = "plane",
         ramp_length_m: tuple[float, float] = DEFAULT_RAMP_LENGTH_M,
+        ambient_temp_c: float = motor.T_AMBIENT,
+        truncate_on_overheat: bool = False,
     ):
         utils.EzPickle.__init__(
             self,
@@ -272,12 +281,23 @@ class BipedSlopeEnv(MujocoEnv, utils.EzPickle):
             default_camera_config,
             terrain,
             ramp_length_m,
+            ambient_temp_c,
+            truncate_on_overheat,
         )
         if terrain not in TERRAINS:
             raise ValueError(f"terrain must be one of {list(TERRAINS)}, got {terrain!r}")
         self._terrain_kind = terrain
         self._ramps = terrain == "ramps"
         self._ramp_length_m = check_length_range(ramp_length_m)
+        try:
+            thermal = motor.ThermalParameters(ambient=float(ambient_temp_c))
+        except (TypeError, ValueError) as e:
+            raise ValueError(
+                f"ambient_temp_c must be a finite temperature below the winding's max: {e}"
+            ) from None
+        if not isinstance(truncate_on_overheat, bool | np.bool_):
+            raise ValueError(f"truncate_on_overheat must be True or False, got {truncate_on_overheat!r}")
+        self._truncate_on_overheat = bool(truncate_on_overheat)
         self._slope_range_deg = _check_range("slope_range_deg", slope_range_deg)
         self._cross_slope_range_deg = _check_range("cross_slope_range_deg", cross_slope_range_deg)
         self._observe_slope = bool(observe_slope)
@@ -347,6 +367,14 @@ class BipedSlopeEnv(MujocoEnv, utils.EzPickle):
         self._distance = 0.0
         self._warnings = 0
         self._bind_views()
+        # Winding temperatures (motor.WindingThermalModel): current = joint torque / (N eta k_t) of each
+        # actuator's drive, the joint torque = actuator gear x actuator force.
+        self._thermal = motor.WindingThermalModel(self.model.nu, self._dt, thermal)
+        self._amps_per_force = [
+            float(g) / (d.gear * d.efficiency * motor.K_T)
+            for g, d in zip(self.model.actuator_gear[:, 0], motor.DRIVES, strict=True)
+        ]
+        self._t_max_winding = thermal.t_max
 
         # Randomisation: the model's nominal values, the sensor and actuator pipelines, the push state.
         self._model_rand = ModelRandomizer(
@@ -425,6 +453,7 @@ class BipedSlopeEnv(MujocoEnv, utils.EzPickle):
             self._bind_views()
         mujoco.mj_resetData(self.model, self.data)
         self._randomize(slope, cross, steepest)
+        self._thermal.reset()
         obs = self._reset_on_slope(slope, cross)
         if self._ramps:
             obs = self._place_ramps(profile, cross)
@@ -456,9 +485,14 @@ class BipedSlopeEnv(MujocoEnv, utils.EzPickle):
         mujoco.mj_step(self.model, self.data, nstep=self.frame_skip)
 
         sensors, xpos = views.sensordata.tolist(), views.xpos.tolist()
+        windings = self._thermal.step(
+            [f * c for f, c in zip(views.actuator_force.tolist(), self._amps_per_force, strict=True)]
+        )
         if self._ramps:
             self._track_segment(views.ankles_of(xpos))
         termination_reason, truncation_reason = self._check(sensors, xpos)
+        if self._truncate_on_overheat and truncation_reason is None and max(windings) > self._t_max_winding:
+            truncation_reason = "overheated"
         reward_forward = self.reward_forward(d_prev, self._distance)
         reward_healthy = self.reward_healthy()
         reward = reward_forward + reward_healthy - reward_ctrl
@@ -479,6 +513,7 @@ class BipedSlopeEnv(MujocoEnv, utils.EzPickle):
             "termination_reason": termination_reason,
             "truncation_reason": truncation_reason,
             "push_active": self._push_left > 0,
+            "winding_temp_c": np.array(windings),
         }
         if self._ramps:
             info["profile"] = self._profile_info
@@ -751,6 +786,7 @@ class BipedSlopeEnv(MujocoEnv, utils.EzPickle):
             "cross_slope_deg": self._cross_slope_deg,
             "cop": np.array(self._views.cop(self._r_list)),
             "distance": self._distance,
+            "winding_temp_c": np.array(self._thermal.winding),
         }
         if reset:
             info["termination_reason"] = None

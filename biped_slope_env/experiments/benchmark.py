@@ -189,15 +189,24 @@ def _speed(rs: Sequence[dict[str, Any]]) -> float | None:
     return float(np.mean(v)) if v else None
 
 
+def _thermal(rs: Sequence[dict[str, Any]]) -> tuple[float | None, float | None]:
+    """The hottest winding of any episode [deg C], and the mean over the episodes of each one's largest
+    RMS torque over the continuous rating (records without them: None)."""
+    hot = [r["winding_temp_max_c"] for r in rs if r.get("winding_temp_max_c") is not None]
+    rms = [r["rms_torque_over_continuous"] for r in rs if r.get("rms_torque_over_continuous") is not None]
+    return (max(hot) if hot else None), (float(np.mean(rms)) if rms else None)
+
+
 def overall(records: Sequence[dict[str, Any]], labels: Sequence[str]) -> list[dict[str, Any]]:
     """Per policy: success and falls over the whole grid and over -5..5 degrees (cross slope 0);
-    mean speeds over the episodes without a fall."""
+    mean speeds over the episodes without a fall; the thermal load (:func:`_thermal`)."""
     rows = []
     for label in labels:
         rs = [r for r in records if r["policy"] == label]
         mid = [r for r in rs if r["cross_slope_deg"] == 0 and abs(r["slope_deg"]) <= 5]
         flat = [r for r in rs if r["cross_slope_deg"] == 0 and r["slope_deg"] == 0]
         k, km = sum(r["success"] for r in rs), sum(r["success"] for r in mid)
+        hottest, rms = _thermal(rs)
         rows.append(
             {
                 "policy": label,
@@ -210,6 +219,8 @@ def overall(records: Sequence[dict[str, Any]], labels: Sequence[str]) -> list[di
                 "success_ci_within_5deg": list(wilson_interval(km, len(mid))) if mid else [None, None],
                 "mean_speed_within_5deg_mps": _speed(mid),
                 "mean_speed_flat_mps": _speed(flat),
+                "winding_temp_max_c": hottest,
+                "rms_torque_over_continuous_mean": rms,
             }
         )
     return rows
@@ -229,19 +240,27 @@ def _overall_table(rows: Sequence[dict[str, Any]]) -> str:
     def cms(x):
         return "-" if x is None else f"{x * 100:.2f}"
 
+    def num(x, digits):
+        return "-" if x is None else f"{x:.{digits}f}"
+
     lines = [
         "| policy | episodes | success (grid) | falls | success on -5..5° | speed on -5..5° [cm/s]* "
-        "| speed flat [cm/s]* |",
-        "|---|---|---|---|---|---|---|",
+        "| speed flat [cm/s]* | hottest winding [°C]** | RMS torque / continuous** |",
+        "|---|---|---|---|---|---|---|---|---|",
     ]
     for r in rows:
         lines.append(
             f"| `{r['policy']}` | {r['episodes']} | {pct(r['success_rate'])}{ci(r['success_ci'])} "
             f"| {r['falls']} | "
             f"{pct(r['success_rate_within_5deg'])}{ci(r['success_ci_within_5deg'])} | "
-            f"{cms(r['mean_speed_within_5deg_mps'])} | {cms(r['mean_speed_flat_mps'])} |"
+            f"{cms(r['mean_speed_within_5deg_mps'])} | {cms(r['mean_speed_flat_mps'])} | "
+            f"{num(r.get('winding_temp_max_c'), 1)} | {num(r.get('rms_torque_over_continuous_mean'), 2)} |"
         )
     lines.append("\n\\* mean over the episodes without a fall.")
+    lines.append(
+        "\\** the hottest motor winding of any episode (RE25 two-node model, from 25 °C; max. 125 °C), "
+        "and the mean over the episodes of the largest drive's RMS torque over its continuous rating."
+    )
     return "\n".join(lines) + "\n"
 
 

@@ -35,6 +35,11 @@ the slope. Negative work (braking) is not credited; ``cost_of_transport_abs`` co
 The CoT is undefined (null) below 1 cm of progress. It is the work at the output shafts, not the
 electrical energy (no winding losses).
 
+Thermal load: the hottest winding over the episode (the env's two-node RE25 model, from ambient at
+reset) and, per drive, the RMS of its torque over its peak torque; ``rms_torque_over_continuous`` is
+the largest over the continuous rating (0.5 of the peak), > 1 meaning a drive above its continuous
+torque on average.
+
 :func:`run_episode` is the one episode runner, shared with ``biped-slope benchmark``.
 """
 
@@ -56,6 +61,7 @@ import numpy as np
 
 import biped_slope_env  # noqa: F401  (registers the env ids)
 from biped_slope_env import constants as C
+from biped_slope_env import motor
 
 NAMED_POLICIES = ("cop", "hold", "zero")
 SUCCESS_SPEED = 0.01  # [m/s]: 0.6 m in 60 s, the success criterion of the walking baseline
@@ -92,6 +98,14 @@ DEFINITIONS = {
     "cost_of_transport_abs": "the same with |W| (positive and negative work) instead of max(W, 0)",
     "saturation_fraction": "fraction of control steps with any actuator at |ctrl| >= 1 after clipping",
     "return": "sum of the env's rewards",
+    "winding_temp_max_c": "hottest motor winding over the episode and the six drives "
+    "(info['winding_temp_c'], the RE25's two-node thermal model of biped_slope_env.motor, from ambient "
+    "at reset) [deg C]",
+    "winding_temp_end_c": "the six windings' temperatures at the end, actuator order [deg C]",
+    "rms_torque_normalised": "RMS over the episode of each drive's torque over its peak torque, actuator "
+    "order (the continuous rating is 1 / motor.PEAK_FACTOR = 0.5)",
+    "rms_torque_over_continuous": "the largest of rms_torque_normalised over the continuous rating (> 1: a "
+    "drive above its continuous torque on average)",
     "friction_insufficient": "the env's flag at reset: the sampled floor friction cannot hold the slope "
     "(mu < tan(steepest gradient) + margin); null when the env does not report it",
     "randomization": "the values the env drew for the episode (info['randomization'] at reset; a "
@@ -216,6 +230,8 @@ class EpisodeMeter:
         self.g = float(np.linalg.norm(model.opt.gravity))
         self.dt = float(base.dt)
         self.loaded = LOADED_FOOT_FRACTION * self.mass * self.g
+        # Joint-side torque over the drive's peak torque: actuator force x gear / tau_max.
+        self.torque_scale = self.gear / np.array([d.torque_limit for d in motor.DRIVES])
 
     def start(self) -> None:
         data = self.base.data
@@ -227,6 +243,9 @@ class EpisodeMeter:
         self.saturated = 0
         self.steps = 0
         self.margins: list[float] = []
+        self.torque_sq = np.zeros(len(self.gear))
+        self.winding_max = -math.inf
+        self.winding_end: list[float] | None = None
 
     def _yaw(self) -> float:
         x_body = self.base.data.xmat[self.index.torso].reshape(3, 3)[:, 0]
@@ -243,6 +262,11 @@ class EpisodeMeter:
         self.q_prev = q
         self.work_pos += float(np.maximum(w, 0.0).sum())
         self.work_abs += float(np.abs(w).sum())
+        self.torque_sq += (data.actuator_force * self.torque_scale) ** 2
+        windings = info.get("winding_temp_c")
+        if windings is not None:
+            self.winding_max = max(self.winding_max, float(np.max(windings)))
+            self.winding_end = [float(t) for t in windings]
         cop = np.asarray(info["cop"], dtype=float)
         if np.isfinite(cop).all():
             f = data.sensordata[C.OBS_LOAD_CELLS]
@@ -309,6 +333,7 @@ def run_episode(
     weight_distance = meter.mass * meter.g * distance
     cot_ok = distance >= MIN_COT_DISTANCE
     margins = np.array(meter.margins)
+    rms = np.sqrt(meter.torque_sq / max(meter.steps, 1))
     rec = {
         "slope_deg": None if slope_deg is None else float(slope_deg),
         "cross_slope_deg": float(cross_slope_deg),
@@ -329,6 +354,10 @@ def run_episode(
         "cost_of_transport_abs": meter.work_abs / weight_distance if cot_ok else None,
         "saturation_fraction": meter.saturated / max(meter.steps, 1),
         "return": ret,
+        "winding_temp_max_c": meter.winding_max if math.isfinite(meter.winding_max) else None,
+        "winding_temp_end_c": meter.winding_end,
+        "rms_torque_normalised": rms.tolist(),
+        "rms_torque_over_continuous": float(rms.max() * motor.PEAK_FACTOR),
         "friction_insufficient": None if insufficient is None else bool(insufficient),
         "randomization": _jsonable(drawn) if drawn is not None else None,
     }
@@ -535,6 +564,8 @@ SUMMARY_METRICS = (
     "cop_margin_p05_m",
     "cost_of_transport",
     "saturation_fraction",
+    "winding_temp_max_c",
+    "rms_torque_over_continuous",
 )
 
 
@@ -564,7 +595,7 @@ def summarize(records: Sequence[dict[str, Any]]) -> list[dict[str, Any]]:
             },
         }
         for m in SUMMARY_METRICS:
-            row[m] = mean_interval(r[m] for r in rs)
+            row[m] = mean_interval(r.get(m) for r in rs)  # (records written before a metric existed lack it)
         rows.append(row)
     return rows
 
@@ -597,6 +628,8 @@ def markdown_table(summary: Sequence[dict[str, Any]], with_policy: bool = False)
         "CoP margin min / 5 % / mean [mm]",
         "CoT",
         "saturated [%]",
+        "hottest winding [°C]",
+        "RMS torque / continuous",
     ]
     lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
     for r in summary:
@@ -617,6 +650,8 @@ def markdown_table(summary: Sequence[dict[str, Any]], with_policy: bool = False)
             ),
             _fmt(r["cost_of_transport"], 1, 2),
             _fmt(r["saturation_fraction"], 100, 1),
+            _fmt(r["winding_temp_max_c"], 1, 1),
+            _fmt(r["rms_torque_over_continuous"], 1, 2),
         ]
         lines.append("| " + " | ".join(cells) + " |")
     return "\n".join(lines) + "\n"

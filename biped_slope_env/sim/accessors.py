@@ -84,6 +84,7 @@ class BipedViews:
     __slots__ = (
         "data",
         "ctrl",
+        "actuator_force",
         "qvel",
         "obs",
         "sensordata",
@@ -100,6 +101,7 @@ class BipedViews:
     def __init__(self, index: BipedIndex, data: mujoco.MjData):
         self.data = data
         self.ctrl = data.ctrl
+        self.actuator_force = data.actuator_force
         self.qvel = data.qvel
         self.obs = data.sensordata[: C.OBS_SENSOR_DIM]
         self.sensordata = data.sensordata
