@@ -92,6 +92,7 @@ def _benchmark(args: argparse.Namespace) -> int:
             workers=args.workers,
             push=not args.no_push,
             robustness=not args.no_robustness,
+            hard=not args.no_hard,
             backend=args.backend,
             address=args.address,
         )
@@ -172,6 +173,52 @@ def _soak(args: argparse.Namespace) -> int:
         print(f"biped-slope soak: error: {e}", file=sys.stderr)
         return 2
     return 0 if res["ok"] else 1
+
+
+def _envelope(args: argparse.Namespace) -> int:
+    from biped_slope_env.experiments.envelope import envelope
+    from biped_slope_env.experiments.evaluate import UsageError
+
+    try:
+        envelope(
+            axes=args.axes,
+            episodes=args.episodes,
+            seconds=args.seconds,
+            halvings=args.halvings,
+            seed=args.seed,
+            out=args.out,
+            workers=args.workers,
+            backend=args.backend,
+            address=args.address,
+        )
+    except UsageError as e:  # a bad argument: the message names it
+        print(f"biped-slope envelope: error: {e}", file=sys.stderr)
+        return 2
+    return 0
+
+
+def _hard(args: argparse.Namespace) -> int:
+    from biped_slope_env.experiments.evaluate import UsageError
+    from biped_slope_env.experiments.hard import hard
+
+    try:
+        hard(
+            policies=args.policies,
+            residual=args.residual,
+            scratch=args.scratch,
+            full=args.full,
+            out=args.out,
+            workers=args.workers,
+            backend=args.backend,
+            address=args.address,
+            episodes=args.episodes,
+            seconds=args.seconds,
+            seed=args.seed,
+        )
+    except UsageError as e:  # a bad argument: the message names it
+        print(f"biped-slope hard: error: {e}", file=sys.stderr)
+        return 2
+    return 0
 
 
 def _sweep(args: argparse.Namespace) -> int:
@@ -363,6 +410,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--success-distance", type=float, default=None, help="as for evaluate")
     p.add_argument("--no-push", action="store_true", help="leave out the push-recovery section")
     p.add_argument("--no-robustness", action="store_true", help="leave out the randomisation section")
+    p.add_argument("--no-hard", action="store_true", help="leave out the hard cells past the gait's envelope")
     _add_sharding(p, workers=2)
     p.set_defaults(func=_benchmark)
 
@@ -407,6 +455,35 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--seed", type=int, default=None, help="first seed (default 0)")
     _add_sharding(p, workers=2)
     p.set_defaults(func=_robustness)
+
+    p = sub.add_parser(
+        "envelope", help="the analytic gait's 50 % success point along each axis (bisection, Wilson CIs)"
+    )
+    p.add_argument("--axes", default=None, help="comma-separated axes (default: all; see envelope.AXES)")
+    p.add_argument("--episodes", type=int, default=10, help="episodes (seeds) per point, >= 10")
+    p.add_argument("--seconds", type=float, default=20.0, help="episode length [s]")
+    p.add_argument("--halvings", type=int, default=5, help="bisection steps after both ends")
+    p.add_argument("--seed", type=int, default=0, help="first seed")
+    p.add_argument("--out", default="docs/results", help="folder for envelope.json and envelope.md")
+    _add_sharding(p, workers=2)
+    p.set_defaults(func=_envelope)
+
+    p = sub.add_parser("hard", help="every policy in the cells just past the analytic gait's envelope")
+    p.add_argument("--full", action="store_true", help="30 episodes x 60 s per cell (default 10 x 20 s)")
+    p.add_argument("--out", default="docs/results/hard", help="folder for hard.json, hard.md, hard.png")
+    p.add_argument(
+        "--policies",
+        default=None,
+        help="comma-separated: cop, residual, residual_rand, scratch, hold, zero, or model folders "
+        "(default: cop,residual,residual_rand; a model that is not there is left out)",
+    )
+    p.add_argument("--residual", default="models/residual", help="folder of the shipped residual model")
+    p.add_argument("--scratch", default="models/scratch", help="folder of the shipped from-scratch model")
+    p.add_argument("--episodes", type=int, default=None, help="episodes (seeds) per cell, >= 10")
+    p.add_argument("--seconds", type=float, default=None, help="episode length [s]")
+    p.add_argument("--seed", type=int, default=None, help="first seed (default 0)")
+    _add_sharding(p, workers=2)
+    p.set_defaults(func=_hard)
 
     p = sub.add_parser(
         "soak", help="long run with random resets and randomisation: steps/s and memory over time (not CI)"

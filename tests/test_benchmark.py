@@ -40,7 +40,7 @@ def test_benchmark_smoke_run(tmp_path):
     out = tmp_path / "bench"
     args = ["benchmark", "--policies", "hold,zero,residual", "--residual", str(tmp_path / "none")]
     args += ["--slopes", "0", "5", "--cross-slopes", "5", "--seeds", "2", "--seconds", "0.3"]
-    args += ["--out", str(out), "--workers", "1", "--no-push", "--no-robustness"]
+    args += ["--out", str(out), "--workers", "1", "--no-push", "--no-robustness", "--no-hard"]
     r = subprocess.run(
         [sys.executable, "-m", "biped_slope_env.cli", *args],
         capture_output=True,
@@ -96,13 +96,15 @@ def test_quick_is_the_default_and_full_excludes_it():
         benchmark(quick=True, full=True)
 
 
-def test_benchmark_with_push_and_robustness_sections(tmp_path):
+def test_benchmark_with_push_robustness_and_hard_sections(tmp_path):
     pytest.importorskip("biped_slope_env.policies.cop_walking")
     push = {"phases": ["double_support"], "directions": ["right"], "iterations": 1, "window_s": 0.5}
     robust = {"slopes": [0.0], "seeds": 1, "seconds": 0.2, "terms": ["load_cell_noise"]}
+    hard = {"episodes": 10, "seconds": 0.2, "cells": ["uphill", "latency"]}
     res = benchmark(
         out=tmp_path,
-        policies="hold",
+        policies="cop,hold",
+        hard_options=hard,
         slopes=[0.0],
         cross_slopes=[],
         seeds=1,
@@ -111,13 +113,28 @@ def test_benchmark_with_push_and_robustness_sections(tmp_path):
         push_options=push,
         robustness_options=robust,
     )
-    (chain,) = res["push_recovery"]["chains"]
+    chain = [c for c in res["push_recovery"]["chains"] if c["policy"] == "hold"][0]
     assert chain["policy"] == "hold" and chain["phase"] == "double_support" and chain["direction"] == "right"
     assert chain["phase_source"] == "cop_clock" and chain["push_step"] > 200
-    assert [r["variant"] for r in res["robustness"]["summary"]] == ["none", "load_cell_noise", "default"]
-    assert set(res["meta"]["wall_s"]) == {"grid", "push_recovery", "robustness"}
+    variants = list(dict.fromkeys(r["variant"] for r in res["robustness"]["summary"]))
+    assert variants == ["none", "load_cell_noise", "default"]
+    assert set(res["meta"]["wall_s"]) == {"grid", "push_recovery", "robustness", "hard"}
+    assert [(r["cell"], r["policy"]) for r in res["hard"]["summary"]] == [
+        ("uphill", "cop"),
+        ("uphill", "hold"),
+        ("latency", "cop"),
+        ("latency", "hold"),
+    ]
+    # Bands: hold against cop on the same episodes (a paired test needs the same keys on both sides).
+    bands = {(r["band"], r["policy"]): r for r in res["bands"]}
+    assert bands[("hard", "hold")]["episodes"] == 20 and bands[("randomised", "hold")]["episodes"] == 2
+    assert bands[("gentle", "cop")]["vs"] is None
+    vs = bands[("hard", "hold")]["vs"]
+    assert vs["reference"] == "cop" and vs["success"]["pairs"] == 20
+    assert {r["policy"]: r["hard_episodes"] for r in res["overall"]} == {"cop": 20, "hold": 20}
     data = json.loads((tmp_path / "benchmark.json").read_text())
     assert data["push_recovery"]["summary"] == res["push_recovery"]["summary"]
     md = (tmp_path / "benchmark.md").read_text()
     assert "## Push recovery" in md and "### `hold`" in md and "## Robustness to randomisation" in md
     assert "| `load_cell_noise` |" in md
+    assert "## Hard cells" in md and "exact McNemar p" in md

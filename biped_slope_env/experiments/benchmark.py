@@ -14,21 +14,32 @@ run.
 Grid: slopes along the walking direction at cross slope 0, and cross slopes at slope 0, each with the
 same seeds for every policy (the seed draws the small initial root velocity):
 
-    default (= --quick)  slopes -15, -10, -5, 0, 5, 10, 15, cross slopes -10, 10; 3 seeds; 20 s episodes
+    default (= --quick)  slopes -15, -10, -5, 0, 5, 10, 15, cross slopes -10, 10; 7 seeds; 20 s episodes
     --full               slopes -15..15 in 2.5 deg steps, cross slopes -10, -5, 5, 10; 5 seeds; 60 s
 
 Every episode runs through :func:`biped_slope_env.experiments.evaluate.run_episode`; the summaries and
 their 95 % intervals are those of ``biped-slope evaluate``. Success: no fall and at least 0.6 m per 60 s
 along the slope (``--success-distance`` to change).
 
-Two more sections, each at the same size switch (``--full``) and each left out with its flag:
+Three more sections, each at the same size switch (``--full``) and each left out with its flag:
 
 - push recovery (``--no-push``): the largest lateral and fore-aft impulse each policy survives at three
   gait phases, by bisection (:mod:`biped_slope_env.experiments.push_recovery`; default: flat ground, 5
   halvings; full: -5, 0, 5 deg, 8 halvings);
 - robustness (``--no-robustness``): success with each randomisation term alone and all together
   (:mod:`biped_slope_env.experiments.robustness`; default: -5, 0, 5 deg x 2 seeds x 12 s; full:
-  -5..5 deg in 2.5 deg steps x 8 seeds x 20 s).
+  -5..5 deg in 2.5 deg steps x 8 seeds x 20 s);
+- hard cells (``--no-hard``): cells just past the analytic gait's envelope, where it succeeds in fewer
+  than half of the episodes (:mod:`biped_slope_env.experiments.hard`; default 10 episodes x 20 s per
+  cell, full 30 x 60 s).
+
+Statistics that separate the policies (``bands``): success pooled by band, ``gentle`` (|slope| <= 5,
+cross 0), ``steep`` (the other grid cells), ``hard`` (the hard cells) and ``randomised`` (every
+robustness row with a randomisation term on), with Wilson intervals; each policy against ``cop`` on
+the same episodes (the same cell and seed): the exact McNemar test on success (binomial test of the
+discordant pairs) and the ratio of mean speeds over the pairs where neither fell, with a paired
+bootstrap 95 % interval (:mod:`biped_slope_env.experiments.stats`). The quick run has at least 20
+episodes per band and policy.
 
 Episodes and bisection chains are sharded over ``--workers`` local processes, or Ray tasks with
 ``--backend ray`` or an ``--address`` / ``RAY_ADDRESS`` (:mod:`biped_slope_env.distributed`); the
@@ -71,7 +82,7 @@ FULL = {
 QUICK = {
     "slopes": [-15.0, -10.0, -5.0, 0.0, 5.0, 10.0, 15.0],
     "cross_slopes": [-10.0, 10.0],
-    "seeds": 3,
+    "seeds": 7,
     "seconds": 20.0,
 }
 KNOWN = ("cop", "residual", "residual_rand", "scratch", "hold", "zero")
@@ -197,6 +208,100 @@ def _thermal(rs: Sequence[dict[str, Any]]) -> tuple[float | None, float | None]:
     return (max(hot) if hot else None), (float(np.mean(rms)) if rms else None)
 
 
+BANDS = ("gentle", "steep", "hard", "randomised")
+GENTLE_DEG = 5.0
+REFERENCE = "cop"
+
+
+def band_episodes(
+    records: Sequence[dict[str, Any]],
+    hard_section: dict[str, Any] | None,
+    robust_section: dict[str, Any] | None,
+) -> dict[str, list[tuple[tuple, dict[str, Any]]]]:
+    """Per band, the (pairing key, record) of every episode: the key names the episode's conditions
+    (cell or row, slope, seed), the same for every policy."""
+    out: dict[str, list[tuple[tuple, dict[str, Any]]]] = {b: [] for b in BANDS}
+    for r in records:
+        gentle = r["cross_slope_deg"] == 0 and abs(r["slope_deg"]) <= GENTLE_DEG
+        out["gentle" if gentle else "steep"].append(((r["slope_deg"], r["cross_slope_deg"], r["seed"]), r))
+    for r in (hard_section or {}).get("episodes", []):
+        out["hard"].append(((r["cell"], r["seed"]), r))
+    for r in (robust_section or {}).get("episodes", []):
+        if r["variant"] != "none":
+            out["randomised"].append(((r["variant"], r["slope_deg"], r["seed"]), r))
+    return out
+
+
+def bands(
+    records: Sequence[dict[str, Any]],
+    labels: Sequence[str],
+    hard_section: dict[str, Any] | None = None,
+    robust_section: dict[str, Any] | None = None,
+) -> list[dict[str, Any]]:
+    """Per band and policy: success with its Wilson interval; against ``cop`` (if it ran): the exact
+    McNemar test on paired success and the paired speed ratio with its bootstrap interval."""
+    from biped_slope_env.experiments.stats import paired_speed_ratio, paired_success_test, wilson_ci
+
+    rows = []
+    for band, eps in band_episodes(records, hard_section, robust_section).items():
+        by = {label: {k: r for k, r in eps if r["policy"] == label} for label in labels}
+        for label in labels:
+            mine = by[label]
+            if not mine:
+                continue
+            k = sum(r["success"] for r in mine.values())
+            row: dict[str, Any] = {
+                "band": band,
+                "policy": label,
+                "episodes": len(mine),
+                "successes": k,
+                "success_rate": k / len(mine),
+                "success_ci": list(wilson_ci(k, len(mine))),
+                "vs": None,
+            }
+            ref = by.get(REFERENCE) or {}
+            keys = sorted(set(mine) & set(ref), key=str)
+            if label != REFERENCE and keys:
+                test = paired_success_test(
+                    [mine[x]["success"] for x in keys], [ref[x]["success"] for x in keys]
+                )
+                walked = [x for x in keys if not (mine[x]["fell"] or ref[x]["fell"])]
+                speed = paired_speed_ratio(
+                    [mine[x]["mean_speed_mps"] for x in walked], [ref[x]["mean_speed_mps"] for x in walked]
+                )
+                row["vs"] = {"reference": REFERENCE, "success": test, "speed_ratio": speed}
+            rows.append(row)
+    return rows
+
+
+def bands_table(rows: Sequence[dict[str, Any]]) -> str:
+    """Markdown: one row per band and policy, the paired comparison with cop beside it."""
+    lines = [
+        "| band | policy | success [95 % CI] | vs cop: only this / only cop | exact McNemar p "
+        "| speed ratio to cop [95 % CI] (pairs) |",
+        "|---|---|---|---|---|---|",
+    ]
+    for r in rows:
+        lo, hi = r["success_ci"]
+        cells = [
+            r["band"],
+            f"`{r['policy']}`",
+            f"{r['successes']}/{r['episodes']} = {100 * r['success_rate']:.0f} % "
+            f"[{100 * lo:.0f}, {100 * hi:.0f}]",
+        ]
+        v = r["vs"]
+        if v is None:
+            cells += ["-", "-", "-"]
+        else:
+            t, sp = v["success"], v["speed_ratio"]
+            ratio = "-" if sp["ratio"] is None else f"{sp['ratio']:.2f}"
+            if sp["ci"][0] is not None:
+                ratio += f" [{sp['ci'][0]:.2f}, {sp['ci'][1]:.2f}]"
+            cells += [f"{t['a_only']} / {t['b_only']}", f"{t['p_value']:.3g}", f"{ratio} ({sp['pairs']})"]
+        lines.append("| " + " | ".join(cells) + " |")
+    return "\n".join(lines) + "\n"
+
+
 def overall(records: Sequence[dict[str, Any]], labels: Sequence[str]) -> list[dict[str, Any]]:
     """Per policy: success and falls over the whole grid and over -5..5 degrees (cross slope 0);
     mean speeds over the episodes without a fall; the thermal load (:func:`_thermal`)."""
@@ -243,17 +348,23 @@ def _overall_table(rows: Sequence[dict[str, Any]]) -> str:
     def num(x, digits):
         return "-" if x is None else f"{x:.{digits}f}"
 
+    def hard(r):
+        n = r.get("hard_episodes")
+        if not n:
+            return "-"
+        return f"{r['hard_successes']}/{n} = {pct(r['hard_successes'] / n)}{ci(r['hard_success_ci'])}"
+
     lines = [
         "| policy | episodes | success (grid) | falls | success on -5..5° | speed on -5..5° [cm/s]* "
-        "| speed flat [cm/s]* | hottest winding [°C]** | RMS torque / continuous** |",
-        "|---|---|---|---|---|---|---|---|---|",
+        "| speed flat [cm/s]* | hard cells | hottest winding [°C]** | RMS torque / continuous** |",
+        "|---|---|---|---|---|---|---|---|---|---|",
     ]
     for r in rows:
         lines.append(
             f"| `{r['policy']}` | {r['episodes']} | {pct(r['success_rate'])}{ci(r['success_ci'])} "
             f"| {r['falls']} | "
             f"{pct(r['success_rate_within_5deg'])}{ci(r['success_ci_within_5deg'])} | "
-            f"{cms(r['mean_speed_within_5deg_mps'])} | {cms(r['mean_speed_flat_mps'])} | "
+            f"{cms(r['mean_speed_within_5deg_mps'])} | {cms(r['mean_speed_flat_mps'])} | {hard(r)} | "
             f"{num(r.get('winding_temp_max_c'), 1)} | {num(r.get('rms_torque_over_continuous_mean'), 2)} |"
         )
     lines.append("\n\\* mean over the episodes without a fall.")
@@ -284,6 +395,8 @@ def benchmark(
     push_options: dict[str, Any] | None = None,
     robustness_options: dict[str, Any] | None = None,
     backend: str = "auto",
+    hard: bool = True,
+    hard_options: dict[str, Any] | None = None,
     address: str | None = None,
 ) -> dict[str, Any]:
     """Run the benchmark; writes benchmark.json, benchmark.md and success_vs_slope.png into ``out``.
@@ -295,6 +408,7 @@ def benchmark(
     """
     import time
 
+    from biped_slope_env.experiments import hard as hd
     from biped_slope_env.experiments import push_recovery as pr
     from biped_slope_env.experiments import robustness as rb
     from biped_slope_env.experiments.evaluate import _check_angles
@@ -316,6 +430,7 @@ def benchmark(
         success_distance = default_success_distance(grid["seconds"])
     push_opts = {**(pr.FULL if full else pr.QUICK), "seed": seed, **(push_options or {})}
     robust_opts = {**(rb.FULL if full else rb.QUICK), "seed": seed, **(robustness_options or {})}
+    hard_opts = {**(hd.FULL if full else hd.QUICK), "seed": seed, **(hard_options or {})}
     if push:
         push_opts = pr.check_options(push_opts)  # fail before the grid runs, not after
     use, skipped = resolve_policies(policies, residual, scratch)
@@ -337,7 +452,7 @@ def benchmark(
         r["policy"] = label_of[r["policy"]]
     summary = summarize(records)
     totals = overall(records, labels)
-    push_section = robust_section = None
+    push_section = robust_section = hard_section = None
     if push:
         t0 = time.monotonic()
         push_section = pr.run_protocol(use, push_opts, **run)
@@ -346,6 +461,17 @@ def benchmark(
         t0 = time.monotonic()
         robust_section = rb.run_table(use, robust_opts, **run)
         walls["robustness"] = round(time.monotonic() - t0, 1)
+    if hard:
+        t0 = time.monotonic()
+        hard_section = hd.run_section(use, hard_opts, **run)
+        walls["hard"] = round(time.monotonic() - t0, 1)
+    band_rows = bands(records, labels, hard_section, robust_section)
+    if hard_section is not None:
+        for row in totals:
+            rs = [r for r in hard_section["episodes"] if r["policy"] == row["policy"]]
+            k = sum(r["success"] for r in rs)
+            row["hard_episodes"], row["hard_successes"] = len(rs), k
+            row["hard_success_ci"] = list(wilson_interval(k, len(rs))) if rs else [None, None]
 
     models = {}
     for label, spec in use:
@@ -377,6 +503,8 @@ def benchmark(
         "episodes": records,
         "push_recovery": push_section,
         "robustness": robust_section,
+        "hard": hard_section,
+        "bands": band_rows,
     }
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
@@ -388,6 +516,8 @@ def benchmark(
         sections += f"\n## Push recovery\n\n{pr.markdown(push_section, heading='##')}"
     if robust_section is not None:
         sections += f"\n## Robustness to randomisation\n\n{rb.markdown(robust_section)}"
+    if hard_section is not None:
+        sections += f"\n## Hard cells\n\n{hd.markdown(hard_section)}"
     md = (
         f"# Benchmark{'' if full else ' (quick)'}\n\n"
         f"Command: `{command}`\n\n"
@@ -402,6 +532,8 @@ def benchmark(
         f"{success_matrix(summary, labels, cells)}\n"
         "## Per policy\n\n"
         f"{_overall_table(totals)}\n"
+        "## Bands, and each policy against cop on the same episodes\n\n"
+        f"{bands_table(band_rows)}\n"
         "## Every cell\n\n"
         f"{markdown_table(summary, with_policy=True)}"
         f"{sections}"
@@ -409,6 +541,7 @@ def benchmark(
     (out / "benchmark.md").write_text(md)
     print(success_matrix(summary, labels, cells))
     print(_overall_table(totals))
+    print(bands_table(band_rows))
     if push_section is not None:
         print(pr.markdown(push_section, heading="##"))
     if robust_section is not None:

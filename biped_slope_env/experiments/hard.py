@@ -1,0 +1,278 @@
+"""``biped-slope hard``: cells just beyond the analytic gait's envelope, where policies can differ.
+
+    biped-slope hard [--policies cop,residual,residual_rand] [--full] [--out DIR] [--episodes N]
+                     [--seconds S] [--seed K] [--workers N] [--backend B] [--address ADDR]
+
+Each cell (:data:`CELLS`) is one point of an envelope axis (:mod:`biped_slope_env.experiments.envelope`,
+whose ``episode_setup`` builds its episodes), chosen just past the 50 % success point that
+``biped-slope envelope`` measured for ``CoPWalkingPolicy`` (``docs/results/envelope.md``): there the
+analytic gait succeeds in fewer than half of the episodes, and a policy that adds something can show
+it. Every policy runs the same seeds in every cell. Success, as everywhere: no fall and a mean speed
+>= 1 cm/s.
+
+==========  ========  =======
+size        episodes  seconds
+==========  ========  =======
+default     10        20
+``--full``  30        60
+==========  ========  =======
+
+Writes ``hard.json``: ``meta`` (cells, sizes, command, versions), ``episodes`` (every record, with its
+``cell``) and ``summary``, a list of ``{"cell", "policy", "episodes", "successes", "falls",
+"speed_mps"}`` (``speed_mps`` the mean speed of the successful episodes, null where none succeeded;
+also the success rate and its Wilson 95 % interval), ``hard.md`` and ``hard.png`` (success per cell and
+policy). ``biped-slope benchmark`` runs the same section (``--no-hard`` leaves it out).
+"""
+
+from __future__ import annotations
+
+import json
+import sys
+from collections.abc import Sequence
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from biped_slope_env.experiments.envelope import AXES, tasks_at
+from biped_slope_env.experiments.evaluate import (
+    UsageError,
+    check_run_args,
+    default_success_distance,
+    run_tasks,
+)
+from biped_slope_env.experiments.stats import wilson_ci
+
+
+@dataclass(frozen=True)
+class Cell:
+    """One hard cell: ``value`` on the envelope axis ``axis``; ``p50`` the gait's measured 50 % point."""
+
+    name: str
+    axis: str
+    value: float
+    p50: float
+
+    def label(self) -> str:
+        a = AXES[self.axis]
+        return f"{self.axis} {self.value:g} {a.unit}"
+
+
+# Just past the 50 % points of docs/results/envelope.md (the envelope's seeds 0..9, 20 s episodes).
+CELLS = (
+    Cell("uphill", "uphill", 24.0, 22.5),
+    Cell("crest", "kink_up_down", 50.0, 45.0),
+    Cell("push_lateral", "push_lateral", 2.0, 1.5),
+    Cell("latency", "action_latency", 4.0, 3.5),
+)
+QUICK = {"episodes": 10, "seconds": 20.0}
+FULL = {"episodes": 30, "seconds": 60.0}
+DEFAULT_POLICIES = "cop,residual,residual_rand"
+
+
+def run_section(
+    use: Sequence[tuple[str, str]],
+    options: dict[str, Any] | None = None,
+    workers: int = 1,
+    backend: str = "auto",
+    address: str | None = None,
+) -> dict[str, Any]:
+    """Run every cell for ``use`` = [(label, spec)]; the JSON section (meta, episodes, summary).
+
+    ``options``: ``episodes``, ``seconds``, ``seed``, ``cells`` (names, default all) over :data:`QUICK`.
+    """
+    o = {**QUICK, "seed": 0, "cells": None, **(options or {})}
+    unknown = sorted(set(o) - {*QUICK, "seed", "cells"})
+    if unknown:
+        raise UsageError(f"unknown hard options {unknown}")
+    check_run_args(o["episodes"], o["seconds"], o["seed"], workers)
+    if o["episodes"] < 10:
+        raise UsageError(f"episodes must be >= 10 per cell, got {o['episodes']}")
+    names = [c.name for c in CELLS] if o["cells"] is None else list(o["cells"])
+    cells = {c.name: c for c in CELLS}
+    bad = [n for n in names if n not in cells]
+    if bad or not names:
+        raise UsageError(f"cells must name some of {list(cells)}, got {names}")
+    seconds = float(o["seconds"])
+    tasks, keys = [], []
+    for n in names:
+        c = cells[n]
+        for label, spec in use:
+            t = tasks_at(spec, c.axis, c.value, o["episodes"], o["seed"])
+            tasks += t
+            keys += [(n, label)] * len(t)
+    records = run_tasks(
+        tasks,
+        seconds,
+        default_success_distance(seconds),
+        workers=workers,
+        desc="hard",
+        backend=backend,
+        address=address,
+    )
+    for (cell, label), r in zip(keys, records, strict=True):
+        r["policy"], r["cell"] = label, cell
+    return {
+        "meta": {
+            "episodes_per_cell": o["episodes"],
+            "seconds": seconds,
+            "seed": o["seed"],
+            "success_distance_m": default_success_distance(seconds),
+            "cells": [
+                {**cells[n].__dict__, "label": cells[n].label(), "meaning": AXES[cells[n].axis].meaning}
+                for n in names
+            ],
+        },
+        "episodes": records,
+        "summary": summarize(records, [label for label, _ in use], names),
+    }
+
+
+def summarize(
+    records: Sequence[dict[str, Any]], policies: Sequence[str], cells: Sequence[str]
+) -> list[dict[str, Any]]:
+    """One row per (cell, policy): episodes, successes, falls, mean speed of the successes."""
+    out = []
+    for cell in cells:
+        for p in policies:
+            rs = [r for r in records if r["cell"] == cell and r["policy"] == p]
+            if not rs:
+                continue
+            k = sum(r["success"] for r in rs)
+            speeds = [r["mean_speed_mps"] for r in rs if r["success"]]
+            out.append(
+                {
+                    "cell": cell,
+                    "policy": p,
+                    "episodes": len(rs),
+                    "successes": k,
+                    "falls": sum(r["fell"] for r in rs),
+                    "speed_mps": float(np.mean(speeds)) if speeds else None,
+                    "success_rate": k / len(rs),
+                    "success_ci": list(wilson_ci(k, len(rs))),
+                }
+            )
+    return out
+
+
+def markdown(section: dict[str, Any]) -> str:
+    """Success per cell (rows) and policy (columns): rate [Wilson 95 %] (k/n, falls), speed."""
+    m = section["meta"]
+    policies = list(dict.fromkeys(r["policy"] for r in section["summary"]))
+    by = {(r["cell"], r["policy"]): r for r in section["summary"]}
+    lines = [
+        f"Cells just past the analytic gait's 50 % success points (`docs/results/envelope.md`); "
+        f"{m['episodes_per_cell']} episodes of {m['seconds']:g} s per cell and policy (seeds "
+        f"{m['seed']}..{m['seed'] + m['episodes_per_cell'] - 1}, the same for every policy); success = no "
+        f"fall and >= {m['success_distance_m']:g} m. Success [%] [Wilson 95 %] (successes/episodes, "
+        "falls); speed: mean over the successful episodes [cm/s].\n",
+        "| cell | gait's 50 % point | " + " | ".join(f"`{p}`" for p in policies) + " |",
+        "|---|---|" + "---|" * len(policies),
+    ]
+    for c in m["cells"]:
+        row = []
+        for p in policies:
+            r = by.get((c["name"], p))
+            if r is None:
+                row.append("-")
+                continue
+            lo, hi = r["success_ci"]
+            v = "-" if r["speed_mps"] is None else f"{r['speed_mps'] * 100:.2f} cm/s"
+            row.append(
+                f"{100 * r['success_rate']:.0f} [{100 * lo:.0f}, {100 * hi:.0f}] "
+                f"({r['successes']}/{r['episodes']}, {r['falls']} falls), {v}"
+            )
+        unit = AXES[c["axis"]].unit
+        lines.append(f"| {c['label']} | {c['p50']:g} {unit} | " + " | ".join(row) + " |")
+    return "\n".join(lines) + "\n"
+
+
+def plot(section: dict[str, Any], path: str | Path) -> None:
+    """Grouped bars: success per cell and policy, Wilson 95 % error bars."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    cells = section["meta"]["cells"]
+    policies = list(dict.fromkeys(r["policy"] for r in section["summary"]))
+    by = {(r["cell"], r["policy"]): r for r in section["summary"]}
+    fig, ax = plt.subplots(figsize=(max(6, 1.8 * len(cells)), 4))
+    width = 0.8 / max(1, len(policies))
+    for j, p in enumerate(policies):
+        xs, ys, lo, hi = [], [], [], []
+        for i, c in enumerate(cells):
+            r = by.get((c["name"], p))
+            if r is None:
+                continue
+            xs.append(i + (j - (len(policies) - 1) / 2) * width)
+            ys.append(100 * r["success_rate"])
+            lo.append(max(0.0, ys[-1] - 100 * r["success_ci"][0]))
+            hi.append(max(0.0, 100 * r["success_ci"][1] - ys[-1]))
+        ax.bar(xs, ys, width, yerr=[lo, hi], capsize=3, label=p)
+    ax.axhline(50, color="grey", lw=0.8, ls="--")
+    ax.set_xticks(range(len(cells)), [c["label"] for c in cells], rotation=15)
+    ax.set_ylabel("success [%] (95 % Wilson interval)")
+    ax.set_ylim(0, 105)
+    ax.set_title("hard cells: just past the analytic gait's envelope")
+    ax.legend(frameon=False)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def hard(
+    policies: str | Sequence[str] | None = None,
+    residual: str | Path = "models/residual",
+    scratch: str | Path = "models/scratch",
+    full: bool = False,
+    out: str | Path = "docs/results/hard",
+    workers: int = 2,
+    backend: str = "auto",
+    address: str | None = None,
+    argv: Sequence[str] | None = None,
+    **options: Any,
+) -> dict[str, Any]:
+    """The ``hard`` job: resolve the policies, run :func:`run_section`, write JSON, markdown and PNG.
+
+    ``options`` (``episodes``, ``seconds``, ``seed``, ``cells``) override the size (:data:`QUICK`, or
+    :data:`FULL` with ``full``).
+    """
+    from biped_slope_env.experiments.benchmark import resolve_policies
+    from biped_slope_env.experiments.evaluate import check_backend, command_line, versions
+
+    kind = check_backend(backend, workers, address)
+    opts = {**(FULL if full else QUICK), **{k: v for k, v in options.items() if v is not None}}
+    use, skipped = resolve_policies(DEFAULT_POLICIES if policies is None else policies, residual, scratch)
+    for label, why in skipped.items():
+        print(f"hard: leaving out {label!r}: {why}", file=sys.stderr)
+    if not use:
+        raise UsageError(f"no policy to run: {skipped}")
+    section = run_section(use, opts, workers=workers, backend=backend, address=address)
+    command = command_line(argv)
+    result = {
+        "meta": {
+            **section["meta"],
+            "command": command,
+            "full": full,
+            "policies": dict(use),
+            "skipped": skipped,
+            "backend": kind,
+            "workers": workers,
+            "versions": versions(),
+        },
+        "episodes": section["episodes"],
+        "summary": section["summary"],
+    }
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    (out / "hard.json").write_text(json.dumps(result, indent=1) + "\n")
+    plot(section, out / "hard.png")
+    skipped_md = "".join(f"- `{k}` left out: {v}\n" for k, v in skipped.items())
+    md = f"# Hard cells{'' if full else ' (quick)'}\n\nCommand: `{command}`\n\n{skipped_md}\n"
+    md += "![success per hard cell](hard.png)\n\n"
+    (out / "hard.md").write_text(md + markdown(section))
+    print(markdown(section))
+    print(f"wrote {out / 'hard.json'}, {out / 'hard.md'}, {out / 'hard.png'}")
+    return result

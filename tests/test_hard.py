@@ -1,0 +1,72 @@
+"""The hard section: its cells lie past the envelope, its JSON has the documented shape, the CLI runs."""
+
+import json
+import subprocess
+import sys
+
+import pytest
+
+from biped_slope_env.experiments import hard as hd
+from biped_slope_env.experiments.envelope import AXES
+from biped_slope_env.experiments.evaluate import UsageError
+
+
+def test_cells_lie_past_the_gaits_50_percent_points_on_three_axes():
+    assert len(hd.CELLS) >= 4 and len({c.axis for c in hd.CELLS}) >= 3
+    for c in hd.CELLS:
+        a = AXES[c.axis]
+        sign = 1 if a.bad > a.good else -1
+        assert sign * c.value > sign * c.p50, c  # beyond the 50 % point, away from the nominal end
+
+
+def test_section_json_shape_and_same_seeds(tmp_path):
+    use = [("hold", "hold"), ("zero", "zero")]
+    section = hd.run_section(use, {"episodes": 10, "seconds": 0.2, "cells": ["uphill", "crest"]})
+    assert len(section["episodes"]) == 2 * 2 * 10
+    rows = section["summary"]
+    assert [(r["cell"], r["policy"]) for r in rows] == [
+        ("uphill", "hold"),
+        ("uphill", "zero"),
+        ("crest", "hold"),
+        ("crest", "zero"),
+    ]
+    for r in rows:
+        assert {"cell", "policy", "episodes", "successes", "falls", "speed_mps"} <= set(r)
+        assert r["episodes"] == 10
+        assert (r["speed_mps"] is None) == (r["successes"] == 0)
+    seeds = {}
+    for e in section["episodes"]:
+        seeds.setdefault((e["cell"], e["policy"]), []).append(e["seed"])
+    assert all(s == list(range(10)) for s in seeds.values())
+    crest = [e for e in section["episodes"] if e["cell"] == "crest"]
+    assert all(len(e["profile"]) == 2 for e in crest)  # the kink cell runs on ramps
+    assert "`hold`" in hd.markdown(section)
+    hd.plot(section, tmp_path / "hard.png")
+    assert (tmp_path / "hard.png").read_bytes()[:4] == b"\x89PNG"
+
+
+@pytest.mark.parametrize(
+    "options, match",
+    [({"episodes": 5}, ">= 10"), ({"cells": ["nowhere"]}, "cells must name"), ({"size": 3}, "unknown")],
+)
+def test_bad_options_raise(options, match):
+    with pytest.raises(UsageError, match=match):
+        hd.run_section([("hold", "hold")], options)
+
+
+def test_cli_hard_writes_json_markdown_and_plot(tmp_path):
+    out = tmp_path / "hard"
+    args = ["hard", "--policies", "hold", "--episodes", "10", "--seconds", "0.2", "--out", str(out)]
+    r = subprocess.run(
+        [sys.executable, "-m", "biped_slope_env.cli", *args, "--workers", "1"],
+        capture_output=True,
+        text=True,
+        timeout=300,
+        cwd=tmp_path,
+    )
+    assert r.returncode == 0, r.stderr
+    data = json.loads((out / "hard.json").read_text())
+    assert set(data) == {"meta", "episodes", "summary"}
+    assert data["meta"]["command"].startswith("biped-slope hard")
+    assert len(data["summary"]) == len(hd.CELLS)
+    assert "hard.png" in (out / "hard.md").read_text() and (out / "hard.png").exists()
