@@ -248,3 +248,19 @@ def test_render_shows_the_segments():
     frame = env.render()
     env.close()
     assert frame.shape[:2] == (120, 160) and np.ptp(frame) > 0
+
+
+def test_slope_curriculum_widens_the_ramps_gradients():
+    from biped_slope_env.wrappers.curriculum import SlopeCurriculum
+
+    env = SlopeCurriculum(BipedSlopeEnv(terrain="ramps"), (-3.0, 3.0), (-2.0, 2.0))
+    _, info = env.reset(seed=0)
+    slopes = [g for _, g in info["profile"]]
+    assert len(slopes) > 5 and max(map(abs, slopes)) <= 3.0 and abs(info["cross_slope_deg"]) <= 2.0
+    env.set_slope_ranges((-12.0, 12.0), (0.0, 0.0))
+    _, info = env.reset(seed=1)
+    slopes = [g for _, g in info["profile"]]
+    assert max(map(abs, slopes)) <= 12.0 and max(map(abs, slopes)) > 3.0 and info["cross_slope_deg"] == 0.0
+    # An explicit profile still wins.
+    _, info = env.reset(seed=2, options={"profile": [[1.0, 20.0]]})
+    assert info["profile"] == [[1.0, 20.0]]

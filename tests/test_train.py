@@ -348,3 +348,23 @@ def test_batched_workers_train_the_same_model_as_subproc(smoke_run, tmp_path):
     a = PPO.load(smoke_run / "model.zip").policy.state_dict()
     b = PPO.load(tmp_path / "runs" / "batched" / "model.zip").policy.state_dict()
     assert a.keys() == b.keys() and all(torch.equal(a[k], b[k]) for k in a)
+
+
+def test_training_runs_on_ramps_with_the_curriculum(tmp_path):
+    """A residual config trains on ramps (env_kwargs.terrain=ramps, the curriculum on)."""
+    over = ["env_kwargs.terrain=ramps", "curriculum.enabled=true", "n_timesteps=128", "vec_env=dummy"]
+    r = cli(
+        "train",
+        "--config",
+        SMOKE,
+        "--runs-dir",
+        tmp_path / "runs",
+        "--run-name",
+        "ramps",
+        *over,
+        cwd=tmp_path,
+    )
+    assert r.returncode == 0, r.stderr
+    meta = json.loads((tmp_path / "runs" / "ramps" / "meta.json").read_text())
+    assert meta["env_kwargs"]["terrain"] == "ramps"
+    assert load_config(ROOT / "configs" / "ppo_residual_ramps.yaml")["env_kwargs"]["terrain"] == "ramps"

@@ -410,6 +410,19 @@ class BipedSlopeEnv(MujocoEnv, utils.EzPickle):
         return self._r_slope
 
     @property
+    def terrain_kind(self) -> str:
+        """The ``terrain`` kwarg: "plane" or "ramps"."""
+        return self._terrain_kind
+
+    def set_ranges(self, slope_range_deg: Any = None, cross_slope_range_deg: Any = None) -> None:
+        """New ``slope_range_deg`` / ``cross_slope_range_deg`` (None: unchanged) for the next resets; on
+        ramps the slope range is that of the segments' gradients (a curriculum widens them so)."""
+        if slope_range_deg is not None:
+            self._slope_range_deg = _check_range("slope_range_deg", slope_range_deg)
+        if cross_slope_range_deg is not None:
+            self._cross_slope_range_deg = _check_range("cross_slope_range_deg", cross_slope_range_deg)
+
+    @property
     def terrain(self) -> RampTerrain | None:
         """This episode's ramps (:class:`biped_slope_env.terrain.RampTerrain`); None on the plane."""
         return self._terrain

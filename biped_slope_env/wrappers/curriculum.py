@@ -19,6 +19,10 @@ class SlopeCurriculum(gym.Wrapper):
     ranges for the following episodes; with a VecEnv, call it through
     ``venv.env_method("set_slope_ranges", slope, cross)``. The draws come from the wrapper's own
     generator, seeded by ``reset(seed=...)``.
+
+    On ramps (``terrain="ramps"``) the slope range is the range of the segments' gradients: the wrapper
+    sets it on the env (``set_ranges``) and leaves the profile to the env's draw (from the env's
+    generator, seeded by the same reset seed), passing only the cross slope.
     """
 
     def __init__(
@@ -43,7 +47,14 @@ class SlopeCurriculum(gym.Wrapper):
         if seed is not None:
             self._rng = np.random.default_rng(seed)
         options = dict(options or {})
-        for key, (lo, hi) in (("slope_deg", self._slope_range), ("cross_slope_deg", self._cross_range)):
+        draws = [("slope_deg", self._slope_range), ("cross_slope_deg", self._cross_range)]
+        base = self.env.unwrapped
+        if "profile" in options:  # the profile sets the gradients
+            draws = draws[1:]
+        elif getattr(base, "terrain_kind", "plane") == "ramps" and "slope_deg" not in options:
+            base.set_ranges(slope_range_deg=self._slope_range)
+            draws = draws[1:]
+        for key, (lo, hi) in draws:
             if key not in options:
                 options[key] = float(self._rng.uniform(lo, hi)) if lo < hi else lo
         return self.env.reset(seed=seed, options=options)
