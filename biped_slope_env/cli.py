@@ -45,6 +45,7 @@ def _evaluate(args: argparse.Namespace) -> int:
             randomization=args.randomization,
             backend=args.backend,
             address=args.address,
+            ramps=args.ramps,
         )
     except UsageError as e:  # a bad argument: the message names it
         print(f"biped-slope evaluate: error: {e}", file=sys.stderr)
@@ -377,6 +378,14 @@ def build_parser() -> argparse.ArgumentParser:
         default=None,
         metavar="TERM",
         help="domain randomisation: default (every term) or term names, each at its default range",
+    )
+    p.add_argument(
+        "--ramps",
+        type=float,
+        nargs=2,
+        default=None,
+        metavar=("LOW", "HIGH"),
+        help="random ramps (segments 0.3-1.0 m) of gradients in [LOW, HIGH] deg instead of the slopes",
     )
     _add_sharding(p, workers=1)
     p.add_argument("--json", default=None, help="write episodes and summary to this JSON file")

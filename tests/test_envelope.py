@@ -74,8 +74,9 @@ def test_every_axis_sets_up_an_episode_the_env_accepts(axis):
     elif axis.startswith("kink"):
         (l0, g0), (_, g1) = info["profile"]
         assert l0 == ev.KINK_AT_M and g1 - g0 == pytest.approx(value if axis == "kink_down_up" else -value)
-    elif axis == "friction":
+    elif axis.startswith("friction"):
         assert drawn["friction"] == value
+        assert info["slope_deg"] == pytest.approx(0.0 if axis == "friction" else ev.FRICTION_SLOPE_DEG)
     elif axis.startswith("push"):
         j = np.array(drawn["push_impulse"])
         assert np.linalg.norm(j) == pytest.approx(value)

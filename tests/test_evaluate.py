@@ -309,3 +309,14 @@ def test_randomised_episodes_record_their_draw():
     draw = everything["episodes"][0]["randomization"]
     assert {"friction", "mass_scale", "motor_strength", "action_latency", "push_impulse"} <= set(draw)
     assert len(draw["mass_scale"]) == 5 and draw["mass_scale"] != [1.0] * 5
+
+
+def test_evaluate_on_ramps(tmp_path):
+    res = evaluate("hold", [0.0], episodes=2, seconds=0.2, ramps=[-4.0, 4.0], md_path=tmp_path / "r.md")
+    assert res["meta"]["ramps_deg"] == [-4.0, 4.0]
+    (row,) = res["summary"]
+    assert row["slope_deg"] is None and row["n"] == 2
+    assert all(max(abs(g) for _, g in e["profile"]) <= 4.0 for e in res["episodes"])
+    assert "| ramps | 0 | 2 |" in (tmp_path / "r.md").read_text()
+    with pytest.raises(ValueError, match="LOW <= HIGH"):
+        evaluate("hold", [0.0], episodes=1, seconds=0.1, ramps=[5.0, -5.0])

@@ -21,14 +21,14 @@ def test_cells_lie_past_the_gaits_50_percent_points_on_three_axes():
 
 def test_section_json_shape_and_same_seeds(tmp_path):
     use = [("hold", "hold"), ("zero", "zero")]
-    section = hd.run_section(use, {"episodes": 10, "seconds": 0.2, "cells": ["uphill", "crest"]})
+    section = hd.run_section(use, {"episodes": 10, "seconds": 0.2, "cells": ["uphill", "latency"]})
     assert len(section["episodes"]) == 2 * 2 * 10
     rows = section["summary"]
     assert [(r["cell"], r["policy"]) for r in rows] == [
         ("uphill", "hold"),
         ("uphill", "zero"),
-        ("crest", "hold"),
-        ("crest", "zero"),
+        ("latency", "hold"),
+        ("latency", "zero"),
     ]
     for r in rows:
         assert {"cell", "policy", "episodes", "successes", "falls", "speed_mps"} <= set(r)
@@ -38,8 +38,8 @@ def test_section_json_shape_and_same_seeds(tmp_path):
     for e in section["episodes"]:
         seeds.setdefault((e["cell"], e["policy"]), []).append(e["seed"])
     assert all(s == list(range(10)) for s in seeds.values())
-    crest = [e for e in section["episodes"] if e["cell"] == "crest"]
-    assert all(len(e["profile"]) == 2 for e in crest)  # the kink cell runs on ramps
+    late = [e for e in section["episodes"] if e["cell"] == "latency"]
+    assert all(e["randomization"]["action_latency"] == 3 for e in late)
     assert "`hold`" in hd.markdown(section)
     hd.plot(section, tmp_path / "hard.png")
     assert (tmp_path / "hard.png").read_bytes()[:4] == b"\x89PNG"

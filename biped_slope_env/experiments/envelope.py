@@ -39,7 +39,9 @@ from biped_slope_env.experiments.evaluate import (
 from biped_slope_env.experiments.stats import wilson_ci
 from biped_slope_env.terrain import FLOOR_AHEAD_M
 
-KINK_AT_M = 0.15  # [m] along the surface from the start to the kink: reached after about 5 s
+KINK_AT_M = 0.1  # [m] from the start to the kink: the toes (75 mm ahead of the ankles) stay before it,
+# and half the success distance of a 20 s episode (0.2 m) lies past it
+FRICTION_SLOPE_DEG = -15.0  # the friction_downhill axis's gradient
 PUSH_TIME_S = (2.0, 10.0)  # window of the push [s]
 
 
@@ -82,6 +84,13 @@ AXES: dict[str, Axis] = {
             f"ramps: -d/2 then +d/2 deg, kink {KINK_AT_M} m ahead (a valley of gradient change d)",
         ),
         Axis("friction", "-", 0.9, 0.05, "flat floor, this friction coefficient (floor and soles)"),
+        Axis(
+            "friction_downhill",
+            "-",
+            0.9,
+            0.05,
+            f"{-FRICTION_SLOPE_DEG:g} deg downhill, this friction coefficient (floor and soles)",
+        ),
         Axis("push_lateral", "N s", 0.2, 5.0, f"flat, one lateral push (+-y) at a time in {PUSH_TIME_S} s"),
         Axis("push_fore_aft", "N s", 0.2, 5.0, f"flat, one fore-aft push (+-x) at a time in {PUSH_TIME_S} s"),
         Axis(
@@ -113,6 +122,8 @@ def episode_setup(axis: str, value: float, seed: int) -> tuple[float, float, dic
         return first, 0.0, {"terrain": "ramps"}, {"profile": profile, "cross_slope_deg": 0.0}
     if axis == "friction":
         rand = {"friction": [v, v]}
+    elif axis == "friction_downhill":
+        return FRICTION_SLOPE_DEG, 0.0, {"randomization": {"friction": [v, v]}}, None
     elif axis in ("push_lateral", "push_fore_aft"):
         direction = "lateral" if axis == "push_lateral" else "fore_aft"
         rand = {"push_impulse": [v, v], "push_direction": direction, "push_time": list(PUSH_TIME_S)}

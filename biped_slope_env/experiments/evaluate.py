@@ -2,7 +2,12 @@
 
     biped-slope evaluate --policy {cop,hold,zero,PATH} --slopes -5 0 5 [--cross-slopes 0] --episodes 10
                          --seconds 60 --seed 0 --json FILE [--md FILE] [--success-distance M]
-                         [--randomization {default,TERM,...}] [--workers N] [--backend B] [--address ADDR]
+                         [--randomization {default,TERM,...}] [--ramps LOW HIGH] [--workers N]
+                         [--backend B] [--address ADDR]
+
+``--ramps LOW HIGH`` replaces the slopes by ramps (``terrain="ramps"``): every episode walks a profile
+of segments whose gradients the env draws from [LOW, HIGH] deg (seeded; lengths 0.3-1.0 m), one cell
+per cross slope, labelled ``slope_deg`` null (``ramps`` in the table); each record holds its profile.
 
 Every (slope, cross slope) pair of the grid gets ``--episodes`` episodes with the seeds ``seed, seed+1,
 ...`` (the seed draws the small initial root velocity; the same seeds on every cell and for every
@@ -636,7 +641,7 @@ def markdown_table(summary: Sequence[dict[str, Any]], with_policy: bool = False)
         lo, hi = r["success_ci"]
         cells = [f"`{r['policy']}`"] if with_policy else []
         cells += [
-            f"{r['slope_deg']:g}",
+            "ramps" if r["slope_deg"] is None else f"{r['slope_deg']:g}",
             f"{r['cross_slope_deg']:g}",
             str(r["n"]),
             f"{r['success_rate'] * 100:.0f} % [{lo * 100:.0f}, {hi * 100:.0f}]",
@@ -742,8 +747,11 @@ def evaluate(
     randomization: Any = None,
     backend: str = "auto",
     address: str | None = None,
+    ramps: Sequence[float] | None = None,
 ) -> dict[str, Any]:
     """Evaluate ``policy`` on every (slope, cross slope) of the grid; returns (and writes) the results.
+
+    ``ramps``: (low, high) [deg]: random ramps of gradients in that range instead of the slopes.
 
     ``randomization``: None, "default" or term names (:func:`check_randomization`); ``backend``,
     ``address``: where the episodes run (:mod:`biped_slope_env.distributed`).
@@ -759,9 +767,18 @@ def evaluate(
     if policy not in NAMED_POLICIES:
         _check_model_path(policy)
     randomization = check_randomization(randomization)
-    env_kwargs = {"randomization": randomization} if randomization is not None else None
+    env_kwargs = {"randomization": randomization} if randomization is not None else {}
+    if ramps is not None:
+        lo, hi = _check_angles("ramps", ramps) if len(ramps) == 2 else (None, None)
+        if lo is None or lo > hi:
+            raise UsageError(f"ramps must be two angles LOW <= HIGH [deg], got {list(ramps)}")
+        env_kwargs.update(terrain="ramps", slope_range_deg=[lo, hi])
+        slopes = [None]
     tasks = [
-        (policy, s, c, seed + i, env_kwargs) for s in slopes for c in cross_slopes for i in range(episodes)
+        (policy, s, c, seed + i, env_kwargs or None)
+        for s in slopes
+        for c in cross_slopes
+        for i in range(episodes)
     ]
     records = run_tasks(
         tasks,
@@ -783,6 +800,7 @@ def evaluate(
             "seed": seed,
             "success_distance_m": success_distance,
             "randomization": randomization,
+            "ramps_deg": None if ramps is None else env_kwargs["slope_range_deg"],
             "backend": kind,
             "workers": workers,
             "command": command_line(argv),

@@ -59,12 +59,16 @@ class Cell:
         return f"{self.axis} {self.value:g} {a.unit}"
 
 
-# Just past the 50 % points of docs/results/envelope.md (the envelope's seeds 0..9, 20 s episodes).
+# The first points past the 50 % success points in docs/results/envelope.md (its seeds 0..9 and 20 s
+# episodes: with the default seeds the quick run repeats the envelope's episodes there, where the gait
+# succeeded in fewer than half).
 CELLS = (
-    Cell("uphill", "uphill", 24.0, 22.5),
-    Cell("crest", "kink_up_down", 50.0, 45.0),
-    Cell("push_lateral", "push_lateral", 2.0, 1.5),
-    Cell("latency", "action_latency", 4.0, 3.5),
+    Cell("uphill", "uphill", 21.25, 21.1),
+    Cell("cross_slope", "cross_slope", 18.75, 18.5),
+    Cell("push_lateral", "push_lateral", 2.45, 2.3),
+    Cell("push_fore_aft", "push_fore_aft", 1.7, 1.63),
+    Cell("latency", "action_latency", 3.0, 2.62),
+    Cell("mass", "mass_scale", 1.75, 1.72),
 )
 QUICK = {"episodes": 10, "seconds": 20.0}
 FULL = {"episodes": 30, "seconds": 60.0}
