@@ -138,3 +138,37 @@ def test_benchmark_with_push_robustness_and_hard_sections(tmp_path):
     assert "## Push recovery" in md and "### `hold`" in md and "## Robustness to randomisation" in md
     assert "| `load_cell_noise` |" in md
     assert "## Hard cells" in md and "exact McNemar p" in md
+
+
+def test_bands_pool_success_and_pair_each_policy_with_cop():
+    from biped_slope_env.experiments.benchmark import bands
+
+    def rec(policy, slope, cross, seed, success, speed=0.03):
+        return {
+            "policy": policy,
+            "slope_deg": slope,
+            "cross_slope_deg": cross,
+            "seed": seed,
+            "success": success,
+            "fell": not success,
+            "mean_speed_mps": speed,
+        }
+
+    records = []
+    for seed in range(10):
+        records += [rec("cop", 0.0, 0.0, seed, True), rec("res", 0.0, 0.0, seed, True, 0.045)]
+        records += [rec("cop", 15.0, 0.0, seed, seed < 2), rec("res", 15.0, 0.0, seed, seed < 9)]
+    hard = {
+        "episodes": [
+            dict(rec(p, 0.0, 0.0, s, p == "res"), cell="c") for p in ("cop", "res") for s in range(4)
+        ]
+    }
+    rows = {(r["band"], r["policy"]): r for r in bands(records, ["cop", "res"], hard, None)}
+    assert rows[("gentle", "res")]["episodes"] == 10 and rows[("steep", "cop")]["successes"] == 2
+    steep = rows[("steep", "res")]["vs"]
+    assert (steep["success"]["a_only"], steep["success"]["b_only"]) == (7, 0)
+    assert steep["success"]["p_value"] == pytest.approx(2 / 2**7)
+    gentle = rows[("gentle", "res")]["vs"]["speed_ratio"]
+    assert gentle["ratio"] == pytest.approx(1.5) and gentle["pairs"] == 10
+    assert rows[("hard", "res")]["vs"]["success"]["a_only"] == 4
+    assert ("randomised", "cop") not in rows and rows[("gentle", "cop")]["vs"] is None

@@ -455,8 +455,8 @@ class BipedSlopeEnv(MujocoEnv, utils.EzPickle):
         else:
             if "profile" not in options:
                 if "slope_deg" in options:  # one segment to the end of the floor
-                    deg = math.degrees(self._option_angle(options, "slope_deg", (0.0, 0.0)))
-                    profile = ((FLOOR_AHEAD_M, deg),)
+                    self._option_angle(options, "slope_deg", (0.0, 0.0))  # checks it
+                    profile = ((FLOOR_AHEAD_M, float(options["slope_deg"])),)
                 else:
                     profile = sample_profile(self.np_random, self._slope_range_deg, self._ramp_length_m)
             slope = math.radians(profile[0][1])
