@@ -41,7 +41,8 @@ from biped_slope_env.terrain import FLOOR_AHEAD_M
 
 KINK_AT_M = 0.1  # [m] from the start to the kink: the toes (75 mm ahead of the ankles) stay before it,
 # and half the success distance of a 20 s episode (0.2 m) lies past it
-FRICTION_SLOPE_DEG = -15.0  # the friction_downhill axis's gradient
+FRICTION_SLOPE_DEG = 10.0  # the friction_uphill axis's gradient: slipping sends the robot back, a failure
+# (downhill, a robot sliding forward without falling would count as a success)
 PUSH_TIME_S = (2.0, 10.0)  # window of the push [s]
 
 
@@ -85,11 +86,11 @@ AXES: dict[str, Axis] = {
         ),
         Axis("friction", "-", 0.9, 0.05, "flat floor, this friction coefficient (floor and soles)"),
         Axis(
-            "friction_downhill",
+            "friction_uphill",
             "-",
             0.9,
             0.05,
-            f"{-FRICTION_SLOPE_DEG:g} deg downhill, this friction coefficient (floor and soles)",
+            f"{FRICTION_SLOPE_DEG:g} deg uphill, this friction coefficient (floor and soles)",
         ),
         Axis("push_lateral", "N s", 0.2, 5.0, f"flat, one lateral push (+-y) at a time in {PUSH_TIME_S} s"),
         Axis("push_fore_aft", "N s", 0.2, 5.0, f"flat, one fore-aft push (+-x) at a time in {PUSH_TIME_S} s"),
@@ -122,7 +123,7 @@ def episode_setup(axis: str, value: float, seed: int) -> tuple[float, float, dic
         return first, 0.0, {"terrain": "ramps"}, {"profile": profile, "cross_slope_deg": 0.0}
     if axis == "friction":
         rand = {"friction": [v, v]}
-    elif axis == "friction_downhill":
+    elif axis == "friction_uphill":
         return FRICTION_SLOPE_DEG, 0.0, {"randomization": {"friction": [v, v]}}, None
     elif axis in ("push_lateral", "push_fore_aft"):
         direction = "lateral" if axis == "push_lateral" else "fore_aft"

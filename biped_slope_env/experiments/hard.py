@@ -65,7 +65,6 @@ class Cell:
 CELLS = (
     Cell("uphill", "uphill", 21.25, 21.1),
     Cell("crest", "kink_up_down", 52.1875, 51.2),
-    Cell("friction_downhill", "friction_downhill", 0.15625, 0.176),
     Cell("cross_slope", "cross_slope", 18.75, 18.5),
     Cell("push_lateral", "push_lateral", 2.45, 2.3),
     Cell("push_fore_aft", "push_fore_aft", 1.7, 1.63),
