@@ -279,7 +279,8 @@ class EpisodeMeter:
             feet = per_foot > self.loaded
             if feet.any():
                 sites = self.index.load_cell_sites.reshape(2, 4)[feet].ravel()
-                pts = (data.site_xpos[sites] - self.index.ankle_midpoint(data)) @ self.r[:, :2]
+                # In the frame info["cop"] is in: the slope's (on ramps, the segment's under the ankles).
+                pts = (data.site_xpos[sites] - self.index.ankle_midpoint(data)) @ self.base.slope_frame[:, :2]
                 margin = support_margin(cop, pts)
                 if math.isfinite(margin):
                     self.margins.append(margin)

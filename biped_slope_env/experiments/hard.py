@@ -65,6 +65,7 @@ class Cell:
 CELLS = (
     Cell("uphill", "uphill", 21.25, 21.1),
     Cell("crest", "kink_up_down", 52.1875, 51.2),
+    Cell("friction_uphill", "friction_uphill", 0.2359375, 0.249),
     Cell("cross_slope", "cross_slope", 18.75, 18.5),
     Cell("push_lateral", "push_lateral", 2.45, 2.3),
     Cell("push_fore_aft", "push_fore_aft", 1.7, 1.63),
