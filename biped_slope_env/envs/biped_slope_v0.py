@@ -304,6 +304,8 @@ class BipedSlopeEnv(MujocoEnv, utils.EzPickle):
         timestep = _check_positive("timestep", timestep, allow_zero=False)
         if timestep > 0.005:
             raise ValueError(f"timestep must be <= 0.005 s for stable contacts, got {timestep}")
+        if timestep < 1e-5:  # below this the control rate (render_fps) is no longer a number
+            raise ValueError(f"timestep must be >= 1e-5 s, got {timestep}")
         if isinstance(frame_skip, bool) or not isinstance(frame_skip, int | np.integer):
             raise ValueError(f"frame_skip must be a positive integer, got {frame_skip!r}")
         if frame_skip < 1:
