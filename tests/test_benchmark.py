@@ -5,6 +5,7 @@ import json
 import subprocess
 import sys
 
+import numpy as np
 import pytest
 
 from biped_slope_env.cli import build_parser
@@ -39,7 +40,7 @@ def test_benchmark_smoke_run(tmp_path):
     out = tmp_path / "bench"
     args = ["benchmark", "--policies", "hold,zero,residual", "--residual", str(tmp_path / "none")]
     args += ["--slopes", "0", "5", "--cross-slopes", "5", "--seeds", "2", "--seconds", "0.3"]
-    args += ["--out", str(out), "--workers", "1", "--no-push", "--no-robustness"]
+    args += ["--out", str(out), "--workers", "1", "--no-push", "--no-robustness", "--no-hard"]
     r = subprocess.run(
         [sys.executable, "-m", "biped_slope_env.cli", *args],
         capture_output=True,
@@ -70,8 +71,14 @@ def test_benchmark_smoke_run(tmp_path):
         seeds[(e["policy"], e["slope_deg"], e["cross_slope_deg"])].append(e["seed"])
     assert all(s == [0, 1] for s in seeds.values())
     assert {r["policy"] for r in data["overall"]} == {"hold", "zero"}
+    for r in data["overall"]:  # the thermal load per policy, from the episodes
+        eps = [e for e in data["episodes"] if e["policy"] == r["policy"]]
+        assert r["winding_temp_max_c"] == max(e["winding_temp_max_c"] for e in eps) >= 25.0
+        assert r["rms_torque_over_continuous_mean"] == pytest.approx(
+            np.mean([e["rms_torque_over_continuous"] for e in eps])
+        )
     md = (out / "benchmark.md").read_text()
-    assert "## Success" in md and "`hold`" in md and "left out" in md
+    assert "## Success" in md and "`hold`" in md and "left out" in md and "hottest winding" in md
     png = (out / "success_vs_slope.png").read_bytes()
     assert png[:8] == b"\x89PNG\r\n\x1a\n" and len(png) > 5000
     assert data["push_recovery"] is None and data["robustness"] is None and not data["meta"]["full"]
@@ -89,13 +96,15 @@ def test_quick_is_the_default_and_full_excludes_it():
         benchmark(quick=True, full=True)
 
 
-def test_benchmark_with_push_and_robustness_sections(tmp_path):
+def test_benchmark_with_push_robustness_and_hard_sections(tmp_path):
     pytest.importorskip("biped_slope_env.policies.cop_walking")
     push = {"phases": ["double_support"], "directions": ["right"], "iterations": 1, "window_s": 0.5}
     robust = {"slopes": [0.0], "seeds": 1, "seconds": 0.2, "terms": ["load_cell_noise"]}
+    hard = {"episodes": 10, "seconds": 0.2, "cells": ["uphill", "latency"]}
     res = benchmark(
         out=tmp_path,
-        policies="hold",
+        policies="cop,hold",
+        hard_options=hard,
         slopes=[0.0],
         cross_slopes=[],
         seeds=1,
@@ -104,13 +113,62 @@ def test_benchmark_with_push_and_robustness_sections(tmp_path):
         push_options=push,
         robustness_options=robust,
     )
-    (chain,) = res["push_recovery"]["chains"]
+    chain = [c for c in res["push_recovery"]["chains"] if c["policy"] == "hold"][0]
     assert chain["policy"] == "hold" and chain["phase"] == "double_support" and chain["direction"] == "right"
     assert chain["phase_source"] == "cop_clock" and chain["push_step"] > 200
-    assert [r["variant"] for r in res["robustness"]["summary"]] == ["none", "load_cell_noise", "default"]
-    assert set(res["meta"]["wall_s"]) == {"grid", "push_recovery", "robustness"}
+    variants = list(dict.fromkeys(r["variant"] for r in res["robustness"]["summary"]))
+    assert variants == ["none", "load_cell_noise", "default"]
+    assert set(res["meta"]["wall_s"]) == {"grid", "push_recovery", "robustness", "hard"}
+    assert [(r["cell"], r["policy"]) for r in res["hard"]["summary"]] == [
+        ("uphill", "cop"),
+        ("uphill", "hold"),
+        ("latency", "cop"),
+        ("latency", "hold"),
+    ]
+    # Bands: hold against cop on the same episodes (a paired test needs the same keys on both sides).
+    bands = {(r["band"], r["policy"]): r for r in res["bands"]}
+    assert bands[("hard", "hold")]["episodes"] == 20 and bands[("randomised", "hold")]["episodes"] == 2
+    assert bands[("gentle", "cop")]["vs"] is None
+    vs = bands[("hard", "hold")]["vs"]
+    assert vs["reference"] == "cop" and vs["success"]["pairs"] == 20
+    assert {r["policy"]: r["hard_episodes"] for r in res["overall"]} == {"cop": 20, "hold": 20}
     data = json.loads((tmp_path / "benchmark.json").read_text())
     assert data["push_recovery"]["summary"] == res["push_recovery"]["summary"]
     md = (tmp_path / "benchmark.md").read_text()
     assert "## Push recovery" in md and "### `hold`" in md and "## Robustness to randomisation" in md
     assert "| `load_cell_noise` |" in md
+    assert "## Hard cells" in md and "exact McNemar p" in md
+
+
+def test_bands_pool_success_and_pair_each_policy_with_cop():
+    from biped_slope_env.experiments.benchmark import bands
+
+    def rec(policy, slope, cross, seed, success, speed=0.03):
+        return {
+            "policy": policy,
+            "slope_deg": slope,
+            "cross_slope_deg": cross,
+            "seed": seed,
+            "success": success,
+            "fell": not success,
+            "mean_speed_mps": speed,
+        }
+
+    records = []
+    for seed in range(10):
+        records += [rec("cop", 0.0, 0.0, seed, True), rec("res", 0.0, 0.0, seed, True, 0.045)]
+        records += [rec("cop", 15.0, 0.0, seed, seed < 2), rec("res", 15.0, 0.0, seed, seed < 9)]
+    hard = {
+        "episodes": [
+            dict(rec(p, 0.0, 0.0, s, p == "res"), cell="c") for p in ("cop", "res") for s in range(4)
+        ]
+    }
+    rows = {(r["band"], r["policy"]): r for r in bands(records, ["cop", "res"], hard, None)}
+    assert rows[("gentle", "res")]["episodes"] == 10 and rows[("steep", "cop")]["successes"] == 2
+    steep = rows[("steep", "res")]["vs"]
+    assert (steep["success"]["a_only"], steep["success"]["b_only"]) == (7, 0)
+    assert steep["success"]["p_value"] == pytest.approx(2 / 2**7)
+    gentle = rows[("gentle", "res")]["vs"]["speed_ratio"]
+    assert gentle["ratio"] == pytest.approx(1.5) and gentle["pairs"] == 10
+    assert rows[("hard", "res")]["vs"]["success"]["a_only"] == 4
+    assert ("randomised", "cop") not in rows and rows[("gentle", "cop")]["vs"] is None

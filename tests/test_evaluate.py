@@ -141,6 +141,14 @@ def test_saturation_fall_and_heading():
 
     rec = run_episode(env, Full(), 0.0, 0.0, seed=0, steps=400, success_distance=0.0)
     assert rec["saturation_fraction"] == 1.0
+    # Every drive at its peak torque all along: RMS 1 of the peak, twice the continuous rating; the
+    # windings heat up from ambient, the hottest being the one the env reports at the end.
+    np.testing.assert_allclose(rec["rms_torque_normalised"], np.ones(6), rtol=1e-9)
+    assert rec["rms_torque_over_continuous"] == pytest.approx(2.0)
+    assert (
+        rec["winding_temp_max_c"] == pytest.approx(max(rec["winding_temp_end_c"]))
+        and rec["winding_temp_max_c"] > 25.5
+    )
     rec = run_episode(env, ZeroPolicy(), 8.0, 0.0, seed=0, steps=1000, success_distance=0.0)
     assert rec["fell"] and rec["end_reason"] in ("tilt", "height", "contact") and not rec["success"]
     assert rec["steps"] < 1000 and rec["duration_s"] == pytest.approx(rec["steps"] * 0.01)
@@ -165,6 +173,21 @@ def test_records_do_not_depend_on_the_number_of_workers():
     one = run_tasks(tasks, seconds=0.3, success_distance=0.0, workers=1)
     two = run_tasks(tasks, seconds=0.3, success_distance=0.0, workers=2)
     assert one == two
+
+
+def test_ramps_tasks_draw_or_set_their_profile():
+    ramps = {"terrain": "ramps", "slope_range_deg": (-6.0, 6.0)}
+    profile = [[0.3, 4.0], [1.0, -4.0]]
+    tasks = [
+        ("hold", None, 0.0, 0, ramps),  # a profile drawn from the env's kwargs and the seed
+        ("hold", None, 2.0, 0, ramps, {"profile": profile, "cross_slope_deg": 2.0}),
+        ("hold", 3.0, 0.0, 0),  # the plane: no profile in the record
+    ]
+    drawn, given, plane = run_tasks(tasks, seconds=0.2, success_distance=0.0)
+    assert drawn["slope_deg"] is None and len(drawn["profile"]) > 1
+    assert all(abs(g) <= 6.0 for _, g in drawn["profile"])
+    assert given["profile"] == profile and given["cross_slope_deg"] == 2.0
+    assert "profile" not in plane and plane["slope_deg"] == 3.0
 
 
 def test_summary_counts():
@@ -286,3 +309,14 @@ def test_randomised_episodes_record_their_draw():
     draw = everything["episodes"][0]["randomization"]
     assert {"friction", "mass_scale", "motor_strength", "action_latency", "push_impulse"} <= set(draw)
     assert len(draw["mass_scale"]) == 5 and draw["mass_scale"] != [1.0] * 5
+
+
+def test_evaluate_on_ramps(tmp_path):
+    res = evaluate("hold", [0.0], episodes=2, seconds=0.2, ramps=[-4.0, 4.0], md_path=tmp_path / "r.md")
+    assert res["meta"]["ramps_deg"] == [-4.0, 4.0]
+    (row,) = res["summary"]
+    assert row["slope_deg"] is None and row["n"] == 2
+    assert all(max(abs(g) for _, g in e["profile"]) <= 4.0 for e in res["episodes"])
+    assert "| ramps | 0 | 2 |" in (tmp_path / "r.md").read_text()
+    with pytest.raises(ValueError, match="LOW <= HIGH"):
+        evaluate("hold", [0.0], episodes=1, seconds=0.1, ramps=[5.0, -5.0])

@@ -63,8 +63,9 @@ def _single(env_id, seed, actions, **kwargs):
     [
         {},
         {"randomization": DEFAULT_RANGES, "slope_range_deg": (-10.0, 10.0), "cross_slope_range_deg": (-5, 5)},
+        {"terrain": "ramps", "slope_range_deg": (-10.0, 10.0), "ramp_length_m": (0.05, 0.2)},
     ],
-    ids=["nominal", "randomised"],
+    ids=["nominal", "randomised", "ramps"],
 )
 def test_env_i_is_the_single_env_seeded_s_plus_i(env_id, kwargs):
     n, seed = 3, 11

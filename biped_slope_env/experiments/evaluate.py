@@ -2,7 +2,12 @@
 
     biped-slope evaluate --policy {cop,hold,zero,PATH} --slopes -5 0 5 [--cross-slopes 0] --episodes 10
                          --seconds 60 --seed 0 --json FILE [--md FILE] [--success-distance M]
-                         [--randomization {default,TERM,...}] [--workers N] [--backend B] [--address ADDR]
+                         [--randomization {default,TERM,...}] [--ramps LOW HIGH] [--workers N]
+                         [--backend B] [--address ADDR]
+
+``--ramps LOW HIGH`` replaces the slopes by ramps (``terrain="ramps"``): every episode walks a profile
+of segments whose gradients the env draws from [LOW, HIGH] deg (seeded; lengths 0.3-1.0 m), one cell
+per cross slope, labelled ``slope_deg`` null (``ramps`` in the table); each record holds its profile.
 
 Every (slope, cross slope) pair of the grid gets ``--episodes`` episodes with the seeds ``seed, seed+1,
 ...`` (the seed draws the small initial root velocity; the same seeds on every cell and for every
@@ -38,8 +43,13 @@ the slope. Negative work (braking) is not credited; ``cost_of_transport_abs`` co
 The CoT is undefined (null) below 1 cm of progress. It is the work at the output shafts, not the
 electrical energy (no winding losses).
 
+Thermal load: the hottest winding over the episode (the env's two-node RE25 model, from ambient at
+reset) and, per drive, the RMS of its torque over its peak torque; ``rms_torque_over_continuous`` is
+the largest over the continuous rating (0.5 of the peak), > 1 meaning a drive above its continuous
+torque on average.
+
 :func:`run_episodes` is the one episode runner (:func:`run_episode` for one), shared with
-``biped-slope benchmark``, ``robustness`` and ``sweep`` through :func:`run_tasks`.
+``biped-slope benchmark``, ``robustness``, ``hard``, ``envelope`` and ``sweep`` through :func:`run_tasks`.
 """
 
 from __future__ import annotations
@@ -60,6 +70,7 @@ import numpy as np
 
 import biped_slope_env  # noqa: F401  (registers the env ids)
 from biped_slope_env import constants as C
+from biped_slope_env import motor
 
 NAMED_POLICIES = ("cop", "hold", "zero")
 SUCCESS_SPEED = 0.01  # [m/s]: 0.6 m in 60 s, the success criterion of the walking baseline
@@ -96,6 +107,14 @@ DEFINITIONS = {
     "cost_of_transport_abs": "the same with |W| (positive and negative work) instead of max(W, 0)",
     "saturation_fraction": "fraction of control steps with any actuator at |ctrl| >= 1 after clipping",
     "return": "sum of the env's rewards",
+    "winding_temp_max_c": "hottest motor winding over the episode and the six drives "
+    "(info['winding_temp_c'], the RE25's two-node thermal model of biped_slope_env.motor, from ambient "
+    "at reset) [deg C]",
+    "winding_temp_end_c": "the six windings' temperatures at the end, actuator order [deg C]",
+    "rms_torque_normalised": "RMS over the episode of each drive's torque over its peak torque, actuator "
+    "order (the continuous rating is 1 / motor.PEAK_FACTOR = 0.5)",
+    "rms_torque_over_continuous": "the largest of rms_torque_normalised over the continuous rating (> 1: a "
+    "drive above its continuous torque on average)",
     "friction_insufficient": "the env's flag at reset: the sampled floor friction cannot hold the slope "
     "(mu < tan(steepest gradient) + margin); null when the env does not report it",
     "randomization": "the values the env drew for the episode (info['randomization'] at reset; a "
@@ -220,6 +239,8 @@ class EpisodeMeter:
         self.g = float(np.linalg.norm(model.opt.gravity))
         self.dt = float(base.dt)
         self.loaded = LOADED_FOOT_FRACTION * self.mass * self.g
+        # Joint-side torque over the drive's peak torque: actuator force x gear / tau_max.
+        self.torque_scale = self.gear / np.array([d.torque_limit for d in motor.DRIVES])
 
     def start(self) -> None:
         data = self.base.data
@@ -231,6 +252,9 @@ class EpisodeMeter:
         self.saturated = 0
         self.steps = 0
         self.margins: list[float] = []
+        self.torque_sq = np.zeros(len(self.gear))
+        self.winding_max = -math.inf
+        self.winding_end: list[float] | None = None
 
     def _yaw(self) -> float:
         x_body = self.base.data.xmat[self.index.torso].reshape(3, 3)[:, 0]
@@ -247,6 +271,11 @@ class EpisodeMeter:
         self.q_prev = q
         self.work_pos += float(np.maximum(w, 0.0).sum())
         self.work_abs += float(np.abs(w).sum())
+        self.torque_sq += (data.actuator_force * self.torque_scale) ** 2
+        windings = info.get("winding_temp_c")
+        if windings is not None:
+            self.winding_max = max(self.winding_max, float(np.max(windings)))
+            self.winding_end = [float(t) for t in windings]
         cop = np.asarray(info["cop"], dtype=float)
         if np.isfinite(cop).all():
             f = data.sensordata[C.OBS_LOAD_CELLS]
@@ -254,7 +283,8 @@ class EpisodeMeter:
             feet = per_foot > self.loaded
             if feet.any():
                 sites = self.index.load_cell_sites.reshape(2, 4)[feet].ravel()
-                pts = (data.site_xpos[sites] - self.index.ankle_midpoint(data)) @ self.r[:, :2]
+                # In the frame info["cop"] is in: the slope's (on ramps, the segment's under the ankles).
+                pts = (data.site_xpos[sites] - self.index.ankle_midpoint(data)) @ self.base.slope_frame[:, :2]
                 margin = support_margin(cop, pts)
                 if math.isfinite(margin):
                     self.margins.append(margin)
@@ -267,19 +297,24 @@ class EpisodeMeter:
 def run_episode(
     env: gym.Env,
     policy,
-    slope_deg: float,
+    slope_deg: float | None,
     cross_slope_deg: float,
     seed: int,
     steps: int,
     success_distance: float,
+    reset_options: dict[str, Any] | None = None,
 ) -> dict[str, Any]:
     """Run one episode of at most ``steps`` control steps on the given slope and measure it.
 
     ``policy`` has the SB3 ``predict(obs, state, episode_start, deterministic)`` interface and gets
     ``episode_start=True`` on the first observation. Returns the record documented in ``DEFINITIONS``.
-    (:func:`run_episodes` with one env.)
+    The env is reset with ``reset_options`` if given (e.g. a ramps ``profile``; ``slope_deg`` and
+    ``cross_slope_deg`` then only label the record), else with the slope and cross slope; a
+    ``slope_deg`` of None leaves the slope to the env (on ramps: a profile drawn from its kwargs).
+    On ramps the record also holds the episode's ``profile``. (:func:`run_episodes` with one env.)
     """
-    return run_episodes([env], policy, [(slope_deg, cross_slope_deg, seed)], steps, success_distance)[0]
+    job = (slope_deg, cross_slope_deg, seed, reset_options)
+    return run_episodes([env], policy, [job], steps, success_distance)[0]
 
 
 class _Row:
@@ -289,10 +324,17 @@ class _Row:
         self.env = env
         self.job: int | None = None  # index of the episode running, None when idle
 
-    def start(self, job: int, slope: float, cross: float, seed: int) -> np.ndarray:
+    def start(
+        self, job: int, slope: float | None, cross: float, seed: int, options: dict[str, Any] | None = None
+    ) -> np.ndarray:
         self.job, self.slope, self.cross, self.seed = job, slope, cross, seed
-        obs, info = self.env.reset(seed=int(seed), options={"slope_deg": slope, "cross_slope_deg": cross})
+        if options is None:
+            options = {"cross_slope_deg": cross}
+            if slope is not None:
+                options["slope_deg"] = slope
+        obs, info = self.env.reset(seed=int(seed), options=options)
         self.drawn, self.insufficient = info.get("randomization"), info.get("friction_insufficient")
+        self.profile = info.get("profile")
         self.meter = EpisodeMeter(self.env)
         self.meter.start()
         self.ret, self.info, self.end_reason, self.done = 0.0, info, "time_limit", False
@@ -319,8 +361,9 @@ class _Row:
         weight_distance = meter.mass * meter.g * distance
         cot_ok = distance >= MIN_COT_DISTANCE
         margins = np.array(meter.margins)
-        return {
-            "slope_deg": float(self.slope),
+        rms = np.sqrt(meter.torque_sq / max(meter.steps, 1))
+        rec = {
+            "slope_deg": None if self.slope is None else float(self.slope),
             "cross_slope_deg": float(self.cross),
             "seed": int(self.seed),
             "steps": meter.steps,
@@ -339,20 +382,28 @@ class _Row:
             "cost_of_transport_abs": meter.work_abs / weight_distance if cot_ok else None,
             "saturation_fraction": meter.saturated / max(meter.steps, 1),
             "return": self.ret,
+            "winding_temp_max_c": meter.winding_max if math.isfinite(meter.winding_max) else None,
+            "winding_temp_end_c": meter.winding_end,
+            "rms_torque_normalised": rms.tolist(),
+            "rms_torque_over_continuous": float(rms.max() * motor.PEAK_FACTOR),
             "friction_insufficient": None if self.insufficient is None else bool(self.insufficient),
             "randomization": _jsonable(self.drawn) if self.drawn is not None else None,
         }
+        if self.profile is not None:
+            rec["profile"] = self.profile
+        return rec
 
 
 def run_episodes(
     envs: Sequence[gym.Env],
     policy,
-    jobs: Sequence[tuple[float, float, int]],
+    jobs: Sequence[tuple],
     steps: int,
     success_distance: float,
     n_threads: int = 1,
 ) -> list[dict[str, Any]]:
-    """Run the episodes ``jobs`` (slope [deg], cross slope [deg], seed) side by side on ``envs``.
+    """Run the episodes ``jobs`` (slope [deg] or None, cross slope [deg], seed[, reset options]) side
+    by side on ``envs``.
 
     Each env runs one episode at a time, taking the next job when its episode ends; every control step,
     one batched ``policy.predict`` on the observations of all the envs (``episode_start`` true on a
@@ -551,7 +602,8 @@ def _episodes_task(
     env_kwargs: dict[str, Any] | None = None,
     n_threads: int = 1,
 ) -> list[dict[str, Any]]:
-    """The episodes ``jobs`` of one policy and variant, side by side (:func:`run_episodes`)."""
+    """The episodes ``jobs`` (slope, cross slope, seed, reset options) of one policy and variant,
+    side by side (:func:`run_episodes`)."""
     envs, policy = cached_policy_envs(spec, env_kwargs, len(jobs))
     steps = max(1, int(round(seconds / envs[0].unwrapped.dt)))
     records = run_episodes(envs, policy, jobs, steps, success_distance, n_threads=n_threads)
@@ -571,7 +623,8 @@ def run_tasks(
     address: str | None = None,
     batch: int = EPISODE_BATCH,
 ) -> list[dict[str, Any]]:
-    """Run episodes ``(policy spec, slope, cross slope, seed[, env kwargs])`` with a progress bar.
+    """Run episodes ``(policy spec, slope, cross slope, seed[, env kwargs[, reset options]])`` with a
+    progress bar (the reset options as :func:`run_episode`'s ``reset_options``).
 
     Consecutive tasks of the same policy and env kwargs run ``batch`` at a time side by side
     (:func:`run_episodes`: one batched policy forward per control step, the physics in threads when
@@ -592,13 +645,15 @@ def run_tasks(
         raise UsageError(f"batch must be an integer >= 1, got {batch!r}")
     groups: list[tuple[str, dict[str, Any] | None, list[tuple[float, float, int]]]] = []
     for t in tasks:
-        if len(t) not in (4, 5):
-            raise ValueError(f"a task is (spec, slope, cross slope, seed[, env kwargs]), got {t!r}")
+        if len(t) not in (4, 5, 6):
+            raise ValueError(
+                f"a task is (spec, slope, cross slope, seed[, env kwargs[, reset options]]), got {t!r}"
+            )
         spec, slope, cross, seed = t[:4]
-        kwargs = t[4] if len(t) == 5 else None
+        kwargs, options = (tuple(t[4:]) + (None, None))[:2]
         if not groups or groups[-1][:2] != (spec, kwargs) or len(groups[-1][2]) == batch:
             groups.append((spec, kwargs, []))
-        groups[-1][2].append((slope, cross, seed))
+        groups[-1][2].append((slope, cross, seed, options))
     # The physics of a batch in threads only where the batches run in this process, one at a time.
     threads = usable_cores() if check_backend(backend, workers, address) == "serial" else 1
     args = [(spec, jobs, seconds, success_distance, kw, threads) for spec, kw, jobs in groups]
@@ -629,6 +684,8 @@ SUMMARY_METRICS = (
     "cop_margin_p05_m",
     "cost_of_transport",
     "saturation_fraction",
+    "winding_temp_max_c",
+    "rms_torque_over_continuous",
 )
 
 
@@ -658,7 +715,7 @@ def summarize(records: Sequence[dict[str, Any]]) -> list[dict[str, Any]]:
             },
         }
         for m in SUMMARY_METRICS:
-            row[m] = mean_interval(r[m] for r in rs)
+            row[m] = mean_interval(r.get(m) for r in rs)  # (records written before a metric existed lack it)
         rows.append(row)
     return rows
 
@@ -691,13 +748,15 @@ def markdown_table(summary: Sequence[dict[str, Any]], with_policy: bool = False)
         "CoP margin min / 5 % / mean [mm]",
         "CoT",
         "saturated [%]",
+        "hottest winding [°C]",
+        "RMS torque / continuous",
     ]
     lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
     for r in summary:
         lo, hi = r["success_ci"]
         cells = [f"`{r['policy']}`"] if with_policy else []
         cells += [
-            f"{r['slope_deg']:g}",
+            "ramps" if r["slope_deg"] is None else f"{r['slope_deg']:g}",
             f"{r['cross_slope_deg']:g}",
             str(r["n"]),
             f"{r['success_rate'] * 100:.0f} % [{lo * 100:.0f}, {hi * 100:.0f}]",
@@ -711,6 +770,8 @@ def markdown_table(summary: Sequence[dict[str, Any]], with_policy: bool = False)
             ),
             _fmt(r["cost_of_transport"], 1, 2),
             _fmt(r["saturation_fraction"], 100, 1),
+            _fmt(r["winding_temp_max_c"], 1, 1),
+            _fmt(r["rms_torque_over_continuous"], 1, 2),
         ]
         lines.append("| " + " | ".join(cells) + " |")
     return "\n".join(lines) + "\n"
@@ -811,8 +872,11 @@ def evaluate(
     randomization: Any = None,
     backend: str = "auto",
     address: str | None = None,
+    ramps: Sequence[float] | None = None,
 ) -> dict[str, Any]:
     """Evaluate ``policy`` on every (slope, cross slope) of the grid; returns (and writes) the results.
+
+    ``ramps``: (low, high) [deg]: random ramps of gradients in that range instead of the slopes.
 
     ``randomization``: None, "default" or term names (:func:`check_randomization`); ``backend``,
     ``address``: where the episodes run (:mod:`biped_slope_env.distributed`).
@@ -828,9 +892,18 @@ def evaluate(
     if policy not in NAMED_POLICIES:
         _check_model_path(policy)
     randomization = check_randomization(randomization)
-    env_kwargs = {"randomization": randomization} if randomization is not None else None
+    env_kwargs = {"randomization": randomization} if randomization is not None else {}
+    if ramps is not None:
+        lo, hi = _check_angles("ramps", ramps) if len(ramps) == 2 else (None, None)
+        if lo is None or lo > hi:
+            raise UsageError(f"ramps must be two angles LOW <= HIGH [deg], got {list(ramps)}")
+        env_kwargs.update(terrain="ramps", slope_range_deg=[lo, hi])
+        slopes = [None]
     tasks = [
-        (policy, s, c, seed + i, env_kwargs) for s in slopes for c in cross_slopes for i in range(episodes)
+        (policy, s, c, seed + i, env_kwargs or None)
+        for s in slopes
+        for c in cross_slopes
+        for i in range(episodes)
     ]
     records = run_tasks(
         tasks,
@@ -852,6 +925,7 @@ def evaluate(
             "seed": seed,
             "success_distance_m": success_distance,
             "randomization": randomization,
+            "ramps_deg": None if ramps is None else env_kwargs["slope_range_deg"],
             "backend": kind,
             "workers": workers,
             "command": command_line(argv),
