@@ -47,6 +47,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field, fields
 
+from biped_slope_env import constants as C
 from biped_slope_env import motor
 from biped_slope_env.control.law import (
     CoPGains,
@@ -70,11 +71,15 @@ START, SHIFT, LIFT, SWING, LAND = 0, 1, 2, 3, 4
 PHASE_NAMES = ("start", "shift", "lift", "swing", "land")
 N_PHASE_FEATURES = 3  # sin(2 pi phase), cos(2 pi phase), phase id
 
-# Observation layout of BipedSlope-v0 (biped_slope_env.constants), as plain indices.
-_DIFF, _SWAY, _AP_L, _AR_L, _AP_R, _AR_R = range(6)
-_VEL = 6
-_LOAD = 12  # left: front-outer, front-inner, rear-outer, rear-inner; then right in the same order
-_GYRO, _QUAT = 20, 26
+# Observation layout of BipedSlope-v0, from biped_slope_env.constants: the encoder angle of each drive
+# (ACTUATORS order), the first index of the velocities, load cells (left: front-outer, front-inner,
+# rear-outer, rear-inner; then right in the same order), gyro and quaternion.
+OBS_DIFF, OBS_SWAY, OBS_AP_L, OBS_AR_L, OBS_AP_R, OBS_AR_R = (
+    C.OBS_ENCODER_POS.start + C.ACTUATORS.index(a) for a in C.ACTUATORS
+)
+OBS_VEL = C.OBS_ENCODER_VEL.start
+OBS_LOAD = C.OBS_LOAD_CELLS.start
+OBS_GYRO, OBS_QUAT = C.OBS_GYRO.start, C.OBS_QUAT.start
 
 
 def _check_number(owner: str, name: str, v, low: float | None = None, strict: bool = False) -> None:
@@ -255,14 +260,14 @@ def _clamp(x: float, lim: float) -> float:
 
 def _torso_roll(o) -> float:
     """Torso roll from the vertical [rad] (IMU; positive: left side up), yaw-free like the pitch."""
-    qw, qx, qy, qz = o[_QUAT], o[_QUAT + 1], o[_QUAT + 2], o[_QUAT + 3]
+    qw, qx, qy, qz = o[OBS_QUAT], o[OBS_QUAT + 1], o[OBS_QUAT + 2], o[OBS_QUAT + 3]
     return math.atan2(2.0 * (qy * qz + qw * qx), 1.0 - 2.0 * (qx * qx + qy * qy))
 
 
 def _torso_pitch(o) -> float:
     """Torso pitch from the vertical [rad] from the IMU quaternion (w, x, y, z); yaw-free: it reads the
     world's z axis in the torso frame, the last row of the rotation matrix."""
-    qw, qx, qy, qz = o[_QUAT], o[_QUAT + 1], o[_QUAT + 2], o[_QUAT + 3]
+    qw, qx, qy, qz = o[OBS_QUAT], o[OBS_QUAT + 1], o[OBS_QUAT + 2], o[OBS_QUAT + 3]
     return math.atan2(-2.0 * (qx * qz - qw * qy), 1.0 - 2.0 * (qx * qx + qy * qy))
 
 
@@ -376,12 +381,12 @@ class WalkingGait:
     def update(self, o) -> list[float]:
         """Six motor torques [N m] (action order) for one observation ``o`` (30 floats)."""
         cfg = self.cfg
-        f0, f1, f2, f3, f4, f5, f6, f7 = o[_LOAD : _LOAD + 8]
+        f0, f1, f2, f3, f4, f5, f6, f7 = o[OBS_LOAD : OBS_LOAD + 8]
         F_L = f0 + f1 + f2 + f3
         F = F_L + f4 + f5 + f6 + f7
         P = cop_lateral(f4 + f6, f5 + f7, f1 + f3, f0 + f2, self.p)  # Eq. (D.2): F_RO, F_RI, F_LI, F_LO
         if self._hold_delta is None:
-            self._hold_delta = o[_DIFF]
+            self._hold_delta = o[OBS_DIFF]
         dt = self.dt
         self.t += dt
         self.t_phase += dt
@@ -432,10 +437,12 @@ class WalkingGait:
         span = self.k * cfg.sway_cop - self.P_from if self.phase == SHIFT else 0.0
         self.P_d = self.P_from + span * x
         dP, ddP = span * dx, span * ddx
-        s = o[_SWAY]
-        theta_f = (o[_AR_R], HALF_PI - s, HALF_PI + s, -o[_AR_L])  # law.theta_from_encoders, as floats
+        s = o[OBS_SWAY]
+        theta_f = (o[OBS_AR_R], HALF_PI - s, HALF_PI + s, -o[OBS_AR_L])  # law.theta_from_encoders, as floats
         phi = phi_of_theta(theta_f)
-        dphi = dphi_of_dtheta((o[_VEL + _AR_R], -o[_VEL + _SWAY], o[_VEL + _SWAY], -o[_VEL + _AR_L]))
+        dphi = dphi_of_dtheta(
+            (o[OBS_VEL + OBS_AR_R], -o[OBS_VEL + OBS_SWAY], o[OBS_VEL + OBS_SWAY], -o[OBS_VEL + OBS_AR_L])
+        )
         gf = g.frontal
         if P == P:  # not NaN: no integration without load (eq. (D.3) zero); eqs. (7)-(8)
             self.tau_cop_frontal = _clamp(self.tau_cop_frontal + (self.P_d - P) * dt, self._lim_frontal)
@@ -451,21 +458,21 @@ class WalkingGait:
         G = gravity_term((theta_f[0] - r, theta_f[1], theta_f[2], theta_f[3] + r), p)
         tau_phi = tau_phi_law(phi - phi_d, dphi - dphi_d, self.tau_cop_frontal, G, gf)  # Eq. (2)
         tau_phi += self._b_phi * dphi_d
-        tau[_SWAY] = self._c_sway * tau_phi  # Eq. (4)
-        tau[_AR_L] = self._c_roll_L * tau_phi
-        tau[_AR_R] = self._c_roll_R * tau_phi
+        tau[OBS_SWAY] = self._c_sway * tau_phi  # Eq. (4)
+        tau[OBS_AR_L] = self._c_roll_L * tau_phi
+        tau[OBS_AR_R] = self._c_roll_R * tau_phi
 
         # Sagittal: eq. (2) form on the legs' common pitch theta (the differential holds delta) with
         # the fore-aft CoP of both feet; X_d moves from under the old stance ankle to the new one.
-        delta = o[_DIFF]
-        theta, dtheta = _torso_pitch(o), o[_GYRO + 1]
-        x_L = 0.5 * p.L * (math.sin(o[_AP_L]) - math.sin(o[_AP_R]))  # left ankle ahead of the midpoint
+        delta = o[OBS_DIFF]
+        theta, dtheta = _torso_pitch(o), o[OBS_GYRO + 1]
+        x_L = 0.5 * p.L * (math.sin(o[OBS_AP_L]) - math.sin(o[OBS_AP_R]))  # left ankle ahead of the midpoint
         span = (x_L if self.k < 0 else -x_L) + cfg.cop_x - self.X_from if self.phase == SHIFT else 0.0
         self.X_d = X_d = self.X_from + span * x
         dX, ddX = span * dx, span * ddx
         gs = g.sagittal
         if F > 0.05 * self._weight:
-            f0, f1, f2, f3, f4, f5, f6, f7 = o[_LOAD : _LOAD + 8]
+            f0, f1, f2, f3, f4, f5, f6, f7 = o[OBS_LOAD : OBS_LOAD + 8]
             l_x = p.l_x  # the cells sit +-l_x fore and aft of their ankle
             X = (
                 (f0 + f1) * (x_L + l_x)
@@ -482,9 +489,9 @@ class WalkingGait:
         dth_d = dX / (k_X * math.cos(th_d))
         G_th = -self._weight * k_X * math.sin(theta)  # dV/dtheta
         tau_th = tau_phi_law(theta - th_d, dtheta - dth_d, self.tau_cop_sagittal, G_th, gs)  # Eq. (2) form
-        tau[_AP_L] = tau[_AP_R] = -0.5 * tau_th  # minimum-norm split, as eq. (4)
+        tau[OBS_AP_L] = tau[OBS_AP_R] = -0.5 * tau_th  # minimum-norm split, as eq. (4)
         gd = g.differential
-        tau[_DIFF] = gd.K_p * (self._hold_delta - delta) - gd.K_d * o[_VEL + _DIFF]
+        tau[OBS_DIFF] = gd.K_p * (self._hold_delta - delta) - gd.K_d * o[OBS_VEL + OBS_DIFF]
         self._tau_ds = tau
         return tau
 
@@ -514,16 +521,16 @@ class WalkingGait:
         cfg, p, g = self.cfg, self.p, self.gains
         dt = self.dt
         k = self.k
-        delta, s, ddelta, ds = o[_DIFF], o[_SWAY], o[_VEL + _DIFF], o[_VEL + _SWAY]
+        delta, s, ddelta, ds = o[OBS_DIFF], o[OBS_SWAY], o[OBS_VEL + OBS_DIFF], o[OBS_VEL + OBS_SWAY]
         if k > 0:
-            a_st, ap_st, a_sw, ap_sw = o[_AR_R], o[_AP_R], o[_AR_L], o[_AP_L]
-            da_st, da_sw, dap_sw = o[_VEL + _AR_R], o[_VEL + _AR_L], o[_VEL + _AP_L]
-            fo, fi, ro, ri = o[_LOAD + 4 : _LOAD + 8]
+            a_st, ap_st, a_sw, ap_sw = o[OBS_AR_R], o[OBS_AP_R], o[OBS_AR_L], o[OBS_AP_L]
+            da_st, da_sw, dap_sw = o[OBS_VEL + OBS_AR_R], o[OBS_VEL + OBS_AR_L], o[OBS_VEL + OBS_AP_L]
+            fo, fi, ro, ri = o[OBS_LOAD + 4 : OBS_LOAD + 8]
         else:
-            a_st, ap_st, a_sw, ap_sw = o[_AR_L], o[_AP_L], o[_AR_R], o[_AP_R]
-            da_st, da_sw, dap_sw = o[_VEL + _AR_L], o[_VEL + _AR_R], o[_VEL + _AP_R]
-            fo, fi, ro, ri = o[_LOAD : _LOAD + 4]
-        theta, dtheta = _torso_pitch(o), o[_GYRO + 1]
+            a_st, ap_st, a_sw, ap_sw = o[OBS_AR_L], o[OBS_AP_L], o[OBS_AR_R], o[OBS_AP_R]
+            da_st, da_sw, dap_sw = o[OBS_VEL + OBS_AR_L], o[OBS_VEL + OBS_AR_R], o[OBS_VEL + OBS_AP_R]
+            fo, fi, ro, ri = o[OBS_LOAD : OBS_LOAD + 4]
+        theta, dtheta = _torso_pitch(o), o[OBS_GYRO + 1]
         handover = min_jerk(self.t_ss / cfg.t_lift)[0] if self.t_ss < cfg.t_lift else 1.0
 
         # -- frontal, torso roll: the swing sole's height, with the gravity moment about the stance hip --
@@ -531,7 +538,7 @@ class WalkingGait:
         # From the vertical (the gravity terms): the IMU's roll of the hip structure and the hip sway.
         r = _torso_roll(o)
         rho_uw = k * r
-        lam_o, dlam_o = k * (r + s), k * (o[_GYRO] + ds)
+        lam_o, dlam_o = k * (r + s), k * (o[OBS_GYRO] + ds)
         h_legs = p.L * (math.cos(ap_st) - math.cos(ap_st + 2.0 * k * delta))  # the legs' part of the height
         h_ref, dh_ref = self._height_reference()
         rho_ref = math.asin(_clamp((h_ref - h_legs) / (2.0 * p.l_B), 0.9))
@@ -542,7 +549,7 @@ class WalkingGait:
         tau_rho = gr.K_p * (rho_ref - rho_u) + gr.K_d * (drho_ref - drho_u) + dV_drho + g.b_hip * drho_ref
         tau_s = -k * tau_rho  # the generalised force on rho_u is -k tau_s
         if handover < 1.0:  # bumpless: from the last double-support sway torque while the foot unloads
-            tau_s = self._tau_ds[_SWAY] + handover * (tau_s - self._tau_ds[_SWAY])
+            tau_s = self._tau_ds[OBS_SWAY] + handover * (tau_s - self._tau_ds[OBS_SWAY])
 
         # -- frontal, stance ankle roll: eq. (2) form on lambda_o with the lateral CoP --
         gl = g.frontal_single
@@ -598,17 +605,27 @@ class WalkingGait:
         tau_ar_sw = sq.K_p * (a_st - a_sw) + sq.K_d * (da_st - da_sw)
 
         tau = [0.0] * 6
-        tau[_DIFF], tau[_SWAY] = tau_d, tau_s
+        tau[OBS_DIFF], tau[OBS_SWAY] = tau_d, tau_s
         if k > 0:
-            tau[_AR_R], tau[_AP_R], tau[_AR_L], tau[_AP_L] = tau_ar_st, tau_ap_st, tau_ar_sw, tau_ap_sw
+            tau[OBS_AR_R], tau[OBS_AP_R], tau[OBS_AR_L], tau[OBS_AP_L] = (
+                tau_ar_st,
+                tau_ap_st,
+                tau_ar_sw,
+                tau_ap_sw,
+            )
         else:
-            tau[_AR_L], tau[_AP_L], tau[_AR_R], tau[_AP_R] = tau_ar_st, tau_ap_st, tau_ar_sw, tau_ap_sw
+            tau[OBS_AR_L], tau[OBS_AP_L], tau[OBS_AR_R], tau[OBS_AP_R] = (
+                tau_ar_st,
+                tau_ap_st,
+                tau_ar_sw,
+                tau_ap_sw,
+            )
         if handover < 1.0:
             # Bumpless hand-over from the last double-support torques while the swing foot unloads; the
             # stance ankle roll acts at once (it carries the whole lateral balance when the foot lifts).
             last = self._tau_ds
-            i_ar = _AR_R if k > 0 else _AR_L
-            for i in (_DIFF, _AP_L, _AP_R, _AR_L + _AR_R - i_ar):
+            i_ar = OBS_AR_R if k > 0 else OBS_AR_L
+            for i in (OBS_DIFF, OBS_AP_L, OBS_AP_R, OBS_AR_L + OBS_AR_R - i_ar):
                 tau[i] = last[i] + handover * (tau[i] - last[i])
         return tau
 
@@ -618,20 +635,20 @@ class WalkingGait:
         self.P_from = self.P_d
         # The fore-aft CoP reference starts under the old stance ankle (the other foot than the new
         # stance foot), placed from the ankle midpoint by the ankle-pitch encoders.
-        x_L = 0.5 * self.p.L * (math.sin(o[_AP_L]) - math.sin(o[_AP_R]))
+        x_L = 0.5 * self.p.L * (math.sin(o[OBS_AP_L]) - math.sin(o[OBS_AP_R]))
         self.X_from = self.X_d = self.X = self.cfg.cop_x + (x_L if self.k > 0 else -x_L)
         self.tau_cop_frontal = 0.0
         self.tau_cop_sagittal = 0.0
-        self._hold_delta = o[_DIFF]
+        self._hold_delta = o[OBS_DIFF]
 
     def _start_single(self, o) -> None:
         k = self.k
-        a_st, ap_st = (o[_AR_R], o[_AP_R]) if k > 0 else (o[_AR_L], o[_AP_L])
+        a_st, ap_st = (o[OBS_AR_R], o[OBS_AP_R]) if k > 0 else (o[OBS_AR_L], o[OBS_AP_L])
         self._enter(LIFT)
         self.t_ss = 0.0
-        self._h0 = self._swing_sole_height(ap_st, o[_DIFF], k * (-a_st - o[_SWAY]))[0]
-        self._psi0 = _torso_pitch(o) + k * o[_DIFF]
-        self._delta0 = o[_DIFF]
+        self._h0 = self._swing_sole_height(ap_st, o[OBS_DIFF], k * (-a_st - o[OBS_SWAY]))[0]
+        self._psi0 = _torso_pitch(o) + k * o[OBS_DIFF]
+        self._delta0 = o[OBS_DIFF]
         self.X_d = self.X = self.cfg.cop_x
         self.tau_cop_single = 0.0
         self.tau_cop_sagittal = 0.0

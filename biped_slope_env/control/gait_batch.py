@@ -18,19 +18,19 @@ import math
 import numpy as np
 
 from biped_slope_env.control.gait import (
-    _AP_L,
-    _AP_R,
-    _AR_L,
-    _AR_R,
-    _DIFF,
-    _GYRO,
-    _LOAD,
-    _QUAT,
-    _SWAY,
-    _VEL,
     HALF_PI,
     LAND,
     LIFT,
+    OBS_AP_L,
+    OBS_AP_R,
+    OBS_AR_L,
+    OBS_AR_R,
+    OBS_DIFF,
+    OBS_GYRO,
+    OBS_LOAD,
+    OBS_QUAT,
+    OBS_SWAY,
+    OBS_VEL,
     SHIFT,
     START,
     SWING,
@@ -82,12 +82,12 @@ def _clamp(x: np.ndarray, lim: float) -> np.ndarray:
 
 
 def _torso_roll(o: np.ndarray) -> np.ndarray:
-    qw, qx, qy, qz = o[:, _QUAT], o[:, _QUAT + 1], o[:, _QUAT + 2], o[:, _QUAT + 3]
+    qw, qx, qy, qz = o[:, OBS_QUAT], o[:, OBS_QUAT + 1], o[:, OBS_QUAT + 2], o[:, OBS_QUAT + 3]
     return _atan2(2.0 * (qy * qz + qw * qx), 1.0 - 2.0 * (qx * qx + qy * qy))
 
 
 def _torso_pitch(o: np.ndarray) -> np.ndarray:
-    qw, qx, qy, qz = o[:, _QUAT], o[:, _QUAT + 1], o[:, _QUAT + 2], o[:, _QUAT + 3]
+    qw, qx, qy, qz = o[:, OBS_QUAT], o[:, OBS_QUAT + 1], o[:, OBS_QUAT + 2], o[:, OBS_QUAT + 3]
     return _atan2(-2.0 * (qx * qz - qw * qy), 1.0 - 2.0 * (qx * qx + qy * qy))
 
 
@@ -201,11 +201,11 @@ class WalkingGaitBatch:
 
     def _update(self, O: np.ndarray) -> np.ndarray:  # noqa: N803
         cfg, dt = self.cfg, self.dt
-        f0, f1, f2, f3, f4, f5, f6, f7 = (O[:, _LOAD + j] for j in range(8))
+        f0, f1, f2, f3, f4, f5, f6, f7 = (O[:, OBS_LOAD + j] for j in range(8))
         F_L = f0 + f1 + f2 + f3
         F = F_L + f4 + f5 + f6 + f7
         P = self._cop_lateral(f4 + f6, f5 + f7, f1 + f3, f0 + f2)  # Eq. (D.2): F_RO, F_RI, F_LI, F_LO
-        self.hold_delta = np.where(self.hold_delta != self.hold_delta, O[:, _DIFF], self.hold_delta)
+        self.hold_delta = np.where(self.hold_delta != self.hold_delta, O[:, OBS_DIFF], self.hold_delta)
         self.t += dt
         self.t_phase += dt
         self.t_ss += dt
@@ -293,11 +293,16 @@ class WalkingGaitBatch:
         P_d = P_from + span * x
         self.P_d[idx] = P_d
         dP, ddP = span * dx, span * ddx
-        s = o[:, _SWAY]
-        theta_f = (o[:, _AR_R], HALF_PI - s, HALF_PI + s, -o[:, _AR_L])
+        s = o[:, OBS_SWAY]
+        theta_f = (o[:, OBS_AR_R], HALF_PI - s, HALF_PI + s, -o[:, OBS_AR_L])
         phi = phi_of_theta(theta_f)
         dphi = dphi_of_dtheta(
-            (o[:, _VEL + _AR_R], -o[:, _VEL + _SWAY], o[:, _VEL + _SWAY], -o[:, _VEL + _AR_L])
+            (
+                o[:, OBS_VEL + OBS_AR_R],
+                -o[:, OBS_VEL + OBS_SWAY],
+                o[:, OBS_VEL + OBS_SWAY],
+                -o[:, OBS_VEL + OBS_AR_L],
+            )
         )
         tcf = self.tau_cop_frontal[idx]
         tcf = np.where(P == P, _clamp(tcf + (P_d - P) * dt, self._lim_frontal), tcf)  # Eqs. (7)-(8)
@@ -310,21 +315,21 @@ class WalkingGaitBatch:
         G = self._c_gravity * _cos(0.5 * (th0 + th3)) * _sin(0.5 * (th3 - th0))  # law.gravity_term, Eq. (5)
         tau_phi = tau_phi_law(phi - phi_d, dphi - dphi_d, tcf, G, g.frontal)  # Eq. (2)
         tau_phi = tau_phi + self._b_phi * dphi_d
-        tau[:, _SWAY] = self._c_sway * tau_phi  # Eq. (4)
-        tau[:, _AR_L] = self._c_roll_L * tau_phi
-        tau[:, _AR_R] = self._c_roll_R * tau_phi
+        tau[:, OBS_SWAY] = self._c_sway * tau_phi  # Eq. (4)
+        tau[:, OBS_AR_L] = self._c_roll_L * tau_phi
+        tau[:, OBS_AR_R] = self._c_roll_R * tau_phi
 
         # Sagittal: the eq. (2) form on the legs' common pitch with the fore-aft CoP of both feet.
-        delta = o[:, _DIFF]
-        theta, dtheta = _torso_pitch(o), o[:, _GYRO + 1]
-        x_L = 0.5 * p.L * (_sin(o[:, _AP_L]) - _sin(o[:, _AP_R]))
+        delta = o[:, OBS_DIFF]
+        theta, dtheta = _torso_pitch(o), o[:, OBS_GYRO + 1]
+        x_L = 0.5 * p.L * (_sin(o[:, OBS_AP_L]) - _sin(o[:, OBS_AP_R]))
         X_from = self.X_from[idx]
         span = np.where(shift, np.where(k < 0, x_L, -x_L) + cfg.cop_x - X_from, 0.0)
         X_d = X_from + span * x
         self.X_d[idx] = X_d
         dX, ddX = span * dx, span * ddx
         loaded = F > 0.05 * self._weight
-        f0, f1, f2, f3, f4, f5, f6, f7 = (o[:, _LOAD + j] for j in range(8))
+        f0, f1, f2, f3, f4, f5, f6, f7 = (o[:, OBS_LOAD + j] for j in range(8))
         l_x = p.l_x
         X = (
             (f0 + f1) * (x_L + l_x)
@@ -341,9 +346,9 @@ class WalkingGaitBatch:
         dth_d = dX / (k_X * _cos(th_d))
         G_th = -self._weight * k_X * _sin(theta)
         tau_th = tau_phi_law(theta - th_d, dtheta - dth_d, tcs, G_th, g.sagittal)  # Eq. (2) form
-        tau[:, _AP_L] = tau[:, _AP_R] = -0.5 * tau_th
+        tau[:, OBS_AP_L] = tau[:, OBS_AP_R] = -0.5 * tau_th
         gd = g.differential
-        tau[:, _DIFF] = gd.K_p * (self.hold_delta[idx] - delta) - gd.K_d * o[:, _VEL + _DIFF]
+        tau[:, OBS_DIFF] = gd.K_p * (self.hold_delta[idx] - delta) - gd.K_d * o[:, OBS_VEL + OBS_DIFF]
         self.tau_ds[idx] = tau
         return tau
 
@@ -375,21 +380,29 @@ class WalkingGaitBatch:
         dt = self.dt
         k = self.k[idx]
         right = k > 0  # stance on the right foot
-        delta, s, ddelta, ds = o[:, _DIFF], o[:, _SWAY], o[:, _VEL + _DIFF], o[:, _VEL + _SWAY]
+        delta, s, ddelta, ds = (
+            o[:, OBS_DIFF],
+            o[:, OBS_SWAY],
+            o[:, OBS_VEL + OBS_DIFF],
+            o[:, OBS_VEL + OBS_SWAY],
+        )
 
         def side(i_right: int, i_left: int) -> np.ndarray:
             return np.where(right, o[:, i_right], o[:, i_left])
 
         a_st, ap_st, a_sw, ap_sw = (
-            side(_AR_R, _AR_L),
-            side(_AP_R, _AP_L),
-            side(_AR_L, _AR_R),
-            side(_AP_L, _AP_R),
+            side(OBS_AR_R, OBS_AR_L),
+            side(OBS_AP_R, OBS_AP_L),
+            side(OBS_AR_L, OBS_AR_R),
+            side(OBS_AP_L, OBS_AP_R),
         )
-        da_st, da_sw = side(_VEL + _AR_R, _VEL + _AR_L), side(_VEL + _AR_L, _VEL + _AR_R)
-        dap_sw = side(_VEL + _AP_L, _VEL + _AP_R)
-        fo, fi, ro, ri = (side(_LOAD + 4 + j, _LOAD + j) for j in range(4))
-        theta, dtheta = _torso_pitch(o), o[:, _GYRO + 1]
+        da_st, da_sw = (
+            side(OBS_VEL + OBS_AR_R, OBS_VEL + OBS_AR_L),
+            side(OBS_VEL + OBS_AR_L, OBS_VEL + OBS_AR_R),
+        )
+        dap_sw = side(OBS_VEL + OBS_AP_L, OBS_VEL + OBS_AP_R)
+        fo, fi, ro, ri = (side(OBS_LOAD + 4 + j, OBS_LOAD + j) for j in range(4))
+        theta, dtheta = _torso_pitch(o), o[:, OBS_GYRO + 1]
         t_ss = self.t_ss[idx]
         handover = np.where(t_ss < cfg.t_lift, min_jerk(t_ss / cfg.t_lift)[0], 1.0)
         handing = handover < 1.0
@@ -399,7 +412,7 @@ class WalkingGaitBatch:
         rho_u, drho_u = k * (-a_st - s), k * (-da_st - ds)
         r = _torso_roll(o)
         rho_uw = k * r
-        lam_o, dlam_o = k * (r + s), k * (o[:, _GYRO] + ds)
+        lam_o, dlam_o = k * (r + s), k * (o[:, OBS_GYRO] + ds)
         h_legs = p.L * (_cos(ap_st) - _cos(ap_st + 2.0 * k * delta))
         h_ref, dh_ref = self._height_reference(idx)
         rho_ref = _asin(_clamp((h_ref - h_legs) / (2.0 * p.l_B), 0.9))
@@ -409,7 +422,7 @@ class WalkingGaitBatch:
         gr = g.torso_roll
         tau_rho = gr.K_p * (rho_ref - rho_u) + gr.K_d * (drho_ref - drho_u) + dV_drho + g.b_hip * drho_ref
         tau_s = -k * tau_rho
-        tau_s = np.where(handing, last[:, _SWAY] + handover * (tau_s - last[:, _SWAY]), tau_s)
+        tau_s = np.where(handing, last[:, OBS_SWAY] + handover * (tau_s - last[:, OBS_SWAY]), tau_s)
 
         # -- frontal, stance ankle roll --
         tcs1 = self.tau_cop_single[idx]
@@ -458,17 +471,17 @@ class WalkingGaitBatch:
         tau_ar_sw = sq.K_p * (a_st - a_sw) + sq.K_d * (da_st - da_sw)
 
         tau = np.empty((idx.size, 6))
-        tau[:, _DIFF], tau[:, _SWAY] = tau_d, tau_s
-        tau[:, _AR_R] = np.where(right, tau_ar_st, tau_ar_sw)
-        tau[:, _AP_R] = np.where(right, tau_ap_st, tau_ap_sw)
-        tau[:, _AR_L] = np.where(right, tau_ar_sw, tau_ar_st)
-        tau[:, _AP_L] = np.where(right, tau_ap_sw, tau_ap_st)
+        tau[:, OBS_DIFF], tau[:, OBS_SWAY] = tau_d, tau_s
+        tau[:, OBS_AR_R] = np.where(right, tau_ar_st, tau_ar_sw)
+        tau[:, OBS_AP_R] = np.where(right, tau_ap_st, tau_ap_sw)
+        tau[:, OBS_AR_L] = np.where(right, tau_ar_sw, tau_ar_st)
+        tau[:, OBS_AP_L] = np.where(right, tau_ap_sw, tau_ap_st)
         # Bumpless hand-over of the differential, both ankle pitches and the swing ankle roll.
         blended = last + handover[:, None] * (tau - last)
-        swing_roll = np.where(right, _AR_L, _AR_R)
+        swing_roll = np.where(right, OBS_AR_L, OBS_AR_R)
         cols = np.arange(6)
         blend = handing[:, None] & (
-            (cols == _DIFF) | (cols == _AP_L) | (cols == _AP_R) | (cols == swing_roll[:, None])
+            (cols == OBS_DIFF) | (cols == OBS_AP_L) | (cols == OBS_AP_R) | (cols == swing_roll[:, None])
         )
         return np.where(blend, blended, tau)
 
@@ -477,22 +490,22 @@ class WalkingGaitBatch:
         self._enter(rows, SHIFT)
         self.P_from[rows] = self.P_d[rows]
         o = O[rows]
-        x_L = 0.5 * self.p.L * (_sin(o[:, _AP_L]) - _sin(o[:, _AP_R]))
+        x_L = 0.5 * self.p.L * (_sin(o[:, OBS_AP_L]) - _sin(o[:, OBS_AP_R]))
         X = self.cfg.cop_x + np.where(self.k[rows] > 0, x_L, -x_L)
         self.X_from[rows] = self.X_d[rows] = self.X[rows] = X
         self.tau_cop_frontal[rows] = 0.0
         self.tau_cop_sagittal[rows] = 0.0
-        self.hold_delta[rows] = o[:, _DIFF]
+        self.hold_delta[rows] = o[:, OBS_DIFF]
 
     def _start_single(self, rows: np.ndarray, O: np.ndarray) -> None:  # noqa: N803
         o, k = O[rows], self.k[rows]
         right = k > 0
-        a_st = np.where(right, o[:, _AR_R], o[:, _AR_L])
-        ap_st = np.where(right, o[:, _AP_R], o[:, _AP_L])
+        a_st = np.where(right, o[:, OBS_AR_R], o[:, OBS_AR_L])
+        ap_st = np.where(right, o[:, OBS_AP_R], o[:, OBS_AP_L])
         self._enter(rows, LIFT)
         self.t_ss[rows] = 0.0
-        delta = o[:, _DIFF]
-        rho_u = k * (-a_st - o[:, _SWAY])
+        delta = o[:, OBS_DIFF]
+        rho_u = k * (-a_st - o[:, OBS_SWAY])
         h_legs = self.p.L * (_cos(ap_st) - _cos(ap_st + 2.0 * k * delta))  # WalkingGait._swing_sole_height
         self.h0[rows] = h_legs + 2.0 * self.p.l_B * _sin(rho_u)
         self.psi0[rows] = _torso_pitch(o) + k * delta

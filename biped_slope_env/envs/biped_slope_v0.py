@@ -70,7 +70,7 @@ DEFAULT_CAMERA_CONFIG = {
 }
 
 
-def _check_range(name: str, value: Any) -> tuple[float, float]:
+def check_range(name: str, value: Any) -> tuple[float, float]:
     try:
         lo, hi = (float(v) for v in value)
     except (TypeError, ValueError):
@@ -321,8 +321,8 @@ class BipedSlopeEnv(MujocoEnv, utils.EzPickle):
         if not isinstance(truncate_on_overheat, bool | np.bool_):
             raise ValueError(f"truncate_on_overheat must be True or False, got {truncate_on_overheat!r}")
         self._truncate_on_overheat = bool(truncate_on_overheat)
-        self._slope_range_deg = _check_range("slope_range_deg", slope_range_deg)
-        self._cross_slope_range_deg = _check_range("cross_slope_range_deg", cross_slope_range_deg)
+        self._slope_range_deg = check_range("slope_range_deg", slope_range_deg)
+        self._cross_slope_range_deg = check_range("cross_slope_range_deg", cross_slope_range_deg)
         self._observe_slope = bool(observe_slope)
         timestep = _check_positive("timestep", timestep, allow_zero=False)
         if timestep > 0.005:
@@ -445,9 +445,9 @@ class BipedSlopeEnv(MujocoEnv, utils.EzPickle):
         """New ``slope_range_deg`` / ``cross_slope_range_deg`` (None: unchanged) for the next resets; on
         ramps the slope range is that of the segments' gradients (a curriculum widens them so)."""
         if slope_range_deg is not None:
-            self._slope_range_deg = _check_range("slope_range_deg", slope_range_deg)
+            self._slope_range_deg = check_range("slope_range_deg", slope_range_deg)
         if cross_slope_range_deg is not None:
-            self._cross_slope_range_deg = _check_range("cross_slope_range_deg", cross_slope_range_deg)
+            self._cross_slope_range_deg = check_range("cross_slope_range_deg", cross_slope_range_deg)
 
     @property
     def terrain(self) -> RampTerrain | None:

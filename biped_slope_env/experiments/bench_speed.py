@@ -308,7 +308,7 @@ def _loop_residual(seconds: float, config: str | Path) -> dict[str, Any] | str:
         from stable_baselines3 import PPO
 
         import biped_slope_env  # noqa: F401
-        from biped_slope_env.experiments.train import _activation
+        from biped_slope_env.experiments.train import activation
 
         cfg, _ = _ppo_config(config, [])
         env_kwargs = cfg["env_kwargs"]
@@ -318,7 +318,7 @@ def _loop_residual(seconds: float, config: str | Path) -> dict[str, Any] | str:
     try:
         torch.set_num_threads(int(cfg.get("torch_threads", 1)))
         pk = dict(cfg["policy_kwargs"])
-        pk["activation_fn"] = _activation(pk["activation_fn"])
+        pk["activation_fn"] = activation(pk["activation_fn"])
         model = PPO(cfg["policy"], env, policy_kwargs=pk, device="cpu", seed=SEED, verbose=0)
 
         def act(obs, start):

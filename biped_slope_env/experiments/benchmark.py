@@ -49,7 +49,6 @@ grid, the sections), ``benchmark.md`` (success matrix and tables) and ``success_
 
 from __future__ import annotations
 
-import importlib.util
 import json
 import math
 import sys
@@ -73,6 +72,7 @@ from biped_slope_env.experiments.evaluate import (
     wilson_interval,
 )
 from biped_slope_env.outputs import output_folder
+from biped_slope_env.policies.registry import DEFAULT_POLICIES, KNOWN, resolve_policies  # noqa: F401
 
 FULL = {
     "slopes": [-15.0 + 2.5 * i for i in range(13)],
@@ -86,16 +86,6 @@ QUICK = {
     "seeds": 7,
     "seconds": 20.0,
 }
-KNOWN = ("cop", "residual", "residual_rand", "scratch", "hold", "zero")
-RESIDUAL_RAND = "models/residual_rand"  # the residual trained with domain randomisation on
-DEFAULT_POLICIES = "cop,residual,residual_rand,scratch"
-TRAIN_HINT = {
-    "residual": "biped-slope train --config configs/ppo_residual.yaml --export models/residual",
-    "residual_rand": (
-        "biped-slope train --config configs/ppo_residual_rand.yaml --export models/residual_rand"
-    ),
-    "scratch": "biped-slope train --config configs/ppo_scratch.yaml --export models/scratch",
-}
 
 
 def grid_cells(slopes: Sequence[float], cross_slopes: Sequence[float]) -> list[tuple[float, float]]:
@@ -103,46 +93,6 @@ def grid_cells(slopes: Sequence[float], cross_slopes: Sequence[float]) -> list[t
     cells = [(float(s), 0.0) for s in slopes]
     cells += [(0.0, float(c)) for c in cross_slopes if (0.0, float(c)) not in cells]
     return cells
-
-
-def resolve_policies(
-    names: str | Sequence[str] | None, residual: str | Path, scratch: str | Path
-) -> tuple[list[tuple[str, str]], dict[str, str]]:
-    """[(label, spec)] of the available policies, and {label: why it is left out} of the others.
-
-    ``names``: a sequence, a comma-separated string, or None for :data:`DEFAULT_POLICIES`.
-    """
-    from biped_slope_env.training.saved_policy import SavedPolicy
-
-    names = DEFAULT_POLICIES if names is None else names
-    names = names.split(",") if isinstance(names, str) else list(names)
-
-    use, skipped = [], {}
-    for name in names:
-        name = name.strip()
-        if not name:
-            continue
-        if name == "cop":
-            if importlib.util.find_spec("biped_slope_env.policies.cop_walking") is None:
-                skipped[name] = "biped_slope_env.policies.cop_walking (CoPWalkingPolicy) is not installed"
-            else:
-                use.append((name, "cop"))
-            continue
-        if name in ("hold", "zero"):
-            use.append((name, name))
-            continue
-        folders = {"residual": residual, "residual_rand": RESIDUAL_RAND, "scratch": scratch}
-        path = Path(folders.get(name, name))
-        if name not in KNOWN and not path.exists():
-            raise UsageError(f"unknown policy {name!r}: use {list(KNOWN)} or the folder of a trained model")
-        try:
-            SavedPolicy(path)  # loads the files: a corrupt or incompatible model is left out, named
-        except (ValueError, OSError) as e:
-            hint = f"; train it with `{TRAIN_HINT[name]}`" if name in TRAIN_HINT else ""
-            skipped[name] = f"no model at {str(path)!r} ({e}){hint}"
-            continue
-        use.append((name, str(path)))
-    return use, skipped
 
 
 def plot_success(summary: Sequence[dict[str, Any]], labels: Sequence[str], path: str | Path) -> None:
@@ -412,15 +362,15 @@ def benchmark(
     from biped_slope_env.experiments import hard as hd
     from biped_slope_env.experiments import push_recovery as pr
     from biped_slope_env.experiments import robustness as rb
-    from biped_slope_env.experiments.evaluate import _check_angles
+    from biped_slope_env.experiments.evaluate import check_angles
 
     if quick and full:
         raise UsageError("quick and full exclude each other (quick is the default)")
     grid = dict(FULL if full else QUICK)
     if slopes is not None:
-        grid["slopes"] = _check_angles("slopes", slopes)
+        grid["slopes"] = check_angles("slopes", slopes)
     if cross_slopes is not None:
-        grid["cross_slopes"] = _check_angles("cross_slopes", cross_slopes) if cross_slopes else []
+        grid["cross_slopes"] = check_angles("cross_slopes", cross_slopes) if cross_slopes else []
     if seeds is not None:
         grid["seeds"] = seeds
     if seconds is not None:

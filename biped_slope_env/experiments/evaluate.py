@@ -71,6 +71,7 @@ import numpy as np
 import biped_slope_env  # noqa: F401  (registers the env ids)
 from biped_slope_env import constants as C
 from biped_slope_env import motor
+from biped_slope_env.errors import UsageError
 
 NAMED_POLICIES = ("cop", "hold", "zero")
 SUCCESS_SPEED = 0.01  # [m/s]: 0.6 m in 60 s, the success criterion of the walking baseline
@@ -120,10 +121,6 @@ DEFINITIONS = {
     "randomization": "the values the env drew for the episode (info['randomization'] at reset; a "
     "non-finite value, such as push_time without a push, as null); null when randomisation is off",
 }
-
-
-class UsageError(ValueError):
-    """A bad argument of evaluate or benchmark (the command line prints the message, no traceback)."""
 
 
 def command_line(argv: Sequence[str] | None = None) -> str:
@@ -387,7 +384,7 @@ class _Row:
             "rms_torque_normalised": rms.tolist(),
             "rms_torque_over_continuous": float(rms.max() * motor.PEAK_FACTOR),
             "friction_insufficient": None if self.insufficient is None else bool(self.insufficient),
-            "randomization": _jsonable(self.drawn) if self.drawn is not None else None,
+            "randomization": jsonable(self.drawn) if self.drawn is not None else None,
         }
         if self.profile is not None:
             rec["profile"] = self.profile
@@ -451,12 +448,12 @@ def run_episodes(
     return records  # type: ignore[return-value]
 
 
-def _jsonable(x: Any) -> Any:
+def jsonable(x: Any) -> Any:
     """Plain JSON types for a (nested) info value: arrays to lists, numpy scalars to Python numbers."""
     if isinstance(x, dict):
-        return {str(k): _jsonable(v) for k, v in x.items()}
+        return {str(k): jsonable(v) for k, v in x.items()}
     if isinstance(x, list | tuple):
-        return [_jsonable(v) for v in x]
+        return [jsonable(v) for v in x]
     if isinstance(x, np.ndarray):
         return x.tolist()
     if isinstance(x, np.generic):
@@ -502,7 +499,7 @@ def check_randomization(value: Any) -> Any:
                 raise UsageError(
                     f"unknown randomization terms {unknown}; allowed: 'default' or {sorted(DEFAULT_RANGES)}"
                 )
-            value = {t: _jsonable(DEFAULT_RANGES[t]) for t in value}
+            value = {t: jsonable(DEFAULT_RANGES[t]) for t in value}
     try:
         Randomization.from_any(value)
     except ValueError as e:
@@ -777,7 +774,7 @@ def markdown_table(summary: Sequence[dict[str, Any]], with_policy: bool = False)
     return "\n".join(lines) + "\n"
 
 
-def _check_angles(name: str, values: Sequence[float]) -> list[float]:
+def check_angles(name: str, values: Sequence[float]) -> list[float]:
     from biped_slope_env.envs.biped_slope_v0 import MAX_SLOPE_DEG
 
     out = []
@@ -881,8 +878,8 @@ def evaluate(
     ``randomization``: None, "default" or term names (:func:`check_randomization`); ``backend``,
     ``address``: where the episodes run (:mod:`biped_slope_env.distributed`).
     """
-    slopes = _check_angles("slopes", slopes)
-    cross_slopes = _check_angles("cross_slopes", cross_slopes)
+    slopes = check_angles("slopes", slopes)
+    cross_slopes = check_angles("cross_slopes", cross_slopes)
     check_run_args(episodes, seconds, seed, workers)
     kind = check_backend(backend, workers, address)
     if success_distance is None:
@@ -894,7 +891,7 @@ def evaluate(
     randomization = check_randomization(randomization)
     env_kwargs = {"randomization": randomization} if randomization is not None else {}
     if ramps is not None:
-        lo, hi = _check_angles("ramps", ramps) if len(ramps) == 2 else (None, None)
+        lo, hi = check_angles("ramps", ramps) if len(ramps) == 2 else (None, None)
         if lo is None or lo > hi:
             raise UsageError(f"ramps must be two angles LOW <= HIGH [deg], got {list(ramps)}")
         env_kwargs.update(terrain="ramps", slope_range_deg=[lo, hi])

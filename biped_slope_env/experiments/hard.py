@@ -43,6 +43,7 @@ from biped_slope_env.experiments.evaluate import (
     run_tasks,
 )
 from biped_slope_env.experiments.stats import wilson_ci
+from biped_slope_env.policies.registry import resolve_policies
 
 
 @dataclass(frozen=True)
@@ -245,7 +246,6 @@ def hard(
     ``options`` (``episodes``, ``seconds``, ``seed``, ``cells``) override the size (:data:`QUICK`, or
     :data:`FULL` with ``full``).
     """
-    from biped_slope_env.experiments.benchmark import resolve_policies
     from biped_slope_env.experiments.evaluate import check_backend, command_line, versions
 
     kind = check_backend(backend, workers, address)

@@ -55,8 +55,9 @@ from typing import Any
 import numpy as np
 
 from biped_slope_env.control.gait import LAND, PHASE_NAMES, SHIFT, SWING
-from biped_slope_env.experiments.evaluate import UsageError, _check_angles, cached_policy
+from biped_slope_env.experiments.evaluate import UsageError, cached_policy, check_angles
 from biped_slope_env.outputs import output_folder
+from biped_slope_env.policies.registry import resolve_policies
 
 WARMUP_S = 2.0
 STANCE = "left"  # the stance foot at the push (in double support: the foot the CoP moves to)
@@ -327,7 +328,7 @@ def check_options(opts: dict[str, Any]) -> dict[str, Any]:
     unknown = sorted(set(o) - {*QUICK, "phases", "directions", "seed"})
     if unknown:
         raise UsageError(f"unknown push-recovery options {unknown}")
-    o["slopes"] = _check_angles("push slopes", o["slopes"])
+    o["slopes"] = check_angles("push slopes", o["slopes"])
     for key, allowed in (("phases", PHASES), ("directions", DIRECTIONS)):
         vals = list(o[key])
         bad = [v for v in vals if v not in allowed]
@@ -537,7 +538,6 @@ def push_recovery(
     ``options`` override the size (:data:`QUICK`, or :data:`FULL` with ``full``): ``slopes``,
     ``phases``, ``directions``, ``iterations``, ``max_impulse``, ``window_s``, ``seed``.
     """
-    from biped_slope_env.experiments.benchmark import resolve_policies
     from biped_slope_env.experiments.evaluate import check_backend, command_line, versions
 
     check_backend(backend, workers, address)

@@ -38,14 +38,15 @@ import numpy as np
 
 from biped_slope_env.experiments.evaluate import (
     UsageError,
-    _check_angles,
-    _jsonable,
+    check_angles,
     check_run_args,
     default_success_distance,
+    jsonable,
     run_tasks,
     wilson_interval,
 )
 from biped_slope_env.outputs import output_folder
+from biped_slope_env.policies.registry import resolve_policies
 from biped_slope_env.randomization import DEFAULT_RANGES, Randomization
 
 QUICK: dict[str, Any] = {"slopes": [-5.0, 0.0, 5.0], "seeds": 2, "seconds": 12.0}
@@ -71,7 +72,7 @@ def env_kwargs_of(row: str) -> dict[str, Any] | None:
     if row == ALL:
         return {"randomization": "default"}
     single = Randomization.single(row)  # validates the term; the dict below is the same setting
-    value = _jsonable(getattr(single, row))
+    value = jsonable(getattr(single, row))
     return {"randomization": {row: value}}
 
 
@@ -91,7 +92,7 @@ def run_table(
     unknown = sorted(set(o) - {*QUICK, "seed", "terms", "success_distance"})
     if unknown:
         raise UsageError(f"unknown robustness options {unknown}")
-    o["slopes"] = _check_angles("robustness slopes", o["slopes"])
+    o["slopes"] = check_angles("robustness slopes", o["slopes"])
     check_run_args(o["seeds"], o["seconds"], o["seed"], workers, episodes_name="robustness seeds")
     o["seconds"] = float(o["seconds"])
     if o["success_distance"] is None:
@@ -121,7 +122,7 @@ def run_table(
         "meta": {
             **{k: v for k, v in o.items() if k != "terms"},
             "rows": labels,
-            "ranges": {t: _jsonable(DEFAULT_RANGES[t]) for t in labels if t in DEFAULT_RANGES},
+            "ranges": {t: jsonable(DEFAULT_RANGES[t]) for t in labels if t in DEFAULT_RANGES},
             "cross_slope_deg": 0.0,
         },
         "summary": summarize(records, policies, labels),
@@ -215,7 +216,6 @@ def robustness(
     ``options`` override the size (:data:`QUICK`, or :data:`FULL` with ``full``): ``slopes``, ``seeds``,
     ``seconds``, ``seed``, ``terms``, ``success_distance``.
     """
-    from biped_slope_env.experiments.benchmark import resolve_policies
     from biped_slope_env.experiments.evaluate import check_backend, command_line, versions
 
     kind = check_backend(backend, workers, address)

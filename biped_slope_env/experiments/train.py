@@ -63,7 +63,7 @@ RESUMABLE_KEYS = (
 )
 
 
-def _activation(name: str):
+def activation(name: str):
     import torch.nn as nn
 
     return {"tanh": nn.Tanh, "relu": nn.ReLU, "elu": nn.ELU, "leaky_relu": nn.LeakyReLU}[name]
@@ -245,7 +245,7 @@ def build_model(cfg: dict[str, Any], run_dir: Path, venv, ckpt=None):
             gamma=hp["gamma"],
         )
         pk = dict(cfg["policy_kwargs"])
-        pk["activation_fn"] = _activation(pk["activation_fn"])
+        pk["activation_fn"] = activation(pk["activation_fn"])
         model = PPO(
             cfg["policy"],
             venv,

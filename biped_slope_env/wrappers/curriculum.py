@@ -7,7 +7,7 @@ from typing import Any
 import gymnasium as gym
 import numpy as np
 
-from biped_slope_env.envs.biped_slope_v0 import _check_range
+from biped_slope_env.envs.biped_slope_v0 import check_range
 
 
 class SlopeCurriculum(gym.Wrapper):
@@ -37,8 +37,8 @@ class SlopeCurriculum(gym.Wrapper):
 
     def set_slope_ranges(self, slope_range_deg: Any, cross_slope_range_deg: Any) -> None:
         """Ranges [deg] for the next episodes; ValueError if a range is not (low <= high) within +-30."""
-        self._slope_range = _check_range("slope_range_deg", slope_range_deg)
-        self._cross_range = _check_range("cross_slope_range_deg", cross_slope_range_deg)
+        self._slope_range = check_range("slope_range_deg", slope_range_deg)
+        self._cross_range = check_range("cross_slope_range_deg", cross_slope_range_deg)
 
     def get_slope_ranges(self) -> tuple[tuple[float, float], tuple[float, float]]:
         return self._slope_range, self._cross_range

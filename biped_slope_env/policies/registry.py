@@ -1,0 +1,63 @@
+"""Policy names of the jobs: the analytic controllers and the shipped models, resolved to specs.
+
+A spec is what the episode runner builds a policy from (:func:`biped_slope_env.experiments.evaluate.
+build_policy`): ``"cop"``, ``"hold"``, ``"zero"``, or the folder of a saved model.
+"""
+
+from __future__ import annotations
+
+import importlib.util
+from collections.abc import Sequence
+from pathlib import Path
+
+from biped_slope_env.errors import UsageError
+from biped_slope_env.training.saved_policy import SavedPolicy
+
+KNOWN = ("cop", "residual", "residual_rand", "scratch", "hold", "zero")
+RESIDUAL_RAND = "models/residual_rand"  # the residual trained with domain randomisation on
+DEFAULT_POLICIES = "cop,residual,residual_rand,scratch"
+TRAIN_HINT = {
+    "residual": "biped-slope train --config configs/ppo_residual.yaml --export models/residual",
+    "residual_rand": (
+        "biped-slope train --config configs/ppo_residual_rand.yaml --export models/residual_rand"
+    ),
+    "scratch": "biped-slope train --config configs/ppo_scratch.yaml --export models/scratch",
+}
+
+
+def resolve_policies(
+    names: str | Sequence[str] | None, residual: str | Path, scratch: str | Path
+) -> tuple[list[tuple[str, str]], dict[str, str]]:
+    """[(label, spec)] of the available policies, and {label: why it is left out} of the others.
+
+    ``names``: a sequence, a comma-separated string, or None for :data:`DEFAULT_POLICIES`.
+    """
+    names = DEFAULT_POLICIES if names is None else names
+    names = names.split(",") if isinstance(names, str) else list(names)
+
+    use, skipped = [], {}
+    for name in names:
+        name = name.strip()
+        if not name:
+            continue
+        if name == "cop":
+            if importlib.util.find_spec("biped_slope_env.policies.cop_walking") is None:
+                skipped[name] = "biped_slope_env.policies.cop_walking (CoPWalkingPolicy) is not installed"
+            else:
+                use.append((name, "cop"))
+            continue
+        if name in ("hold", "zero"):
+            use.append((name, name))
+            continue
+        folders = {"residual": residual, "residual_rand": RESIDUAL_RAND, "scratch": scratch}
+        path = Path(folders.get(name, name))
+        if name not in KNOWN and not path.exists():
+            raise UsageError(f"unknown policy {name!r}: use {list(KNOWN)} or the folder of a trained model")
+        try:
+            SavedPolicy(path)  # loads the files: a corrupt or incompatible model is left out, named
+        except (ValueError, OSError) as e:
+            hint = f"; train it with `{TRAIN_HINT[name]}`" if name in TRAIN_HINT else ""
+            skipped[name] = f"no model at {str(path)!r} ({e}){hint}"
+            continue
+        use.append((name, str(path)))
+    return use, skipped
