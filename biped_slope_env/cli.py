@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 import sys
 
+from biped_slope_env.errors import UsageError
 from biped_slope_env.outputs import output_folder
 
 
@@ -31,207 +32,167 @@ def _model_report(args: argparse.Namespace) -> int:
 
 
 def _evaluate(args: argparse.Namespace) -> int:
-    from biped_slope_env.experiments.evaluate import UsageError, evaluate
+    from biped_slope_env.experiments.evaluate import evaluate
 
-    try:
-        evaluate(
-            policy=args.policy,
-            slopes=args.slopes,
-            cross_slopes=args.cross_slopes,
-            episodes=args.episodes,
-            seconds=args.seconds,
-            seed=args.seed,
-            json_path=args.json,
-            md_path=args.md,
-            success_distance=args.success_distance,
-            workers=args.workers,
-            randomization=args.randomization,
-            backend=args.backend,
-            address=args.address,
-            ramps=args.ramps,
-        )
-    except UsageError as e:  # a bad argument: the message names it
-        print(f"biped-slope evaluate: error: {e}", file=sys.stderr)
-        return 2
+    evaluate(
+        policy=args.policy,
+        slopes=args.slopes,
+        cross_slopes=args.cross_slopes,
+        episodes=args.episodes,
+        seconds=args.seconds,
+        seed=args.seed,
+        json_path=args.json,
+        md_path=args.md,
+        success_distance=args.success_distance,
+        workers=args.workers,
+        randomization=args.randomization,
+        backend=args.backend,
+        address=args.address,
+        ramps=args.ramps,
+    )
     return 0
 
 
 def _train(args: argparse.Namespace) -> int:
-    from biped_slope_env.config import ConfigError
     from biped_slope_env.experiments.train import train
 
-    try:
-        train(
-            config=args.config,
-            overrides=args.overrides,
-            resume=args.resume,
-            runs_dir=args.runs_dir,
-            run_name=args.run_name,
-            export=args.export,
-        )
-    except ConfigError as e:  # a bad config, override or run folder: the message names it
-        print(f"biped-slope train: error: {e}", file=sys.stderr)
-        return 2
+    train(
+        config=args.config,
+        overrides=args.overrides,
+        resume=args.resume,
+        runs_dir=args.runs_dir,
+        run_name=args.run_name,
+        export=args.export,
+    )
     return 0
 
 
 def _benchmark(args: argparse.Namespace) -> int:
     from biped_slope_env.experiments.benchmark import benchmark
-    from biped_slope_env.experiments.evaluate import UsageError
 
-    try:
-        benchmark(
-            quick=args.quick,
-            full=args.full,
-            out=args.out,
-            policies=args.policies,
-            residual=args.residual,
-            scratch=args.scratch,
-            slopes=args.slopes,
-            cross_slopes=args.cross_slopes,
-            seeds=args.seeds,
-            seconds=args.seconds,
-            seed=args.seed,
-            success_distance=args.success_distance,
-            workers=args.workers,
-            push=not args.no_push,
-            robustness=not args.no_robustness,
-            hard=not args.no_hard,
-            backend=args.backend,
-            address=args.address,
-        )
-    except UsageError as e:  # a bad argument: the message names it
-        print(f"biped-slope benchmark: error: {e}", file=sys.stderr)
-        return 2
+    benchmark(
+        quick=args.quick,
+        full=args.full,
+        out=args.out,
+        policies=args.policies,
+        residual=args.residual,
+        scratch=args.scratch,
+        slopes=args.slopes,
+        cross_slopes=args.cross_slopes,
+        seeds=args.seeds,
+        seconds=args.seconds,
+        seed=args.seed,
+        success_distance=args.success_distance,
+        workers=args.workers,
+        push=not args.no_push,
+        robustness=not args.no_robustness,
+        hard=not args.no_hard,
+        backend=args.backend,
+        address=args.address,
+    )
     return 0
 
 
 def _push_recovery(args: argparse.Namespace) -> int:
-    from biped_slope_env.experiments.evaluate import UsageError
     from biped_slope_env.experiments.push_recovery import push_recovery
 
-    try:
-        push_recovery(
-            policies=args.policies,
-            residual=args.residual,
-            scratch=args.scratch,
-            full=args.full,
-            out=args.out,
-            workers=args.workers,
-            backend=args.backend,
-            address=args.address,
-            slopes=args.slopes,
-            phases=args.phases,
-            directions=args.directions,
-            iterations=args.iterations,
-            max_impulse=args.max_impulse,
-            window_s=args.window,
-            seed=args.seed,
-        )
-    except UsageError as e:  # a bad argument: the message names it
-        print(f"biped-slope push-recovery: error: {e}", file=sys.stderr)
-        return 2
+    push_recovery(
+        policies=args.policies,
+        residual=args.residual,
+        scratch=args.scratch,
+        full=args.full,
+        out=args.out,
+        workers=args.workers,
+        backend=args.backend,
+        address=args.address,
+        slopes=args.slopes,
+        phases=args.phases,
+        directions=args.directions,
+        iterations=args.iterations,
+        max_impulse=args.max_impulse,
+        window_s=args.window,
+        seed=args.seed,
+    )
     return 0
 
 
 def _robustness(args: argparse.Namespace) -> int:
-    from biped_slope_env.experiments.evaluate import UsageError
     from biped_slope_env.experiments.robustness import robustness
 
-    try:
-        robustness(
-            policies=args.policies,
-            residual=args.residual,
-            scratch=args.scratch,
-            full=args.full,
-            out=args.out,
-            workers=args.workers,
-            backend=args.backend,
-            address=args.address,
-            slopes=args.slopes,
-            seeds=args.seeds,
-            seconds=args.seconds,
-            seed=args.seed,
-            terms=args.terms,
-        )
-    except UsageError as e:  # a bad argument: the message names it
-        print(f"biped-slope robustness: error: {e}", file=sys.stderr)
-        return 2
+    robustness(
+        policies=args.policies,
+        residual=args.residual,
+        scratch=args.scratch,
+        full=args.full,
+        out=args.out,
+        workers=args.workers,
+        backend=args.backend,
+        address=args.address,
+        slopes=args.slopes,
+        seeds=args.seeds,
+        seconds=args.seconds,
+        seed=args.seed,
+        terms=args.terms,
+    )
     return 0
 
 
 def _soak(args: argparse.Namespace) -> int:
-    from biped_slope_env.experiments.evaluate import UsageError
     from biped_slope_env.experiments.soak import soak
 
-    try:
-        res = soak(
-            steps=args.steps,
-            policy=args.policy,
-            report_every=args.report_every,
-            seed=args.seed,
-            randomization=args.randomization,
-            json_path=args.json,
-        )
-    except UsageError as e:  # a bad argument: the message names it
-        print(f"biped-slope soak: error: {e}", file=sys.stderr)
-        return 2
+    res = soak(
+        steps=args.steps,
+        policy=args.policy,
+        report_every=args.report_every,
+        seed=args.seed,
+        randomization=args.randomization,
+        json_path=args.json,
+    )
     return 0 if res["ok"] else 1
 
 
 def _envelope(args: argparse.Namespace) -> int:
     from biped_slope_env.experiments.envelope import envelope
-    from biped_slope_env.experiments.evaluate import UsageError
 
-    try:
-        envelope(
-            axes=args.axes,
-            episodes=args.episodes,
-            seconds=args.seconds,
-            halvings=args.halvings,
-            seed=args.seed,
-            out=args.out,
-            workers=args.workers,
-            backend=args.backend,
-            address=args.address,
-        )
-    except UsageError as e:  # a bad argument: the message names it
-        print(f"biped-slope envelope: error: {e}", file=sys.stderr)
-        return 2
+    envelope(
+        axes=args.axes,
+        episodes=args.episodes,
+        seconds=args.seconds,
+        halvings=args.halvings,
+        seed=args.seed,
+        out=args.out,
+        workers=args.workers,
+        backend=args.backend,
+        address=args.address,
+    )
     return 0
 
 
 def _hard(args: argparse.Namespace) -> int:
-    from biped_slope_env.experiments.evaluate import UsageError
     from biped_slope_env.experiments.hard import hard
 
-    try:
-        hard(
-            policies=args.policies,
-            residual=args.residual,
-            scratch=args.scratch,
-            full=args.full,
-            out=args.out,
-            workers=args.workers,
-            backend=args.backend,
-            address=args.address,
-            episodes=args.episodes,
-            seconds=args.seconds,
-            seed=args.seed,
-        )
-    except UsageError as e:  # a bad argument: the message names it
-        print(f"biped-slope hard: error: {e}", file=sys.stderr)
-        return 2
+    hard(
+        policies=args.policies,
+        residual=args.residual,
+        scratch=args.scratch,
+        full=args.full,
+        out=args.out,
+        workers=args.workers,
+        backend=args.backend,
+        address=args.address,
+        episodes=args.episodes,
+        seconds=args.seconds,
+        seed=args.seed,
+    )
     return 0
 
 
 def _sweep(args: argparse.Namespace) -> int:
-    from biped_slope_env.config import ConfigError
     from biped_slope_env.experiments.sweep import sweep
 
     try:
         sweep(args.config, address=args.address, workers=args.workers)
-    except (ConfigError, ImportError) as e:  # a bad sweep config, or Ray missing: the message says what
+    except ImportError as e:  # Ray missing: the message says how to install it
         print(f"biped-slope sweep: error: {e}", file=sys.stderr)
         return 2
     return 0
@@ -488,13 +449,17 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--seconds", type=float, default=20.0, help="episode length [s]")
     p.add_argument("--halvings", type=int, default=5, help="bisection steps after both ends")
     p.add_argument("--seed", type=int, default=0, help="first seed")
-    p.add_argument("--out", default="docs/results", help="folder for envelope.json and envelope.md")
+    p.add_argument(
+        "--out", default=None, help="folder for envelope.json and .md (default: a fresh runs/envelope/<time>)"
+    )
     _add_sharding(p, workers=2)
     p.set_defaults(func=_envelope)
 
     p = sub.add_parser("hard", help="every policy in the cells just past the analytic gait's envelope")
     p.add_argument("--full", action="store_true", help="30 episodes x 60 s per cell (default 10 x 20 s)")
-    p.add_argument("--out", default="docs/results/hard", help="folder for hard.json, hard.md, hard.png")
+    p.add_argument(
+        "--out", default=None, help="folder for hard.json, .md and .png (default: a fresh runs/hard/<time>)"
+    )
     p.add_argument(
         "--policies",
         default=None,
@@ -605,7 +570,11 @@ def build_parser() -> argparse.ArgumentParser:
 
 def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
-    return int(args.func(args) or 0)
+    try:
+        return int(args.func(args) or 0)
+    except UsageError as e:  # a bad argument, config or model file a user can fix: one line, exit 2
+        print(f"biped-slope {args.command}: error: {e}", file=sys.stderr)
+        return 2
 
 
 if __name__ == "__main__":

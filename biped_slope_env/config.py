@@ -22,6 +22,8 @@ from typing import Any
 
 import yaml
 
+from biped_slope_env.errors import UsageError
+
 ENV_IDS = ("BipedSlope-v0", "BipedSlopeResidual-v0")
 ACTIVATIONS = ("tanh", "relu", "elu", "leaky_relu")
 # How the training envs run (biped_slope_env.experiments.train.make_vec_env): "threaded" (one process,
@@ -33,7 +35,7 @@ RESIDUAL_ONLY_KWARGS = ("residual_scale", "base_policy")
 FORBIDDEN_ENV_KWARGS = ("render_mode", "width", "height", "camera_name", "camera_id", "default_camera_config")
 
 
-class ConfigError(ValueError):
+class ConfigError(UsageError):
     """A config key is unknown, missing or has a wrong type or value; the message names the key."""
 
 

@@ -126,7 +126,9 @@ def test_reset_rejects_non_numbers(key, value):
     env.reset(seed=0, options={key: np.float32(2.0)})  # numbers of any numeric type still pass
 
 
-WRITING_JOBS = ["benchmark", "push-recovery", "robustness", "render", "video", "reproduce"]
+WRITING_JOBS = [
+    "benchmark", "push-recovery", "robustness", "hard", "envelope", "render", "video", "reproduce"
+]  # fmt: skip
 
 
 @pytest.mark.parametrize("job", WRITING_JOBS)
@@ -137,10 +139,12 @@ def test_jobs_default_to_a_fresh_run_folder(job):
 
 
 def test_job_functions_default_to_a_run_folder():
-    from biped_slope_env.experiments import benchmark, push_recovery, reproduce, robustness
+    from biped_slope_env.experiments import benchmark, envelope, hard, push_recovery, reproduce, robustness
 
     for fn in (
         benchmark.benchmark,
+        hard.hard,
+        envelope.envelope,
         push_recovery.push_recovery,
         robustness.robustness,
         reproduce.reproduce_fig5,

@@ -51,7 +51,6 @@ from __future__ import annotations
 
 import json
 import math
-import sys
 from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
@@ -72,7 +71,12 @@ from biped_slope_env.experiments.evaluate import (
     wilson_interval,
 )
 from biped_slope_env.outputs import output_folder
-from biped_slope_env.policies.registry import DEFAULT_POLICIES, KNOWN, resolve_policies  # noqa: F401
+from biped_slope_env.policies.registry import (  # noqa: F401  (KNOWN, resolve_policies: names of old)
+    DEFAULT_POLICIES,
+    KNOWN,
+    available_policies,
+    resolve_policies,
+)
 
 FULL = {
     "slopes": [-15.0 + 2.5 * i for i in range(13)],
@@ -384,11 +388,7 @@ def benchmark(
     hard_opts = {**(hd.FULL if full else hd.QUICK), "seed": seed, **(hard_options or {})}
     if push:
         push_opts = pr.check_options(push_opts)  # fail before the grid runs, not after
-    use, skipped = resolve_policies(policies, residual, scratch)
-    for label, why in skipped.items():
-        print(f"benchmark: leaving out {label!r}: {why}", file=sys.stderr)
-    if not use:
-        raise UsageError(f"no policy to benchmark: {skipped}")
+    use, skipped = available_policies("benchmark", policies, residual, scratch)
     cells = grid_cells(grid["slopes"], grid["cross_slopes"])
     labels = [label for label, _ in use]
     spec_of = dict(use)

@@ -1,7 +1,7 @@
 """``biped-slope envelope``: where the analytic gait stops succeeding, one axis at a time.
 
     biped-slope envelope [--axes uphill,downhill,...] [--episodes 10] [--seconds 20] [--halvings 5]
-                         [--seed 0] [--out docs/results] [--workers N] [--backend B] [--address ADDR]
+                         [--seed 0] [--out DIR] [--workers N] [--backend B] [--address ADDR]
 
 For each axis (:data:`AXES`) everything else stays nominal (flat floor, no randomisation), and a
 bisection looks for the 50 % success point of ``CoPWalkingPolicy``: both ends of the axis's bracket
@@ -37,6 +37,7 @@ from biped_slope_env.experiments.evaluate import (
     versions,
 )
 from biped_slope_env.experiments.stats import wilson_ci
+from biped_slope_env.outputs import output_folder
 from biped_slope_env.terrain import FLOOR_AHEAD_M
 
 KINK_AT_M = 0.1  # [m] from the start to the kink: the toes (75 mm ahead of the ankles) stay before it,
@@ -314,7 +315,7 @@ def envelope(
     seconds: float = 20.0,
     halvings: int = 5,
     seed: int = 0,
-    out: str | Path = "docs/results",
+    out: str | Path | None = None,
     workers: int = 2,
     backend: str = "auto",
     address: str | None = None,
@@ -342,8 +343,7 @@ def envelope(
         "axes": results,
         "episodes": records,
     }
-    out = Path(out)
-    out.mkdir(parents=True, exist_ok=True)
+    out = output_folder(out, "envelope")
     (out / "envelope.json").write_text(json.dumps(result, indent=1) + "\n")
     md = markdown(result)
     (out / "envelope.md").write_text(md)

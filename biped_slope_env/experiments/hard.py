@@ -27,7 +27,6 @@ policy). ``biped-slope benchmark`` runs the same section (``--no-hard`` leaves i
 from __future__ import annotations
 
 import json
-import sys
 from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -43,7 +42,8 @@ from biped_slope_env.experiments.evaluate import (
     run_tasks,
 )
 from biped_slope_env.experiments.stats import wilson_ci
-from biped_slope_env.policies.registry import resolve_policies
+from biped_slope_env.outputs import output_folder
+from biped_slope_env.policies.registry import available_policies
 
 
 @dataclass(frozen=True)
@@ -234,7 +234,7 @@ def hard(
     residual: str | Path = "models/residual",
     scratch: str | Path = "models/scratch",
     full: bool = False,
-    out: str | Path = "docs/results/hard",
+    out: str | Path | None = None,
     workers: int = 2,
     backend: str = "auto",
     address: str | None = None,
@@ -250,11 +250,9 @@ def hard(
 
     kind = check_backend(backend, workers, address)
     opts = {**(FULL if full else QUICK), **{k: v for k, v in options.items() if v is not None}}
-    use, skipped = resolve_policies(DEFAULT_POLICIES if policies is None else policies, residual, scratch)
-    for label, why in skipped.items():
-        print(f"hard: leaving out {label!r}: {why}", file=sys.stderr)
-    if not use:
-        raise UsageError(f"no policy to run: {skipped}")
+    use, skipped = available_policies(
+        "hard", DEFAULT_POLICIES if policies is None else policies, residual, scratch
+    )
     section = run_section(use, opts, workers=workers, backend=backend, address=address)
     command = command_line(argv)
     result = {
@@ -271,8 +269,7 @@ def hard(
         "episodes": section["episodes"],
         "summary": section["summary"],
     }
-    out = Path(out)
-    out.mkdir(parents=True, exist_ok=True)
+    out = output_folder(out, "hard")
     (out / "hard.json").write_text(json.dumps(result, indent=1) + "\n")
     plot(section, out / "hard.png")
     skipped_md = "".join(f"- `{k}` left out: {v}\n" for k, v in skipped.items())

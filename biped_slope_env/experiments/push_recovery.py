@@ -57,7 +57,7 @@ import numpy as np
 from biped_slope_env.control.gait import LAND, PHASE_NAMES, SHIFT, SWING
 from biped_slope_env.experiments.evaluate import UsageError, cached_policy, check_angles
 from biped_slope_env.outputs import output_folder
-from biped_slope_env.policies.registry import resolve_policies
+from biped_slope_env.policies.registry import available_policies
 
 WARMUP_S = 2.0
 STANCE = "left"  # the stance foot at the push (in double support: the foot the CoP moves to)
@@ -542,11 +542,7 @@ def push_recovery(
 
     check_backend(backend, workers, address)
     opts = {**(FULL if full else QUICK), **{k: v for k, v in options.items() if v is not None}}
-    use, skipped = resolve_policies(policies, residual, scratch)
-    for label, why in skipped.items():
-        print(f"push-recovery: leaving out {label!r}: {why}", file=sys.stderr)
-    if not use:
-        raise UsageError(f"no policy to push: {skipped}")
+    use, skipped = available_policies("push-recovery", policies, residual, scratch)
     section = run_protocol(use, opts, workers=workers, backend=backend, address=address)
     command = command_line(argv)
     result = {

@@ -29,7 +29,6 @@ benchmark`` runs the same table as one of its sections.
 from __future__ import annotations
 
 import json
-import sys
 from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
@@ -46,7 +45,7 @@ from biped_slope_env.experiments.evaluate import (
     wilson_interval,
 )
 from biped_slope_env.outputs import output_folder
-from biped_slope_env.policies.registry import resolve_policies
+from biped_slope_env.policies.registry import available_policies
 from biped_slope_env.randomization import DEFAULT_RANGES, Randomization
 
 QUICK: dict[str, Any] = {"slopes": [-5.0, 0.0, 5.0], "seeds": 2, "seconds": 12.0}
@@ -220,11 +219,7 @@ def robustness(
 
     kind = check_backend(backend, workers, address)
     opts = {**(FULL if full else QUICK), **{k: v for k, v in options.items() if v is not None}}
-    use, skipped = resolve_policies(policies, residual, scratch)
-    for label, why in skipped.items():
-        print(f"robustness: leaving out {label!r}: {why}", file=sys.stderr)
-    if not use:
-        raise UsageError(f"no policy to run: {skipped}")
+    use, skipped = available_policies("robustness", policies, residual, scratch)
     section = run_table(use, opts, workers=workers, backend=backend, address=address)
     command = command_line(argv)
     result = {

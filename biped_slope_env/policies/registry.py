@@ -7,6 +7,7 @@ build_policy`): ``"cop"``, ``"hold"``, ``"zero"``, or the folder of a saved mode
 from __future__ import annotations
 
 import importlib.util
+import sys
 from collections.abc import Sequence
 from pathlib import Path
 
@@ -60,4 +61,17 @@ def resolve_policies(
             skipped[name] = f"no model at {str(path)!r} ({e}){hint}"
             continue
         use.append((name, str(path)))
+    return use, skipped
+
+
+def available_policies(
+    job: str, names: str | Sequence[str] | None, residual: str | Path, scratch: str | Path
+) -> tuple[list[tuple[str, str]], dict[str, str]]:
+    """:func:`resolve_policies` for a job: says on stderr which policies it leaves out, and why, and
+    raises UsageError when none is left."""
+    use, skipped = resolve_policies(names, residual, scratch)
+    for label, why in skipped.items():
+        print(f"{job}: leaving out {label!r}: {why}", file=sys.stderr)
+    if not use:
+        raise UsageError(f"no policy to run: {skipped}")
     return use, skipped

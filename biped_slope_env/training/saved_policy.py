@@ -20,6 +20,7 @@ from typing import Any
 import gymnasium as gym
 import numpy as np
 
+from biped_slope_env.errors import UsageError
 from biped_slope_env.training.checkpoint import latest_checkpoint
 
 MODEL_FILE = "model.zip"
@@ -27,7 +28,7 @@ VECNORMALIZE_FILE = "vecnormalize.pkl"
 META_FILE = "meta.json"
 
 
-class ModelFileError(ValueError):
+class ModelFileError(UsageError):
     """A model folder whose files are missing, corrupt or incompatible (the message names the file)."""
 
 
