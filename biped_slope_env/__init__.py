@@ -2,7 +2,7 @@
 
 from gymnasium.envs.registration import register, registry
 
-from biped_slope_env.envs import BipedSlopeEnv, BipedSlopeResidualEnv
+from biped_slope_env.envs import BipedSlopeEnv, BipedSlopeGaitEnv, BipedSlopeResidualEnv
 from biped_slope_env.policies.cop_walking import CoPWalkingPolicy
 
 __version__ = "0.1.0"
@@ -25,5 +25,21 @@ if "BipedSlopeResidual-v0" not in registry:
         vector_entry_point="biped_slope_env.vector:make_biped_slope_residual_vector_env",
         max_episode_steps=EPISODE_STEPS,
     )
+# BipedSlope-v0 driven by a policy that modulates the paper's walking gait (clock rate, step angle, CoP
+# references, clearance) and adds a torque residual (biped_slope_env.envs.BipedSlopeGaitEnv).
+if "BipedSlopeGait-v0" not in registry:
+    register(
+        id="BipedSlopeGait-v0",
+        entry_point="biped_slope_env.envs:BipedSlopeGaitEnv",
+        vector_entry_point="biped_slope_env.vector:make_biped_slope_gait_vector_env",
+        max_episode_steps=EPISODE_STEPS,
+    )
 
-__all__ = ["BipedSlopeEnv", "BipedSlopeResidualEnv", "CoPWalkingPolicy", "EPISODE_STEPS", "__version__"]
+__all__ = [
+    "BipedSlopeEnv",
+    "BipedSlopeGaitEnv",
+    "BipedSlopeResidualEnv",
+    "CoPWalkingPolicy",
+    "EPISODE_STEPS",
+    "__version__",
+]

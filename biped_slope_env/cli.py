@@ -220,8 +220,8 @@ def _add_policies(p: argparse.ArgumentParser) -> None:
     p.add_argument(
         "--policies",
         default=None,
-        help="comma-separated: cop, residual, residual_rand, scratch, hold, zero, or model folders "
-        "(default: cop,residual,residual_rand,scratch; a model that is not there is left out)",
+        help="comma-separated: cop, residual, residual_rand, scratch, fast, hold, zero, or model folders "
+        "(default: cop,residual,residual_rand,scratch,fast; a model that is not there is left out)",
     )
     p.add_argument("--residual", default="models/residual", help="folder of the shipped residual model")
     p.add_argument("--scratch", default="models/scratch", help="folder of the shipped from-scratch model")
@@ -277,14 +277,21 @@ def _video(args: argparse.Namespace) -> int:
             width=args.width,
             height=args.height,
             seed=args.seed,
+            terrain=args.terrain,
+            versus=args.versus,
         )
     except ValueError as e:  # a bad argument: the message names it
         print(f"biped-slope video: error: {e}", file=sys.stderr)
         return 2
     print(
         f"{r['out']}: {r['frames']} frames, {r['bytes'] / 1e6:.2f} MB; {r['policy']} on "
-        f"{r['slope_deg']:+g} deg (cross {r['cross_slope_deg']:+g}): {r['distance_m']:.3f} m in "
-        f"{r['simulated_s']:.1f} s, {r['end_reason']}"
+        f"{r['terrain']} {r['slope_deg']:+g} deg (cross {r['cross_slope_deg']:+g}): "
+        f"{r['distance_m']:.3f} m in {r['simulated_s']:.1f} s, {r['end_reason']}"
+        + (
+            f"; {r['versus']}: {r['versus_distance_m']:.3f} m, {r['versus_end_reason']}"
+            if r["versus"]
+            else ""
+        )
     )
     return 0
 
@@ -463,8 +470,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument(
         "--policies",
         default=None,
-        help="comma-separated: cop, residual, residual_rand, scratch, hold, zero, or model folders "
-        "(default: cop,residual,residual_rand; a model that is not there is left out)",
+        help="comma-separated: cop, residual, residual_rand, scratch, fast, hold, zero, or model folders "
+        "(default: cop,residual,residual_rand,fast; a model that is not there is left out)",
     )
     p.add_argument("--residual", default="models/residual", help="folder of the shipped residual model")
     p.add_argument("--scratch", default="models/scratch", help="folder of the shipped from-scratch model")
@@ -559,6 +566,15 @@ def build_parser() -> argparse.ArgumentParser:
         "--out", default=None, help="output file, .mp4 or .gif (default: a fresh runs/video/<time>/walk.mp4)"
     )
     p.add_argument("--gif", action="store_true", help="write a GIF (the suffix becomes .gif)")
+    p.add_argument(
+        "--terrain",
+        choices=("plane", "ramps"),
+        default="plane",
+        help="plane (the slope), or ramps: a profile drawn from --seed, gradients within +-|slope|",
+    )
+    p.add_argument(
+        "--versus", default=None, help="a second policy, filmed on the same episode beside the first"
+    )
     p.add_argument("--fps", type=float, default=20.0, help="frames per second of the clip")
     p.add_argument("--speed", type=float, default=1.0, help="playback speed relative to real time")
     p.add_argument("--width", type=int, default=480, help="frame width [px]")

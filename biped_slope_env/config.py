@@ -24,13 +24,14 @@ import yaml
 
 from biped_slope_env.errors import UsageError
 
-ENV_IDS = ("BipedSlope-v0", "BipedSlopeResidual-v0")
+ENV_IDS = ("BipedSlope-v0", "BipedSlopeResidual-v0", "BipedSlopeGait-v0")
 ACTIVATIONS = ("tanh", "relu", "elu", "leaky_relu")
 # How the training envs run (biped_slope_env.experiments.train.make_vec_env): "threaded" (one process,
 # physics in threads: biped_slope_env.vector), "subproc" (SB3 SubprocVecEnv), "dummy" (one thread);
 # "batched" (the retired BatchedSubprocVecEnv) still loads, as "threaded", for one release.
 VEC_ENVS = ("threaded", "subproc", "dummy", "batched")
 RESIDUAL_ONLY_KWARGS = ("residual_scale", "base_policy")
+GAIT_ONLY_KWARGS = ("residual_scale", "rate_max")
 # Env kwargs that make no sense in a training config (rendering of the workers).
 FORBIDDEN_ENV_KWARGS = ("render_mode", "width", "height", "camera_name", "camera_id", "default_camera_config")
 
@@ -265,6 +266,8 @@ def env_kwarg_names(env_id: str) -> tuple[str, ...]:
     names = tuple(p for p in inspect.signature(BipedSlopeEnv.__init__).parameters if p != "self")
     if env_id == "BipedSlopeResidual-v0":
         names += RESIDUAL_ONLY_KWARGS
+    elif env_id == "BipedSlopeGait-v0":
+        names += GAIT_ONLY_KWARGS
     return names
 
 

@@ -289,7 +289,7 @@ class ModelRandomizer:
     compiler does. The constraint solver scales every constraint's impedance by them; left at the
     nominal values, a 1 cm CoM offset of the feet made the double-support ankle loop oscillate and the
     walking gait fall (12 of 12 episodes walk with the recomputation, 4 of 12 without;
-    ``tests/test_randomization.py``).
+    ``tests/sim/test_randomization.py``).
     """
 
     def __init__(self, model, bodies: np.ndarray, friction_geoms: np.ndarray, hinge_dofs: np.ndarray):

@@ -7,7 +7,7 @@ nstep=frame_skip)`` on its own MjData); while one thread is inside ``mj_step`` a
 side of its envs (observation, reward, termination, the residual env's base controller). The calling
 thread steps the first block itself. Every env is the ordinary single env, stepped exactly as it would
 be alone, so env ``i`` seeded ``s`` gives bit-identical observations and rewards to a single env
-seeded ``s`` with the same actions (``tests/test_vector.py``).
+seeded ``s`` with the same actions (``tests/vector/test_vector.py``).
 
 - :class:`ThreadedVecEnv`: SB3's ``DummyVecEnv`` (auto-reset with ``terminal_observation`` and
   ``TimeLimit.truncated`` in the info, seeding ``seed(s)`` -> env ``i`` gets ``s + i``, options,
@@ -34,7 +34,7 @@ from gymnasium.vector.utils import concatenate, iterate
 from stable_baselines3.common.vec_env import DummyVecEnv
 from stable_baselines3.common.vec_env.base_vec_env import VecEnvStepReturn
 
-ENV_IDS = ("BipedSlope-v0", "BipedSlopeResidual-v0")
+ENV_IDS = ("BipedSlope-v0", "BipedSlopeResidual-v0", "BipedSlopeGait-v0")
 
 
 def usable_cores() -> int:
@@ -152,7 +152,7 @@ def _check_env_id(env_id: Any) -> str:
 
 
 def _env_fns(env_id: str, num_envs: int, max_episode_steps: int | None, env_kwargs: dict[str, Any]):
-    # Without Gymnasium's passive env checker: both ids pass the full checkers (tests/test_gym_api.py).
+    # Without Gymnasium's passive env checker: both ids pass the full checkers (tests/envs/test_gym_api.py).
     fn = functools.partial(
         gym.make,
         _check_env_id(env_id),
@@ -265,3 +265,4 @@ def make_vector_env(
 # The vector entry points of the two ids (biped_slope_env/__init__.py registers them).
 make_biped_slope_vector_env = functools.partial(make_vector_env, "BipedSlope-v0")
 make_biped_slope_residual_vector_env = functools.partial(make_vector_env, "BipedSlopeResidual-v0")
+make_biped_slope_gait_vector_env = functools.partial(make_vector_env, "BipedSlopeGait-v0")

@@ -1,6 +1,6 @@
 # Two tiny trials (configs/smoke.yaml, seeds 0 and 1: 384 steps each on the joint-hold residual) run at
 # once on a local Ray, each evaluated on flat ground for 0.5 s: the pipeline of `biped-slope sweep` in
-# well under a minute (tests/test_distributed.py runs it).
+# well under a minute (tests/eval/test_distributed.py runs it).
 #   biped-slope sweep --config configs/sweep_smoke.yaml
 base_config: configs/smoke.yaml
 out: runs/sweep_smoke

@@ -16,22 +16,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from biped_slope_env import constants as C
-from biped_slope_env import motor
 from biped_slope_env.control.law import CoPGains, FrontalCoPLaw, LowPass, motor_torques_frontal
-from biped_slope_env.model_params import RobotParams, robot_params
+from biped_slope_env.model import constants as C
+from biped_slope_env.model import motor
+from biped_slope_env.model.params import RobotParams, robot_params
 
-# Peak torque of each actuator [N m], action order: the normalisation of the action.
-TORQUE_LIMITS = np.array(
-    [
-        motor.HIP.torque_limit,
-        motor.HIP.torque_limit,
-        motor.ANKLE_PITCH.torque_limit,
-        motor.ANKLE_ROLL.torque_limit,
-        motor.ANKLE_PITCH.torque_limit,
-        motor.ANKLE_ROLL.torque_limit,
-    ]
-)
+TORQUE_LIMITS = motor.TORQUE_LIMITS  # peak torque per actuator [N m], action order (the motor model's)
 I_DIFF, I_SWAY, I_AP_L, I_AR_L, I_AP_R, I_AR_R = range(6)
 
 

@@ -40,7 +40,7 @@ physically right and says so at the line:
 
 Eqs. (C.4)-(C.6) are consistent with each other and with (B.6) in these conventions
 (``J_phi1 J_theta = J_phi2``), and eq. (B.11) matches a numerical derivative of the closed chain for
-any geometry (``tests/test_control_five_link.py``).
+any geometry (``tests/control/test_control_five_link.py``).
 """
 
 from __future__ import annotations
@@ -50,7 +50,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from biped_slope_env.model_params import RobotParams, robot_params
+from biped_slope_env.model.params import RobotParams, robot_params
 
 HALF_PI = 0.5 * math.pi
 THETA_UPRIGHT = np.array([0.0, HALF_PI, HALF_PI, 0.0])

@@ -47,8 +47,6 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field, fields
 
-from biped_slope_env import constants as C
-from biped_slope_env import motor
 from biped_slope_env.control.law import (
     CoPGains,
     cop_lateral,
@@ -62,7 +60,9 @@ from biped_slope_env.control.law import (
     tau_phi_law,
     theta_from_encoders,
 )
-from biped_slope_env.model_params import RobotParams
+from biped_slope_env.model import constants as C
+from biped_slope_env.model import motor
+from biped_slope_env.model.params import RobotParams
 
 HALF_PI = 0.5 * math.pi
 
@@ -70,8 +70,9 @@ HALF_PI = 0.5 * math.pi
 START, SHIFT, LIFT, SWING, LAND = 0, 1, 2, 3, 4
 PHASE_NAMES = ("start", "shift", "lift", "swing", "land")
 N_PHASE_FEATURES = 3  # sin(2 pi phase), cos(2 pi phase), phase id
+MODULATED = ("step_angle", "clearance", "cop_x", "sway_cop")  # GaitConfig fields WalkingGait.modulate sets
 
-# Observation layout of BipedSlope-v0, from biped_slope_env.constants: the encoder angle of each drive
+# Observation layout of BipedSlope-v0, from biped_slope_env.model.constants: the encoder angle of each drive
 # (ACTUATORS order), the first index of the velocities, load cells (left: front-outer, front-inner,
 # rear-outer, rear-inner; then right in the same order), gyro and quaternion.
 OBS_DIFF, OBS_SWAY, OBS_AP_L, OBS_AR_L, OBS_AP_R, OBS_AR_R = (
@@ -213,8 +214,9 @@ class WalkingGains:
     - ``sagittal``: the eq. (2)-form law on the fore-aft CoP, on the legs' common pitch in double
       support and on the stance leg in single support; ``tau_cop_limit`` bounds its integral;
     - joint PDs of the swing leg (``differential``), the lift (``torso_roll``) and the swing ankle;
-    - ``b_hip``, ``b_ankle_roll``: the drives' back-EMF damping [N m s/rad] (:mod:`biped_slope_env.motor`),
-      compensated by a velocity feedforward of the references (the drives are voltage driven).
+    - ``b_hip``, ``b_ankle_roll``: the drives' back-EMF damping [N m s/rad]
+      (:mod:`biped_slope_env.model.motor`), compensated by a velocity feedforward of the references
+      (the drives are voltage driven).
     """
 
     frontal: CoPGains = field(default_factory=CoPGains)
@@ -275,7 +277,7 @@ class WalkingGait:
     """The walking controller of one robot: phase machine and per-phase laws.
 
     ``update(o)`` takes the 30 sensor values of BipedSlope-v0 (any sequence of floats, see
-    ``biped_slope_env.constants.OBS_*``), advances the gait by ``dt`` and returns the six motor torques
+    ``biped_slope_env.model.constants.OBS_*``), advances the gait by ``dt`` and returns the six motor torques
     [N m] in action order. ``reset()`` restarts the clock, the phase and every integrator.
     """
 
@@ -347,6 +349,49 @@ class WalkingGait:
         self._psi0 = self._delta0 = 0.0  # stance pitch and differential at the start of single support
         self._h0 = self._h_land0 = 0.0  # swing-sole height reference at the start of LIFT and of LAND
         self._tau_ds = [0.0] * 6  # the last double-support torques (start of the LIFT hand-over)
+        # Modulation (modulate()): the clock rate, and the geometry in force (the config's until the
+        # first phase entry) and the values to latch at the next one.
+        cfg = self.cfg
+        self.rate = 1.0
+        self.sway_cop, self.cop_x = cfg.sway_cop, cfg.cop_x
+        self.step_angle, self.clearance = cfg.step_angle, cfg.clearance
+        self._next = {name: getattr(cfg, name) for name in MODULATED}
+
+    def modulate(
+        self,
+        rate: float = 1.0,
+        step_angle: float | None = None,
+        clearance: float | None = None,
+        cop_x: float | None = None,
+        sway_cop: float | None = None,
+    ) -> None:
+        """Reshape the gait from outside, as a trajectory generator modulated by a policy (PMTG,
+        Iscen et al., 2018).
+
+        ``rate`` (> 0) runs the gait's clock that many times faster from the next ``update``: every
+        reference, duration and time-out of the phases scales by 1/rate, and the references' velocity and
+        acceleration feedforwards by rate and rate^2; the integrators and ``dwell`` stay on real time.
+        The geometry (a ``GaitConfig`` field's value, ``None`` for the config's) takes effect at the next
+        phase entry that uses it, so a reference never jumps within a phase: ``sway_cop`` at the next
+        SHIFT, ``step_angle`` and ``clearance`` at the next LIFT, ``cop_x`` at both. With every argument at
+        its default the gait is the configured one, bit for bit.
+        """
+        if not (rate > 0.0 and math.isfinite(rate)):
+            raise ValueError(f"rate must be a finite number > 0, got {rate!r}")
+        cfg, nxt = self.cfg, self._next
+        for name, v, lo, hi in (
+            ("step_angle", step_angle, 0.0, 0.3),
+            ("clearance", clearance, cfg.touch_height, 0.05),
+            ("cop_x", cop_x, -0.07, 0.07),
+            ("sway_cop", sway_cop, 0.0, 0.13),
+        ):
+            if v is None:
+                nxt[name] = getattr(cfg, name)
+            elif lo < v <= hi or (name == "cop_x" and v == lo):
+                nxt[name] = v
+            else:
+                raise ValueError(f"{name} must lie in ({lo}, {hi}], got {v!r}")
+        self.rate = rate
 
     @property
     def phase_fraction(self) -> float:
@@ -388,10 +433,11 @@ class WalkingGait:
         if self._hold_delta is None:
             self._hold_delta = o[OBS_DIFF]
         dt = self.dt
-        self.t += dt
-        self.t_phase += dt
-        self.t_ss += dt
-        self.t_sw += dt
+        dt_clock = dt * self.rate  # the gait's clock (modulate()); the integrators run on real time
+        self.t += dt_clock
+        self.t_phase += dt_clock
+        self.t_ss += dt_clock
+        self.t_sw += dt_clock
 
         phase = self.phase
         if phase == START:
@@ -430,11 +476,11 @@ class WalkingGait:
         x = dx = ddx = 0.0
         if self.phase == SHIFT:
             x, dx, ddx = min_jerk(self.t_phase / cfg.t_shift)
-            dx, ddx = dx / cfg.t_shift, ddx / cfg.t_shift**2
+            dx, ddx = dx / cfg.t_shift * self.rate, ddx / cfg.t_shift**2 * self.rate * self.rate
         tau = [0.0] * 6
 
         # Frontal: eqs. (2)-(4) with the gravity term and the integral (7)-(8) on the paper's P_d.
-        span = self.k * cfg.sway_cop - self.P_from if self.phase == SHIFT else 0.0
+        span = self.k * self.sway_cop - self.P_from if self.phase == SHIFT else 0.0
         self.P_d = self.P_from + span * x
         dP, ddP = span * dx, span * ddx
         s = o[OBS_SWAY]
@@ -467,7 +513,7 @@ class WalkingGait:
         delta = o[OBS_DIFF]
         theta, dtheta = _torso_pitch(o), o[OBS_GYRO + 1]
         x_L = 0.5 * p.L * (math.sin(o[OBS_AP_L]) - math.sin(o[OBS_AP_R]))  # left ankle ahead of the midpoint
-        span = (x_L if self.k < 0 else -x_L) + cfg.cop_x - self.X_from if self.phase == SHIFT else 0.0
+        span = (x_L if self.k < 0 else -x_L) + self.cop_x - self.X_from if self.phase == SHIFT else 0.0
         self.X_d = X_d = self.X_from + span * x
         dX, ddX = span * dx, span * ddx
         gs = g.sagittal
@@ -501,15 +547,15 @@ class WalkingGait:
         cfg = self.cfg
         if self.phase != LAND:
             x, dx, _ = min_jerk(self.t_ss / cfg.t_lift)
-            span = cfg.clearance - self._h0
-            return self._h0 + span * x, span * dx / cfg.t_lift
+            span = self.clearance - self._h0
+            return self._h0 + span * x, span * dx / cfg.t_lift * self.rate
         x = self.t_phase / cfg.t_land
         if x < 1.0:
             y, dy, _ = min_jerk(x)
             span = cfg.touch_height - self._h_land0
-            return self._h_land0 + span * y, span * dy / cfg.t_land
+            return self._h_land0 + span * y, span * dy / cfg.t_land * self.rate
         # Not down yet: go on at the landing speed until the load cells feel the floor.
-        return cfg.touch_height - cfg.land_speed * (self.t_phase - cfg.t_land), -cfg.land_speed
+        return cfg.touch_height - cfg.land_speed * (self.t_phase - cfg.t_land), -cfg.land_speed * self.rate
 
     def _swing_sole_height(self, ap_st: float, delta: float, rho_u: float) -> tuple[float, float]:
         """(height of the swing sole above the stance sole's plane [m], the legs' part of it)."""
@@ -573,14 +619,14 @@ class WalkingGait:
         # The stance pitch that keeps the CoM above the CoP reference while the swing leg moves,
         # blended in from the posture at the end of double support.
         psi_d = math.asin(
-            _clamp((cfg.cop_x * self._M + self._B * math.sin(psi_w) - self._mBhB * sin_th) / self._A, 0.9)
+            _clamp((self.cop_x * self._M + self._B * math.sin(psi_w) - self._mBhB * sin_th) / self._A, 0.9)
         )
         psi_d = self._psi0 + (psi_d - self._psi0) * handover
         gs = g.sagittal
         F_st = fo + fi + ro + ri
         if F_st > 0.05 * self._weight:
             X = p.l_x * (fo + fi - ro - ri) / F_st  # eqs. (7)-(8) on the stance foot's fore-aft CoP:
-            self.tau_cop_sagittal = _clamp(self.tau_cop_sagittal + (cfg.cop_x - X) * dt, self._lim_sagittal)
+            self.tau_cop_sagittal = _clamp(self.tau_cop_sagittal + (self.cop_x - X) * dt, self._lim_sagittal)
         dV_dpsi_s = -self._g * (self._A * math.sin(psi_s) + 0.5 * self._mBhB * sin_th)
         dV_dpsi_w = self._g * (self._B * math.sin(psi_w) - 0.5 * self._mBhB * sin_th)
         tau_psi = tau_phi_law(psi_s - psi_d, dpsi_s, self.tau_cop_sagittal, dV_dpsi_s, gs)  # Eq. (2) form
@@ -590,8 +636,8 @@ class WalkingGait:
             x = dx = 0.0
         else:
             x, dx, _ = min_jerk(self.t_sw / cfg.t_swing)
-            dx /= cfg.t_swing
-        span = k * cfg.step_angle - self._delta0  # k = +1: the left foot swings forward, delta rises
+            dx = dx / cfg.t_swing * self.rate
+        span = k * self.step_angle - self._delta0  # k = +1: the left foot swings forward, delta rises
         d_ref, dd_ref = self._delta0 + span * x, span * dx
         gd = g.differential
         tau_d = gd.K_p * (d_ref - delta) + gd.K_d * (dd_ref - ddelta) - 2.0 * k * dV_dpsi_w + g.b_hip * dd_ref
@@ -636,7 +682,8 @@ class WalkingGait:
         # The fore-aft CoP reference starts under the old stance ankle (the other foot than the new
         # stance foot), placed from the ankle midpoint by the ankle-pitch encoders.
         x_L = 0.5 * self.p.L * (math.sin(o[OBS_AP_L]) - math.sin(o[OBS_AP_R]))
-        self.X_from = self.X_d = self.X = self.cfg.cop_x + (x_L if self.k > 0 else -x_L)
+        self.sway_cop, self.cop_x = self._next["sway_cop"], self._next["cop_x"]  # latched for the step
+        self.X_from = self.X_d = self.X = self.cop_x + (x_L if self.k > 0 else -x_L)
         self.tau_cop_frontal = 0.0
         self.tau_cop_sagittal = 0.0
         self._hold_delta = o[OBS_DIFF]
@@ -649,6 +696,8 @@ class WalkingGait:
         self._h0 = self._swing_sole_height(ap_st, o[OBS_DIFF], k * (-a_st - o[OBS_SWAY]))[0]
         self._psi0 = _torso_pitch(o) + k * o[OBS_DIFF]
         self._delta0 = o[OBS_DIFF]
-        self.X_d = self.X = self.cfg.cop_x
+        self.step_angle, self.clearance = self._next["step_angle"], self._next["clearance"]
+        self.cop_x = self._next["cop_x"]
+        self.X_d = self.X = self.cop_x
         self.tau_cop_single = 0.0
         self.tau_cop_sagittal = 0.0

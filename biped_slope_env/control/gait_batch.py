@@ -3,12 +3,12 @@
 :class:`WalkingGaitBatch` holds the state of n :class:`~biped_slope_env.control.gait.WalkingGait`
 controllers as arrays (one entry per row) and runs the phase machine and the per-phase laws on all the
 rows of an ``(n, 30)`` observation array with NumPy: each phase's rows are gathered, their law computed
-on arrays, the results scattered back. Row ``i`` gives, bit for bit, what a ``WalkingGait`` fed the same
-observations gives (``tests/test_policy_identity.py``, ``tests/test_walking.py``): every expression is
-the scalar one, in the same order of evaluation, and the transcendental functions go through ``math``
-element by element, because NumPy's ``arcsin`` (and, on some builds, ``sin`` and ``cos``) and its
-``x ** 2`` (``x * x``) differ from the C library's in the last bit. The symbols, equations and phases
-are those of the scalar module.
+on arrays, the results scattered back. Row ``i`` gives, bit for bit, what a ``WalkingGait`` fed the
+same observations gives (``tests/policies/test_policy_identity.py``, ``tests/policies/test_walking.py``):
+every expression is the scalar one, in the same order of evaluation, and the transcendental functions
+go through ``math`` element by element, because NumPy's ``arcsin`` (and, on some builds, ``sin`` and
+``cos``) and its ``x ** 2`` (``x * x``) differ from the C library's in the last bit. The symbols,
+equations and phases are those of the scalar module.
 """
 
 from __future__ import annotations
@@ -39,7 +39,7 @@ from biped_slope_env.control.gait import (
     WalkingGait,
 )
 from biped_slope_env.control.law import dphi_of_dtheta, phi_of_theta, rho, tau_phi_law
-from biped_slope_env.model_params import RobotParams
+from biped_slope_env.model.params import RobotParams
 
 _sin1, _cos1, _asin1 = (np.frompyfunc(f, 1, 1) for f in (math.sin, math.cos, math.asin))
 _atan21 = np.frompyfunc(math.atan2, 2, 1)

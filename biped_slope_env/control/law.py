@@ -8,7 +8,7 @@ Pure numpy: no mujoco, no gymnasium. Conventions (the paper's frontal plane, App
   the floor normal, each hip angle the interior angle between leg and body, so that eq. (B.7),
   ``-theta_RA + theta_RH + theta_LH - theta_LA = pi``, holds; upright is ``[0, pi/2, pi/2, 0]``.
 
-From the robot's encoders (motor axes, see ``biped_slope_env.constants``): the hip sway ``s``
+From the robot's encoders (motor axes, see ``biped_slope_env.model.constants``): the hip sway ``s``
 (= hip_roll_L = hip_roll_R, positive moves the feet left under the body) and the ankle rolls
 ``a_L, a_R`` (positive raises the foot's left edge). With the feet flat on the floor, a leg leans right
 by ``-a`` relative to the floor normal, so
@@ -27,7 +27,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from biped_slope_env.model_params import RobotParams
+from biped_slope_env.model.params import RobotParams
 
 HALF_PI = 0.5 * math.pi
 

@@ -8,8 +8,8 @@ from typing import Any
 import numpy as np
 from gymnasium import spaces, utils
 
-from biped_slope_env import constants as C
 from biped_slope_env.envs.biped_slope_v0 import BipedSlopeEnv
+from biped_slope_env.model import constants as C
 from biped_slope_env.policies.residual import (
     BASE_POLICIES,
     DEFAULT_RESIDUAL_SCALE,

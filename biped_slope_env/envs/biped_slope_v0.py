@@ -12,8 +12,8 @@ import numpy as np
 from gymnasium import spaces, utils
 from gymnasium.envs.mujoco.mujoco_env import MujocoEnv
 
-from biped_slope_env import constants as C
-from biped_slope_env import motor
+from biped_slope_env.model import constants as C
+from biped_slope_env.model import motor
 from biped_slope_env.randomization import (
     PRIVILEGED_DIM,
     ActionPipeline,
@@ -138,7 +138,7 @@ class BipedSlopeEnv(MujocoEnv, utils.EzPickle):
 
     ## Action Space
     `Box(-1, 1, (6,), float32)`: motor torques normalised by each drive's peak torque (maxon RE25 data
-    sheet x gear x efficiency x 2, see `biped_slope_env.motor`). Values outside [-1, 1] are clipped;
+    sheet x gear x efficiency x 2, see `biped_slope_env.model.motor`). Values outside [-1, 1] are clipped;
     NaN, inf or a wrong shape raise `ValueError`.
 
     | Num | Actuator         | Drives                                  | Peak torque (N m) |
@@ -170,7 +170,7 @@ class BipedSlopeEnv(MujocoEnv, utils.EzPickle):
     | 30-31  | slope, cross slope (only with `observe_slope=True`)              | rad    |
 
     The encoders of the two hip motors read the coupled coordinates: index 0 is -hip_pitch_L
-    (= hip_pitch_R), index 1 is hip_roll_L (= hip_roll_R). Slices are in `biped_slope_env.constants`
+    (= hip_pitch_R), index 1 is hip_roll_L (= hip_roll_R). Slices are in `biped_slope_env.model.constants`
     (`OBS_ENCODER_POS`, `OBS_LOAD_CELLS`, ...).
 
     ## Rewards
@@ -210,7 +210,7 @@ class BipedSlopeEnv(MujocoEnv, utils.EzPickle):
     `[x_forward, y_left]` in m in the slope frame at the ankle midpoint; NaN without load), `distance`
     (m along the slope), the reward terms, `termination_reason`, `truncation_reason`, `push_active`,
     `winding_temp_c` (the six motors' winding temperatures [deg C], actuator order: the maxon RE25's
-    two-node thermal model of `biped_slope_env.motor`, from `ambient_temp_c` at every reset, driven by
+    two-node thermal model of `biped_slope_env.model.motor`, from `ambient_temp_c` at every reset, driven by
     the current joint torque / (gear x efficiency x k_t), the resistance rising with temperature).
     On ramps `slope_deg` is the gradient of the segment under the ankles' midpoint at every step,
     `distance` is along the surface (the profile's arc length between the CoM's world x at reset and
@@ -499,30 +499,25 @@ class BipedSlopeEnv(MujocoEnv, utils.EzPickle):
             obs = self._place_ramps(profile, cross)
         if self.render_mode == "human":
             self.render()
-        return obs, self._info(reset=True)
+        info = self._get_info(self._views.cop(self._r_list), self._thermal.winding, reset=True)
+        return obs, info
 
     def step(self, action):
-        # The hot path of every user, written for speed (measured by `biped-slope bench-speed`): the
-        # MjData views are bound once (self._views), each is read once per step with tolist(), and the
-        # 3- to 8-vector arithmetic is done on Python floats, in the evaluation order of the NumPy/BLAS
-        # expressions it replaces (bit-identical: tests/test_speed_identity.py), because NumPy's cost
-        # per call dwarfs the arithmetic at these sizes. Few calls, since after mj_step each one costs
-        # cache misses. Actions that are not a float array of shape (6,) go through _checked_action.
+        # The hot path of every user (measured by `biped-slope bench-speed`): the MjData views are bound
+        # once (self._views) and read once per step with tolist(), so that the small per-step arithmetic
+        # runs on Python floats. Actions that are not a float array of shape (6,) go through
+        # _checked_action.
         views = self._views
         if type(action) is np.ndarray and action.shape == (C.N_ACTUATORS,) and action.dtype.kind == "f":
             if not all(map(math.isfinite, action.tolist())):
                 raise ValueError(f"action must be finite (no NaN or inf), got {action}")
-            ctrl = _clip(action, self._ctrl_low, self._ctrl_high, out=views.ctrl)  # into MjData.ctrl
+            ctrl = _clip(action, self._ctrl_low, self._ctrl_high, out=self._ctrl)
         else:
-            ctrl = views.ctrl
-            ctrl[:] = self._checked_action(action)
-        # Before the step: MuJoCo zeroes ctrl when it resets MjData on a bad state.
+            ctrl = self._checked_action(action)
+        # The control cost before the step: MuJoCo zeroes ctrl when it resets MjData on a bad state.
         reward_ctrl = self.reward_ctrl(ctrl)
-        if self._perturbed:
-            self._perturb(ctrl)
         d_prev = self._distance
-        # The sensors (accelerometer, touch) are computed inside mj_step; no extra rnePostConstraint.
-        mujoco.mj_step(self.model, self.data, nstep=self.frame_skip)
+        self._step_mujoco_simulation(ctrl, self.frame_skip)
 
         sensors, xpos = views.sensordata.tolist(), views.xpos.tolist()
         windings = self._thermal.step(
@@ -533,40 +528,60 @@ class BipedSlopeEnv(MujocoEnv, utils.EzPickle):
         termination_reason, truncation_reason = self._check(sensors, xpos)
         if self._truncate_on_overheat and truncation_reason is None and max(windings) > self._t_max_winding:
             truncation_reason = "overheated"
-        reward_forward = self.reward_forward(d_prev, self._distance)
-        reward_healthy = self.reward_healthy()
-        reward = reward_forward + reward_healthy - reward_ctrl
+        reward, terms = self._get_rew(d_prev, reward_ctrl)
         cop = cop_xy(
             sensors[C.OBS_LOAD_CELLS],
             views.load_cells_of(views.site_xpos.tolist()),
             views.ankles_of(xpos),
             self._r_list,
         )
+        info = self._get_info(cop, windings, terms, termination_reason, truncation_reason)
+        if self.render_mode == "human":
+            self.render()
+        obs = self._safe_obs() if truncation_reason is not None else self._get_obs()
+        return obs, reward, termination_reason is not None, truncation_reason is not None, info
+
+    def _get_rew(self, d_prev: float, reward_ctrl: float) -> tuple[float, dict[str, float]]:
+        """This step's reward and its terms (as Gymnasium's ``walker2d_v5``): the forward progress from
+        ``d_prev`` to the distance now, the alive bonus, the control cost (taken before the step)."""
+        reward_forward = self.reward_forward(d_prev, self._distance)
+        reward_healthy = self.reward_healthy()
+        reward = reward_forward + reward_healthy - reward_ctrl
+        return reward, {
+            "reward_forward": reward_forward,
+            "reward_healthy": reward_healthy,
+            "reward_ctrl": reward_ctrl,
+        }
+
+    def _get_info(
+        self,
+        cop: tuple[float, float] | list[float],
+        windings: list[float] | tuple[float, ...],
+        terms: Mapping[str, float] | None = None,
+        termination_reason: str | None = None,
+        truncation_reason: str | None = None,
+        reset: bool = False,
+    ) -> dict[str, Any]:
+        """The info of a step (``terms``: the reward's) or of a reset (``reset=True``: the episode's draw)."""
         info = {
             "slope_deg": self._slope_deg,
             "cross_slope_deg": self._cross_slope_deg,
             "cop": np.array(cop),
             "distance": self._distance,
-            "reward_forward": reward_forward,
-            "reward_healthy": reward_healthy,
-            "reward_ctrl": reward_ctrl,
-            "termination_reason": termination_reason,
-            "truncation_reason": truncation_reason,
-            "push_active": self._push_left > 0,
-            "winding_temp_c": np.array(windings),
         }
+        if terms is not None:
+            info.update(terms)
+        info["termination_reason"] = termination_reason
+        info["truncation_reason"] = truncation_reason
+        info["push_active"] = self._push_left > 0
+        info["winding_temp_c"] = np.array(windings)
+        if reset:
+            info["randomization"] = None if self._sample is None else self._sample.as_info()
+            info["friction_insufficient"] = self._friction_insufficient
         if self._ramps:
             info["profile"] = self._profile_info
             info["segment"] = self._segment
-        if self.render_mode == "human":
-            self.render()
-        if truncation_reason is not None:
-            obs = self._safe_obs()
-        elif self._extra_obs:
-            obs = self._get_obs()
-        else:
-            obs = _clip(views.obs, self._obs_low, self._obs_high)  # = self._get_obs()
-        return obs, reward, termination_reason is not None, truncation_reason is not None, info
+        return info
 
     # --- reward terms -----------------------------------------------------------------------------
     def reward_forward(self, d_prev: float, d_now: float) -> float:
@@ -579,10 +594,7 @@ class BipedSlopeEnv(MujocoEnv, utils.EzPickle):
 
     def reward_ctrl(self, ctrl: np.ndarray) -> float:
         """Control cost: w_c * sum(a^2) of the (clipped) normalised action."""
-        sum_sq = 0.0
-        for a in ctrl.tolist():  # = float(ctrl @ ctrl), in BLAS ddot's order (accessors.dot3)
-            sum_sq += a * a
-        return self._ctrl_cost_weight * sum_sq
+        return self._ctrl_cost_weight * float(ctrl @ ctrl)
 
     # --- perturbations ----------------------------------------------------------------------------
     def push(self, impulse, duration: float = 0.05) -> None:
@@ -764,9 +776,12 @@ class BipedSlopeEnv(MujocoEnv, utils.EzPickle):
         return _clip(action, self._ctrl_low, self._ctrl_high, out=self._ctrl)
 
     def _step_mujoco_simulation(self, ctrl, n_frames):
-        # MujocoEnv.do_simulation's hook; step() inlines the same two lines. The sensors (accelerometer,
-        # touch) are computed inside mj_step; no extra rnePostConstraint.
+        # MujocoEnv.do_simulation's hook, the one way step() runs the physics: the (clipped) action into
+        # MjData.ctrl, the randomisation's action latency and push if on, then n_frames physics steps.
+        # The sensors (accelerometer, touch) are computed inside mj_step; no extra rnePostConstraint.
         self._views.ctrl[:] = ctrl
+        if self._perturbed:
+            self._perturb(ctrl)
         mujoco.mj_step(self.model, self.data, nstep=n_frames)
 
     def _check(self, sensors: list[float], xpos: list[float]) -> tuple[str | None, str | None]:
@@ -785,13 +800,12 @@ class BipedSlopeEnv(MujocoEnv, utils.EzPickle):
             return None, "mujoco_warning:" + names
         if not all(map(math.isfinite, views.qvel.tolist())):
             return None, "diverged"
-        # Distance of the CoM along the walking direction since reset [m], w . (c - c_0), in the order
-        # of np.dot (accessors.dot3).
-        c, c0, w = views.torso_com.tolist(), self._com0_list, self._walk_dir_list
+        # Distance of the CoM along the walking direction since reset [m], w . (c - c_0).
+        c, c0 = views.torso_com.tolist(), self._com0_list
         if self._ramps:  # along the surface: the profile's arc length from the start CoM's x
             self._distance = self._terrain.arc_length(c[0]) - self._s0
         else:
-            self._distance = ((0.0 + w[0] * (c[0] - c0[0])) + w[1] * (c[1] - c0[1])) + w[2] * (c[2] - c0[2])
+            self._distance = dot3(self._walk_dir_list, [c[0] - c0[0], c[1] - c0[1], c[2] - c0[2]])
         # Falls
         if views.torso_xmat[8] < self._cos_max_tilt:
             return "tilt", None
@@ -825,22 +839,3 @@ class BipedSlopeEnv(MujocoEnv, utils.EzPickle):
 
     def _safe_obs(self) -> np.ndarray:
         return np.nan_to_num(self._get_obs(), nan=0.0, posinf=0.0, neginf=0.0)
-
-    def _info(self, reset: bool = False) -> dict[str, Any]:
-        info = {
-            "slope_deg": self._slope_deg,
-            "cross_slope_deg": self._cross_slope_deg,
-            "cop": np.array(self._views.cop(self._r_list)),
-            "distance": self._distance,
-            "winding_temp_c": np.array(self._thermal.winding),
-        }
-        if reset:
-            info["termination_reason"] = None
-            info["truncation_reason"] = None
-            info["push_active"] = False
-            info["randomization"] = None if self._sample is None else self._sample.as_info()
-            info["friction_insufficient"] = self._friction_insufficient
-        if self._ramps:
-            info["profile"] = self._profile_info
-            info["segment"] = self._segment
-        return info

@@ -14,7 +14,7 @@ auto       ``ray`` when an address is given (argument or ``RAY_ADDRESS``), else 
 =========  ==========================================================================================
 
 Every task is seeded by its own arguments, so the results do not depend on the backend or the number
-of workers (``tests/test_distributed.py`` checks it). On a cluster every node needs the package
+of workers (``tests/eval/test_distributed.py`` checks it). On a cluster every node needs the package
 installed (the same version) and the paths the tasks write to (a sweep's ``out``) on a shared
 filesystem; ``workers`` then bounds nothing: Ray schedules the tasks on the cluster's CPUs.
 """

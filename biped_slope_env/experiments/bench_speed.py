@@ -212,7 +212,7 @@ def _zero_act(shape: tuple[int, ...], dtype) -> Callable[[np.ndarray, bool], np.
 
 def _policy_act(policy) -> Callable[[np.ndarray, bool], np.ndarray]:
     """The SB3-style ``predict`` of an observation-only controller, as the residual wrapper calls it."""
-    from biped_slope_env import constants as C
+    from biped_slope_env.model import constants as C
 
     starts = {True: np.array([True]), False: np.array([False])}
 

@@ -1,7 +1,7 @@
 """``biped-slope benchmark``: the analytic controller against the learned policies on one seeded grid.
 
-    biped-slope benchmark [--full] [--out DIR] [--policies cop,residual,residual_rand,scratch] [--no-push]
-                          [--no-robustness] [--workers N] [--backend {auto,serial,process,ray}]
+    biped-slope benchmark [--full] [--out DIR] [--policies cop,residual,residual_rand,scratch,fast]
+                          [--no-push] [--no-robustness] [--workers N] [--backend {auto,serial,process,ray}]
                           [--address ADDR]
 
 Policies: ``cop`` (the paper's CoP-feedback walking gait, ``CoPWalkingPolicy``), ``residual`` (the
@@ -57,23 +57,17 @@ from typing import Any
 
 import numpy as np
 
-from biped_slope_env.experiments.evaluate import (
-    DEFINITIONS,
-    UsageError,
-    check_backend,
-    check_run_args,
-    command_line,
-    default_success_distance,
-    markdown_table,
-    run_tasks,
-    summarize,
-    versions,
-    wilson_interval,
-)
+from biped_slope_env.errors import UsageError
+from biped_slope_env.eval.checks import check_backend, check_run_args
+from biped_slope_env.eval.metrics import DEFINITIONS, default_success_distance
+from biped_slope_env.eval.report import command_line, markdown_table, versions
+from biped_slope_env.eval.runner import run_tasks
+from biped_slope_env.eval.stats import across_seeds, summarize, wilson_interval
 from biped_slope_env.outputs import output_folder
 from biped_slope_env.policies.registry import (  # noqa: F401  (KNOWN, resolve_policies: names of old)
     DEFAULT_POLICIES,
     KNOWN,
+    SEED_MODELS,
     available_policies,
     resolve_policies,
 )
@@ -195,7 +189,7 @@ def bands(
 ) -> list[dict[str, Any]]:
     """Per band and policy: success with its Wilson interval; against ``cop`` (if it ran): the exact
     McNemar test on paired success and the paired speed ratio with its bootstrap interval."""
-    from biped_slope_env.experiments.stats import paired_speed_ratio, paired_success_test, wilson_ci
+    from biped_slope_env.eval.stats import paired_speed_ratio, paired_success_test, wilson_ci
 
     rows = []
     for band, eps in band_episodes(records, hard_section, robust_section).items():
@@ -330,6 +324,110 @@ def _overall_table(rows: Sequence[dict[str, Any]]) -> str:
     return "\n".join(lines) + "\n"
 
 
+def seed_scores(
+    by_model: dict[str, Sequence[dict[str, Any]]],
+    cop: Sequence[dict[str, Any]],
+    cells: Sequence[tuple[float, float]],
+) -> tuple[np.ndarray, np.ndarray]:
+    """(success, speed ratio) matrices ``(n_models, n_cells)``: per cell, the success rate and the mean
+    speed over the cell's episodes divided by the analytic gait's (``cop``) on the same episodes."""
+
+    def cell(rs, c):
+        return [r for r in rs if (r["slope_deg"], r["cross_slope_deg"]) == c]
+
+    cop_speed = [float(np.mean([r["mean_speed_mps"] for r in cell(cop, c)])) for c in cells]
+    success = np.array(
+        [[np.mean([r["success"] for r in cell(rs, c)]) for c in cells] for rs in by_model.values()]
+    )
+    speed = np.array(
+        [[np.mean([r["mean_speed_mps"] for r in cell(rs, c)]) for c in cells] for rs in by_model.values()]
+    )
+    return success.astype(float), speed / np.maximum(np.array(cop_speed), 1e-6)
+
+
+def cops(records: Sequence[dict[str, Any]], spec_of: dict[str, str]) -> list[dict[str, Any]]:
+    """The analytic gait's episodes of the grid, labelled ``cop``."""
+    return [{**r, "policy": "cop"} for r in records if r["policy"] == spec_of["cop"]]
+
+
+def seed_section(
+    label: str,
+    folders: Sequence[str],
+    records: Sequence[dict[str, Any]],
+    cells: Sequence[tuple[float, float]],
+    seed: int,
+) -> dict[str, Any]:
+    """A learned policy across its training seeds: per seed and aggregated with rliable (IQM and mean,
+    stratified bootstrap 95 % intervals) over the grid cells. ``records`` hold every seed model's
+    episodes (``policy`` = its folder) and ``cop``'s."""
+    cop = [r for r in records if r["policy"] == "cop"]
+    by_model = {f: [r for r in records if r["policy"] == f] for f in folders}
+    success, ratio = seed_scores(by_model, cop, cells)
+    rows = []
+    for k, (folder, rs) in enumerate(by_model.items()):
+        meta_path = Path(folder) / "meta.json"
+        meta = json.loads(meta_path.read_text()) if meta_path.is_file() else {}
+        flat = [r["mean_speed_mps"] for r in rs if r["slope_deg"] == 0.0 and r["cross_slope_deg"] == 0.0]
+        rows.append(
+            {
+                "model": folder,
+                "train_seed": meta.get("seed"),
+                "steps": meta.get("steps"),
+                "wall_s": meta.get("wall_s"),
+                "episodes": len(rs),
+                "success_rate": float(np.mean([r["success"] for r in rs])),
+                "falls": sum(r["fell"] for r in rs),
+                "mean_speed_flat_mps": float(np.mean(flat)) if flat else None,
+                "speed_ratio_min": float(ratio[k].min()),
+                "speed_ratio_mean": float(ratio[k].mean()),
+            }
+        )
+    agg = across_seeds({"success": success, "speed_ratio": ratio}, seed=seed)
+    return {
+        "policy": label,
+        "cells": [list(c) for c in cells],
+        "seeds": rows,
+        "success_by_cell": success.tolist(),
+        "speed_ratio_by_cell": ratio.tolist(),
+        "rliable": agg,
+        "cop_falls": sum(r["fell"] for r in cop),
+    }
+
+
+def seed_markdown(section: dict[str, Any]) -> str:
+    def pct(x):
+        return f"{100 * x:.0f} %"
+
+    lines = [
+        f"`{section['policy']}` trained on {len(section['seeds'])} seeds of one config, each on the grid "
+        "above (the first row is the shipped model). Speed ratio: the mean speed in a cell over the analytic "
+        f"gait's in the same cell (cop fell {section['cop_falls']} times on the grid).\n",
+        "| model | train seed | steps | success | falls | flat speed [cm/s] "
+        "| speed ratio, min / mean over cells |",
+        "|---|---|---|---|---|---|---|",
+    ]
+    for r in section["seeds"]:
+        flat = "-" if r["mean_speed_flat_mps"] is None else f"{100 * r['mean_speed_flat_mps']:.2f}"
+        lines.append(
+            f"| `{r['model']}` | {r['train_seed']} | {r['steps']} | {pct(r['success_rate'])} "
+            f"| {r['falls']} | {flat} | {r['speed_ratio_min']:.2f} / {r['speed_ratio_mean']:.2f} |"
+        )
+    lines += [
+        "",
+        "Across seeds (rliable: interquartile mean and mean over every seed x cell score, stratified "
+        "bootstrap 95 % intervals; Agarwal et al., 2021):",
+        "",
+        "| score | IQM [95 % CI] | mean [95 % CI] |",
+        "|---|---|---|",
+    ]
+    for name, a in section["rliable"].items():
+        lines.append(
+            f"| {name} | {a['iqm']:.3f} [{a['iqm_ci'][0]:.3f}, {a['iqm_ci'][1]:.3f}] | "
+            f"{a['mean']:.3f} [{a['mean_ci'][0]:.3f}, {a['mean_ci'][1]:.3f}] |"
+        )
+    return "\n".join(lines) + "\n"
+
+
 def benchmark(
     quick: bool = False,
     out: str | Path | None = None,
@@ -363,10 +461,10 @@ def benchmark(
     """
     import time
 
+    from biped_slope_env.eval.checks import check_angles
     from biped_slope_env.experiments import hard as hd
     from biped_slope_env.experiments import push_recovery as pr
     from biped_slope_env.experiments import robustness as rb
-    from biped_slope_env.experiments.evaluate import check_angles
 
     if quick and full:
         raise UsageError("quick and full exclude each other (quick is the default)")
@@ -398,6 +496,24 @@ def benchmark(
     t0 = time.monotonic()
     records = run_tasks(tasks, grid["seconds"], success_distance, desc="benchmark", **run)
     walls["grid"] = round(time.monotonic() - t0, 1)
+    seed_sections = []
+    for label, spec in use:
+        others = [f for f in SEED_MODELS.get(label, ())[1:] if (Path(f) / "meta.json").is_file()]
+        if not others or "cop" not in spec_of:
+            continue
+        t0 = time.monotonic()
+        extra = run_tasks(
+            [(f, s, c, seed + i) for f in others for s, c in cells for i in range(grid["seeds"])],
+            grid["seconds"],
+            success_distance,
+            desc=f"benchmark {label} seeds",
+            **run,
+        )
+        walls[f"seeds_{label}"] = round(time.monotonic() - t0, 1)
+        mine = [{**r, "policy": spec} for r in records if r["policy"] == spec]
+        seed_sections.append(
+            seed_section(label, [spec, *others], mine + extra + cops(records, spec_of), cells, seed)
+        )
     label_of = {spec: label for label, spec in use}
     for r in records:
         r["policy"] = label_of[r["policy"]]
@@ -456,6 +572,7 @@ def benchmark(
         "robustness": robust_section,
         "hard": hard_section,
         "bands": band_rows,
+        "seeds": seed_sections,
     }
     out = output_folder(out, "benchmark")
     (out / "benchmark.json").write_text(json.dumps(result, indent=1) + "\n")
@@ -468,6 +585,8 @@ def benchmark(
         sections += f"\n## Robustness to randomisation\n\n{rb.markdown(robust_section)}"
     if hard_section is not None:
         sections += f"\n## Hard cells\n\n{hd.markdown(hard_section)}"
+    for sec in seed_sections:
+        sections += f"\n## `{sec['policy']}` across training seeds\n\n{seed_markdown(sec)}"
     md = (
         f"# Benchmark{'' if full else ' (quick)'}\n\n"
         f"Command: `{command}`\n\n"
@@ -496,6 +615,8 @@ def benchmark(
         print(pr.markdown(push_section, heading="##"))
     if robust_section is not None:
         print(rb.markdown(robust_section))
+    for sec in seed_sections:
+        print(seed_markdown(sec))
     print(f"wall time [s]: {walls}")
     print(f"wrote {out / 'benchmark.json'}, {out / 'benchmark.md'}, {out / 'success_vs_slope.png'}")
     return result

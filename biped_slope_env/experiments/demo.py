@@ -12,6 +12,7 @@ import gymnasium as gym
 import numpy as np
 
 import biped_slope_env  # noqa: F401  (registers the env ids)
+from biped_slope_env.model import constants as C
 from biped_slope_env.policies import HoldPolicy
 
 
@@ -36,7 +37,7 @@ def run_demo(policy: str = "cop", episodes: int = 3, seconds: float = 5.0, seed:
     for ep in range(episodes):
         obs, info = env.reset(seed=seed + ep)
         ret, t, end, ratio = 0.0, 0, "time limit", np.nan
-        weight = biped_slope_env.constants.TOTAL_MASS * biped_slope_env.constants.GRAVITY
+        weight = C.TOTAL_MASS * C.GRAVITY
         for t in range(1, steps + 1):
             action = np.zeros(6, np.float32) if pi is None else pi.predict(obs, episode_start=[t == 1])[0]
             obs, r, term, trunc, info = env.step(action)
@@ -44,7 +45,7 @@ def run_demo(policy: str = "cop", episodes: int = 3, seconds: float = 5.0, seed:
             if term or trunc:
                 end = info["termination_reason"] or info["truncation_reason"]
                 break
-        ratio = obs[biped_slope_env.constants.OBS_LOAD_CELLS].sum() / weight
+        ratio = obs[C.OBS_LOAD_CELLS].sum() / weight
         row = dict(
             episode=ep,
             seed=seed + ep,

@@ -27,16 +27,12 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from biped_slope_env.experiments.evaluate import (
-    UsageError,
-    check_backend,
-    check_run_args,
-    command_line,
-    default_success_distance,
-    run_tasks,
-    versions,
-)
-from biped_slope_env.experiments.stats import wilson_ci
+from biped_slope_env.errors import UsageError
+from biped_slope_env.eval.checks import check_backend, check_run_args
+from biped_slope_env.eval.metrics import default_success_distance
+from biped_slope_env.eval.report import command_line, versions
+from biped_slope_env.eval.runner import run_tasks
+from biped_slope_env.eval.stats import wilson_ci
 from biped_slope_env.outputs import output_folder
 from biped_slope_env.terrain import FLOOR_AHEAD_M
 

@@ -1,6 +1,6 @@
 """``biped-slope hard``: cells just beyond the analytic gait's envelope, where policies can differ.
 
-    biped-slope hard [--policies cop,residual,residual_rand] [--full] [--out DIR] [--episodes N]
+    biped-slope hard [--policies cop,residual,residual_rand,fast] [--full] [--out DIR] [--episodes N]
                      [--seconds S] [--seed K] [--workers N] [--backend B] [--address ADDR]
 
 Each cell (:data:`CELLS`) is one point of an envelope axis (:mod:`biped_slope_env.experiments.envelope`,
@@ -34,14 +34,12 @@ from typing import Any
 
 import numpy as np
 
+from biped_slope_env.errors import UsageError
+from biped_slope_env.eval.checks import check_run_args
+from biped_slope_env.eval.metrics import default_success_distance
+from biped_slope_env.eval.runner import run_tasks
+from biped_slope_env.eval.stats import wilson_ci
 from biped_slope_env.experiments.envelope import AXES, tasks_at
-from biped_slope_env.experiments.evaluate import (
-    UsageError,
-    check_run_args,
-    default_success_distance,
-    run_tasks,
-)
-from biped_slope_env.experiments.stats import wilson_ci
 from biped_slope_env.outputs import output_folder
 from biped_slope_env.policies.registry import available_policies
 
@@ -75,7 +73,7 @@ CELLS = (
 )
 QUICK = {"episodes": 10, "seconds": 20.0}
 FULL = {"episodes": 30, "seconds": 60.0}
-DEFAULT_POLICIES = "cop,residual,residual_rand"
+DEFAULT_POLICIES = "cop,residual,residual_rand,fast"
 
 
 def run_section(
@@ -246,7 +244,8 @@ def hard(
     ``options`` (``episodes``, ``seconds``, ``seed``, ``cells``) override the size (:data:`QUICK`, or
     :data:`FULL` with ``full``).
     """
-    from biped_slope_env.experiments.evaluate import check_backend, command_line, versions
+    from biped_slope_env.eval.checks import check_backend
+    from biped_slope_env.eval.report import command_line, versions
 
     kind = check_backend(backend, workers, address)
     opts = {**(FULL if full else QUICK), **{k: v for k, v in options.items() if v is not None}}

@@ -14,7 +14,7 @@ import time
 import mujoco
 import numpy as np
 
-from biped_slope_env import constants as C
+from biped_slope_env.model import constants as C
 from biped_slope_env.policies import HoldPolicy
 from biped_slope_env.sim.accessors import BipedIndex
 

@@ -1,6 +1,6 @@
 """``biped-slope push-recovery``: the largest push each policy survives, at fixed gait phases, by bisection.
 
-    biped-slope push-recovery [--policies cop,residual,residual_rand,scratch] [--full] [--slopes -5 0 5]
+    biped-slope push-recovery [--policies cop,residual,residual_rand,scratch,fast] [--full] [--slopes -5 0 5]
                               [--phases double_support early_single late_single]
                               [--directions left right forward backward] [--max-impulse 3]
                               [--iterations 8] [--window 5] [--out DIR] [--workers N] [--backend B]
@@ -55,7 +55,9 @@ from typing import Any
 import numpy as np
 
 from biped_slope_env.control.gait import LAND, PHASE_NAMES, SHIFT, SWING
-from biped_slope_env.experiments.evaluate import UsageError, cached_policy, check_angles
+from biped_slope_env.errors import UsageError
+from biped_slope_env.eval.checks import check_angles
+from biped_slope_env.eval.runner import cached_policy
 from biped_slope_env.outputs import output_folder
 from biped_slope_env.policies.registry import available_policies
 
@@ -358,7 +360,7 @@ def run_protocol(
     """Run the protocol for ``use`` = [(label, spec)]; returns the JSON section (meta, chains, summary)."""
     from tqdm.auto import tqdm
 
-    from biped_slope_env.distributed import parallel_map
+    from biped_slope_env.eval.distributed import parallel_map
 
     o = check_options(options or {})
     search_s = SEARCH_S + o["window_s"]
@@ -538,7 +540,8 @@ def push_recovery(
     ``options`` override the size (:data:`QUICK`, or :data:`FULL` with ``full``): ``slopes``,
     ``phases``, ``directions``, ``iterations``, ``max_impulse``, ``window_s``, ``seed``.
     """
-    from biped_slope_env.experiments.evaluate import check_backend, command_line, versions
+    from biped_slope_env.eval.checks import check_backend
+    from biped_slope_env.eval.report import command_line, versions
 
     check_backend(backend, workers, address)
     opts = {**(FULL if full else QUICK), **{k: v for k, v in options.items() if v is not None}}

@@ -39,7 +39,6 @@ from pathlib import Path
 
 import numpy as np
 
-from biped_slope_env import constants as C
 from biped_slope_env.control.balance import CoPBalanceController
 from biped_slope_env.control.five_link import FiveLinkModel
 from biped_slope_env.control.law import CoPGains
@@ -50,6 +49,7 @@ from biped_slope_env.control.stability import (
     lqr_gains,
     stationary_state,
 )
+from biped_slope_env.model import constants as C
 from biped_slope_env.outputs import output_folder
 
 T_START = 2.0  # [s] control starts (Section 4.2)

@@ -1,6 +1,6 @@
 """``biped-slope robustness``: success of each policy with each randomisation term alone, and all together.
 
-    biped-slope robustness [--policies cop,residual,residual_rand,scratch] [--full]
+    biped-slope robustness [--policies cop,residual,residual_rand,scratch,fast] [--full]
                            [--terms friction mass_scale ...]
                            [--slopes -5 0 5] [--seeds 2] [--seconds 12] [--out DIR] [--workers N]
 
@@ -35,15 +35,12 @@ from typing import Any
 
 import numpy as np
 
-from biped_slope_env.experiments.evaluate import (
-    UsageError,
-    check_angles,
-    check_run_args,
-    default_success_distance,
-    jsonable,
-    run_tasks,
-    wilson_interval,
-)
+from biped_slope_env.errors import UsageError
+from biped_slope_env.eval.checks import check_angles, check_run_args
+from biped_slope_env.eval.metrics import default_success_distance
+from biped_slope_env.eval.report import jsonable
+from biped_slope_env.eval.runner import run_tasks
+from biped_slope_env.eval.stats import wilson_interval
 from biped_slope_env.outputs import output_folder
 from biped_slope_env.policies.registry import available_policies
 from biped_slope_env.randomization import DEFAULT_RANGES, Randomization
@@ -215,7 +212,8 @@ def robustness(
     ``options`` override the size (:data:`QUICK`, or :data:`FULL` with ``full``): ``slopes``, ``seeds``,
     ``seconds``, ``seed``, ``terms``, ``success_distance``.
     """
-    from biped_slope_env.experiments.evaluate import check_backend, command_line, versions
+    from biped_slope_env.eval.checks import check_backend
+    from biped_slope_env.eval.report import command_line, versions
 
     kind = check_backend(backend, workers, address)
     opts = {**(FULL if full else QUICK), **{k: v for k, v in options.items() if v is not None}}

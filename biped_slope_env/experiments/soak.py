@@ -96,7 +96,9 @@ def soak(
     argv: list[str] | None = None,
 ) -> dict[str, Any]:
     """Run the soak; returns (and writes to ``json_path``) the blocks and the verdict."""
-    from biped_slope_env.experiments.evaluate import UsageError, check_randomization, command_line, versions
+    from biped_slope_env.errors import UsageError
+    from biped_slope_env.eval.checks import check_randomization
+    from biped_slope_env.eval.report import command_line, versions
 
     if isinstance(steps, bool) or not isinstance(steps, int) or steps < 1:
         raise UsageError(f"steps must be an integer >= 1, got {steps!r}")

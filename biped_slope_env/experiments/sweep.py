@@ -213,7 +213,9 @@ def _as_stored(value: Any) -> Any:
 
 def run_trial(sweep: dict[str, Any], trial: dict[str, Any]) -> dict[str, Any]:
     """Train (or resume) and evaluate one trial; returns and stores its result (``result.json``)."""
-    from biped_slope_env.experiments.evaluate import default_success_distance, run_tasks, summarize
+    from biped_slope_env.eval.metrics import default_success_distance
+    from biped_slope_env.eval.runner import run_tasks
+    from biped_slope_env.eval.stats import summarize
     from biped_slope_env.experiments.train import train
     from biped_slope_env.training.checkpoint import atomic_write_json, latest_checkpoint
 
@@ -325,8 +327,8 @@ def sweep(
     config: str | Path, address: str | None = None, workers: int | None = None, argv: list[str] | None = None
 ) -> list[dict[str, Any]]:
     """Run (or resume) a sweep; returns the trial results in trial order."""
-    from biped_slope_env.distributed import parallel_map, ray_address, wants_ray
-    from biped_slope_env.experiments.evaluate import command_line
+    from biped_slope_env.eval.distributed import parallel_map, ray_address, wants_ray
+    from biped_slope_env.eval.report import command_line
     from biped_slope_env.training.checkpoint import atomic_write_bytes, atomic_write_json
 
     cfg = load_sweep(config)

@@ -286,7 +286,7 @@ def train(
     cfg, run_dir, ckpt = prepare_run(config, overrides, resume, runs_dir, run_name)
     import torch  # after the checks, so a bad config fails fast
 
-    from biped_slope_env.experiments.evaluate import command_line
+    from biped_slope_env.eval.report import command_line
     from biped_slope_env.training.callbacks import CheckpointEvery, CurriculumSchedule, EpisodeLogger
     from biped_slope_env.training.checkpoint import save_checkpoint
 

@@ -1,6 +1,7 @@
 """``biped-slope video``: a clip of a policy walking on a slope, filmed from the side (headless).
 
     biped-slope video --policy cop --slope 5 [--cross-slope 0] --seconds 20 --out walk.mp4 [--gif]
+                      [--terrain ramps] [--versus cop]
 
 A tracking camera follows the hip structure from the robot's right side, nearly level, so the walk goes
 left to right and the tilted floor shows the gradient. Rendering is off-screen (``mujoco.Renderer``,
@@ -34,33 +35,17 @@ def _check(name: str, value: Any, low: float, high: float) -> float:
     return v
 
 
-def _make(policy: str, max_steps: int):
-    """(env, policy): a named policy or the folder of a saved model (and the env it was trained on)."""
-    import gymnasium as gym
-
+def _make(policy: str, env_kwargs: dict[str, Any] | None = None):
+    """(env, policy): a named policy or the folder of a saved model (and the env it was trained on, in
+    the world of ``env_kwargs``: the evaluation's rule, every policy meets the same floor)."""
     import biped_slope_env  # noqa: F401  (registers the env ids)
+    from biped_slope_env.eval.runner import build_policy
 
-    if policy in POLICIES:
-        env = gym.make("BipedSlope-v0", max_episode_steps=max_steps)
-        if policy == "cop":
-            from biped_slope_env.policies.cop_walking import CoPWalkingPolicy
-
-            return env, CoPWalkingPolicy(env)
-        if policy == "hold":
-            from biped_slope_env.policies.hold import HoldPolicy
-
-            return env, HoldPolicy(env)
-        from biped_slope_env.experiments.evaluate import ZeroPolicy
-
-        return env, ZeroPolicy()
-    if not Path(policy).is_dir():
+    if policy not in POLICIES and not Path(policy).is_dir():
         raise ValueError(
             f"policy must be one of {list(POLICIES)} or the folder of a saved model, got {policy!r}"
         )
-    from biped_slope_env.training.saved_policy import SavedPolicy
-
-    saved = SavedPolicy(policy)
-    return saved.make_env(max_episode_steps=max_steps), saved
+    return build_policy(policy, env_kwargs)
 
 
 def record_video(
@@ -75,12 +60,16 @@ def record_video(
     width: int = 480,
     height: int = 300,
     seed: int = 0,
+    terrain: str = "plane",
+    versus: str | None = None,
 ) -> dict[str, Any]:
     """Run one episode and write it to ``out``; returns what was recorded (distance, end, frames, size).
 
     ``gif`` defaults to the file's suffix (``.gif``). A frame is rendered every ``speed / fps`` seconds
     of simulated time and the clip plays at ``fps``, so it lasts ``seconds / speed``. The episode stops
-    early on a fall (the clip then ends there).
+    early on a fall (the clip then ends there). ``terrain="ramps"`` films a ramps profile drawn from
+    ``seed`` with its gradients within +-|slope|; ``versus`` (a second policy) films the same episode
+    seed with it and puts the two clips side by side, the first on the left.
     """
     os.environ.setdefault("MUJOCO_GL", "egl")
     out = Path(out)
@@ -101,46 +90,25 @@ def record_video(
         raise ValueError(f"MP4 needs an even width and height, got {width} x {height}")
 
     import imageio.v3 as iio
-    import mujoco
-    from gymnasium.envs.mujoco.mujoco_rendering import OffScreenViewer  # picks the GL backend from MUJOCO_GL
 
-    env, pi = _make(policy, max_steps=int(round(seconds * 1000)) + 1)  # the loop below ends the episode
-    base = env.unwrapped
-    viewer = OffScreenViewer(base.model, base.data, width, height)
-    cam = viewer.cam
-    cam.type = mujoco.mjtCamera.mjCAMERA_TRACKING
-    cam.trackbodyid = base.index.torso
-    cam.distance, cam.azimuth, cam.elevation = (SIDE_CAMERA[k] for k in ("distance", "azimuth", "elevation"))
-    label = f"{Path(policy).name}, slope {slope_deg:+g} deg" + (
-        f", cross slope {cross_slope_deg:+g} deg" if cross_slope_deg else ""
-    )
-
-    from PIL import Image, ImageDraw
-
-    def frame() -> np.ndarray:
-        img = Image.fromarray(viewer.render("rgb_array"))
-        ImageDraw.Draw(img).text((6, 4), f"{label}   t = {base.data.time:4.1f} s", fill=(235, 235, 235))
-        return np.asarray(img)
-
-    try:
-        dt = base.dt
-        steps = int(round(seconds / dt))
-        every = max(1, int(round(speed / (fps * dt))))
-        obs, info = env.reset(seed=seed, options={"slope_deg": slope_deg, "cross_slope_deg": cross_slope_deg})
-        frames = [frame()]
-        end = "time_limit"
-        for t in range(steps):
-            action, _ = pi.predict(obs, episode_start=np.array([t == 0]), deterministic=True)
-            obs, _, terminated, truncated, info = env.step(action)
-            if (t + 1) % every == 0:
-                frames.append(frame())
-            if terminated or truncated:
-                end = info.get("termination_reason") or info.get("truncation_reason") or "time_limit"
-                frames.append(frame())
-                break
-    finally:
-        viewer.free()
-        env.close()
+    if terrain not in ("plane", "ramps"):
+        raise ValueError(f"terrain must be 'plane' or 'ramps', got {terrain!r}")
+    if terrain == "ramps":  # a profile drawn from the seed, its gradients within +-|slope|
+        env_kwargs = {"terrain": "ramps", "slope_range_deg": (-abs(slope_deg), abs(slope_deg))}
+        options = {"cross_slope_deg": cross_slope_deg}
+    else:
+        env_kwargs, options = {}, {"slope_deg": slope_deg, "cross_slope_deg": cross_slope_deg}
+    where = (
+        f"ramps within +-{abs(slope_deg):g} deg" if terrain == "ramps" else f"slope {slope_deg:+g} deg"
+    ) + (f", cross slope {cross_slope_deg:+g} deg" if cross_slope_deg else "")
+    clips = [
+        _episode(name, env_kwargs, options, where, seconds, fps, speed, width, height, seed)
+        for name in ([policy] if versus is None else [policy, versus])
+    ]
+    n = max(len(c["frames"]) for c in clips)  # the shorter clip (a fall) holds its last frame
+    frames = [
+        np.concatenate([c["frames"][min(i, len(c["frames"]) - 1)] for c in clips], axis=1) for i in range(n)
+    ]
     out.parent.mkdir(parents=True, exist_ok=True)
     if gif:  # pillow: frame duration in milliseconds
         iio.imwrite(out, np.stack(frames), extension=".gif", duration=1000.0 / fps, loop=0)
@@ -158,12 +126,64 @@ def record_video(
     result = {
         "out": str(out),
         "policy": policy,
+        "versus": versus,
+        "terrain": terrain,
         "slope_deg": slope_deg,
         "cross_slope_deg": cross_slope_deg,
-        "simulated_s": (t + 1) * dt,
-        "distance_m": float(info["distance"]),
-        "end_reason": str(end),
+        "simulated_s": clips[0]["simulated_s"],
+        "distance_m": clips[0]["distance_m"],
+        "end_reason": clips[0]["end_reason"],
         "frames": len(frames),
         "bytes": out.stat().st_size,
     }
+    if versus is not None:
+        result["versus_distance_m"] = clips[1]["distance_m"]
+        result["versus_end_reason"] = clips[1]["end_reason"]
     return result
+
+
+def _episode(policy, env_kwargs, options, where, seconds, fps, speed, width, height, seed) -> dict[str, Any]:
+    """One episode of ``policy``, filmed from the side: frames, distance, end."""
+    import mujoco
+    from gymnasium.envs.mujoco.mujoco_rendering import OffScreenViewer  # picks the GL backend from MUJOCO_GL
+    from PIL import Image, ImageDraw
+
+    env, pi = _make(policy, env_kwargs)
+    base = env.unwrapped
+    viewer = OffScreenViewer(base.model, base.data, width, height)
+    cam = viewer.cam
+    cam.type = mujoco.mjtCamera.mjCAMERA_TRACKING
+    cam.trackbodyid = base.index.torso
+    cam.distance, cam.azimuth, cam.elevation = (SIDE_CAMERA[k] for k in ("distance", "azimuth", "elevation"))
+    label = f"{Path(policy).name}, {where}"
+
+    def frame() -> np.ndarray:
+        img = Image.fromarray(viewer.render("rgb_array"))
+        ImageDraw.Draw(img).text((6, 4), f"{label}   t = {base.data.time:4.1f} s", fill=(235, 235, 235))
+        return np.asarray(img)
+
+    try:
+        dt = base.dt
+        steps = int(round(seconds / dt))
+        every = max(1, int(round(speed / (fps * dt))))
+        obs, info = env.reset(seed=seed, options=options)
+        frames = [frame()]
+        end = "time_limit"
+        for t in range(steps):
+            action, _ = pi.predict(obs, episode_start=np.array([t == 0]), deterministic=True)
+            obs, _, terminated, truncated, info = env.step(action)
+            if (t + 1) % every == 0:
+                frames.append(frame())
+            if terminated or truncated:
+                end = info.get("termination_reason") or info.get("truncation_reason") or "time_limit"
+                frames.append(frame())
+                break
+    finally:
+        viewer.free()
+        env.close()
+    return {
+        "frames": frames,
+        "simulated_s": (t + 1) * dt,
+        "distance_m": float(info["distance"]),
+        "end_reason": str(end),
+    }

@@ -1,6 +1,6 @@
 """Every name in the MJCF, the observation layout, and the paper's overall figures.
 
-The robot's geometry and masses live in ``assets/biped.xml`` only; :mod:`biped_slope_env.model_params`
+The robot's geometry and masses live in ``assets/biped.xml`` only; :mod:`biped_slope_env.model.params`
 reads them from there for the analytic model, so the simulator and the controller share one source.
 """
 
@@ -8,7 +8,7 @@ from __future__ import annotations
 
 from importlib import resources
 
-ASSETS = resources.files("biped_slope_env") / "assets"
+ASSETS = resources.files("biped_slope_env.model") / "assets"
 ROBOT_XML = str(ASSETS / "biped.xml")
 SCENE_XML = str(ASSETS / "scene.xml")
 

@@ -28,7 +28,7 @@ command the joint's top speed is ``tau_max / b`` (about 1.5 rad/s at the hip), b
 speed behind the gear (9660 rpm / 111 = 9.1 rad/s); a voltage-limited motor model (``tau = k_t (V -
 k_e omega) / R``, capped by the current limit) would lift it.
 
-The MJCF (``assets/biped.xml``) carries these values in its default classes; ``tests/test_model.py``
+The MJCF (``assets/biped.xml``) carries these values in its default classes; ``tests/model/test_model.py``
 checks that the compiled model matches :func:`drive_parameters`, so this module is the derivation and
 the XML the single place the simulator reads them from.
 
@@ -120,6 +120,8 @@ ANKLE_PITCH = drive_parameters(GEAR_ANKLE_PITCH)
 ANKLE_ROLL = drive_parameters(GEAR_ANKLE_ROLL)
 # The six drives in the action order (constants.ACTUATORS).
 DRIVES = (HIP, HIP, ANKLE_PITCH, ANKLE_ROLL, ANKLE_PITCH, ANKLE_ROLL)
+# Peak torque of each actuator [N m], action order: the normalisation of the action.
+TORQUE_LIMITS = np.array([d.torque_limit for d in DRIVES])
 
 
 def winding_current(torque: float, drive: DriveParameters) -> float:

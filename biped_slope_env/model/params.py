@@ -33,7 +33,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from biped_slope_env import constants as C
+from biped_slope_env.model import constants as C
 
 
 @dataclass(frozen=True)

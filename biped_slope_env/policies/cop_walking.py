@@ -7,11 +7,11 @@ import math
 import gymnasium as gym
 import numpy as np
 
-from biped_slope_env import constants as C
-from biped_slope_env.control.balance import TORQUE_LIMITS
 from biped_slope_env.control.gait import N_PHASE_FEATURES, GaitConfig, WalkingGains, WalkingGait
 from biped_slope_env.control.gait_batch import GaitRow, WalkingGaitBatch
-from biped_slope_env.model_params import RobotParams, robot_params
+from biped_slope_env.model import constants as C
+from biped_slope_env.model.motor import TORQUE_LIMITS
+from biped_slope_env.model.params import RobotParams, robot_params
 
 __all__ = ["N_PHASE_FEATURES", "CoPWalkingPolicy"]
 
@@ -180,18 +180,9 @@ class CoPWalkingPolicy:
             raise ValueError(f"episode_start must hold one flag per observation ({n}), got {episode_start!r}")
         return starts.astype(bool, copy=False)
 
-    def _normalised(self, tau) -> tuple[float, ...]:
+    def _normalised(self, tau) -> list[float]:
         """Six motor torques [N m] as the normalised action, clipped to [-1, 1]."""
-        t0, t1, t2, t3, t4, t5 = tau
-        c0, c1, c2, c3, c4, c5 = self._inv_limit
-        return (
-            _clip(t0 * c0),
-            _clip(t1 * c1),
-            _clip(t2 * c2),
-            _clip(t3 * c3),
-            _clip(t4 * c4),
-            _clip(t5 * c5),
-        )
+        return [_clip(t * c) for t, c in zip(tau, self._inv_limit, strict=True)]
 
     def phase_features(self) -> np.ndarray:
         """``(n, 3)``: sin(2 pi phase), cos(2 pi phase), phase id, of the last ``predict`` call."""

@@ -5,8 +5,8 @@ from __future__ import annotations
 import gymnasium as gym
 import numpy as np
 
-from biped_slope_env import constants as C
-from biped_slope_env import motor
+from biped_slope_env.model import constants as C
+from biped_slope_env.model import motor
 
 
 def torque_limits() -> np.ndarray:

@@ -14,15 +14,21 @@ from pathlib import Path
 from biped_slope_env.errors import UsageError
 from biped_slope_env.training.saved_policy import SavedPolicy
 
-KNOWN = ("cop", "residual", "residual_rand", "scratch", "hold", "zero")
+NAMED_POLICIES = ("cop", "hold", "zero")  # the analytic controllers, built by name (no model folder)
+KNOWN = ("cop", "residual", "residual_rand", "scratch", "fast", "hold", "zero")
 RESIDUAL_RAND = "models/residual_rand"  # the residual trained with domain randomisation on
-DEFAULT_POLICIES = "cop,residual,residual_rand,scratch"
+FAST = "models/fast"  # the policy that reshapes the gait (BipedSlopeGait-v0)
+DEFAULT_POLICIES = "cop,residual,residual_rand,scratch,fast"
+# The other training seeds of a shipped model's config (its own folder first): the benchmark reports
+# the policy across them (rliable's IQM) beside the shipped seed.
+SEED_MODELS = {"fast": (FAST, "models/fast_seeds/seed1", "models/fast_seeds/seed2")}
 TRAIN_HINT = {
     "residual": "biped-slope train --config configs/ppo_residual.yaml --export models/residual",
     "residual_rand": (
         "biped-slope train --config configs/ppo_residual_rand.yaml --export models/residual_rand"
     ),
     "scratch": "biped-slope train --config configs/ppo_scratch.yaml --export models/scratch",
+    "fast": "biped-slope train --config configs/ppo_gait.yaml --export models/fast",
 }
 
 
@@ -50,7 +56,7 @@ def resolve_policies(
         if name in ("hold", "zero"):
             use.append((name, name))
             continue
-        folders = {"residual": residual, "residual_rand": RESIDUAL_RAND, "scratch": scratch}
+        folders = {"residual": residual, "residual_rand": RESIDUAL_RAND, "scratch": scratch, "fast": FAST}
         path = Path(folders.get(name, name))
         if name not in KNOWN and not path.exists():
             raise UsageError(f"unknown policy {name!r}: use {list(KNOWN)} or the folder of a trained model")

@@ -17,9 +17,9 @@ from typing import Any, Protocol
 import gymnasium as gym
 import numpy as np
 
-from biped_slope_env import constants as C
+from biped_slope_env.control.gait import N_PHASE_FEATURES
+from biped_slope_env.model import constants as C
 
-N_PHASE_FEATURES = 3  # sin(2 pi phase), cos(2 pi phase), phase id
 PHASE_ID_MAX = 16.0  # phase ids are small non-negative integers (the walking gait has 5)
 BASE_POLICIES = ("cop", "hold")
 DEFAULT_RESIDUAL_SCALE = 0.3
@@ -119,8 +119,7 @@ class ResidualCore:
         self._call_base(obs, episode_start=False)
 
     def compose(self, residual) -> tuple[list[float], list[float]]:
-        # On Python floats (the 6-vectors cost less as floats than as NumPy calls), in the evaluation
-        # order of the NumPy expression they replace: bit-identical (tests/test_policy_identity.py).
+        # On Python floats: the 6-vectors cost less as floats than as NumPy calls.
         r = self.checked_residual(residual)
         scale = self.residual_scale
         return r, [_clip1(x * scale + b) for x, b in zip(r, self.base_action, strict=True)]

@@ -15,7 +15,7 @@ import operator
 import mujoco
 import numpy as np
 
-from biped_slope_env import constants as C
+from biped_slope_env.model import constants as C
 from biped_slope_env.terrain import slope_rotation
 
 __all__ = ["BipedIndex", "BipedViews", "cop_xy", "dot3", "slope_rotation"]
@@ -24,15 +24,13 @@ __all__ = ["BipedIndex", "BipedViews", "cop_xy", "dot3", "slope_rotation"]
 # --- Scalar kernels ---------------------------------------------------------------------------
 # The per-step reads below work on Python floats: for vectors of three to eight elements, NumPy's
 # per-call overhead (about 1 us warm, several us right after mj_step has flushed the caches) is far
-# larger than the arithmetic. Each kernel evaluates in the order of the NumPy/BLAS expression it
-# replaces (named in its docstring), so its result is the same to the last bit; tests/
-# test_speed_identity.py holds the env to reference trajectories recorded with the NumPy version.
+# larger than the arithmetic. They agree with the NumPy expressions named in their docstrings to
+# rounding (tests/envs/test_speed_identity.py, rtol 1e-12).
 
 
 def dot3(a: list[float], b: list[float]) -> float:
-    """``np.dot(a, b)`` of two 3-vectors: BLAS ddot's sequential sum from 0.0 (as it is for any vector
-    shorter than ddot's unrolled block, e.g. the 6 of the control cost)."""
-    return ((0.0 + a[0] * b[0]) + a[1] * b[1]) + a[2] * b[2]
+    """``np.dot(a, b)`` of two 3-vectors."""
+    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
 
 
 def cop_xy(
@@ -46,30 +44,17 @@ def cop_xy(
     flattened row-major. Returns ``(x_forward, y_left)`` [m] of P minus the ankle midpoint, projected
     on the slope frame's x and y axes; NaN when the cells carry no load (f_all <= 1e-9 N).
 
-    Bit-identical to ``(f @ p.reshape(8, 3) / f.sum() - 0.5 * (a_l + a_r)) @ r_slope[:, :2]`` in
-    NumPy: the pairwise sum, then each product in OpenBLAS gemv's order (cells in pairs for the
-    8 x 3 product, a sequential sum for the 3 x 2 one).
+    ``(f @ p.reshape(8, 3) / f.sum() - 0.5 * (a_l + a_r)) @ r_slope[:, :2]`` in NumPy.
     """
-    f0, f1, f2, f3, f4, f5, f6, f7 = f
-    # eq. (D.3); = np.sum(f), NumPy's pairwise sum of a block of eight
-    f_all = ((f0 + f1) + (f2 + f3)) + ((f4 + f5) + (f6 + f7))
+    f_all = sum(f)  # eq. (D.3)
     if f_all <= 1e-9:
         return math.nan, math.nan
-    # eq. (D.2), the numerator sum_i f_i p_i, one coordinate at a time
-    t0 = (((0.0 + (p[0] * f0 + p[3] * f1)) + (p[6] * f2 + p[9] * f3)) + (p[12] * f4 + p[15] * f5)) + (
-        p[18] * f6 + p[21] * f7
+    # eq. (D.2), minus the ankle midpoint, one world coordinate at a time
+    px, py, pz = (
+        sum(map(operator.mul, f, p[k::3])) / f_all - 0.5 * (ankles[k] + ankles[3 + k]) for k in range(3)
     )
-    t1 = (((0.0 + (p[1] * f0 + p[4] * f1)) + (p[7] * f2 + p[10] * f3)) + (p[13] * f4 + p[16] * f5)) + (
-        p[19] * f6 + p[22] * f7
-    )
-    t2 = (((0.0 + (p[2] * f0 + p[5] * f1)) + (p[8] * f2 + p[11] * f3)) + (p[14] * f4 + p[17] * f5)) + (
-        p[20] * f6 + p[23] * f7
-    )
-    px = t0 / f_all - 0.5 * (ankles[0] + ankles[3])
-    py = t1 / f_all - 0.5 * (ankles[1] + ankles[4])
-    pz = t2 / f_all - 0.5 * (ankles[2] + ankles[5])
     r = r_slope
-    return ((0.0 + r[0] * px) + r[3] * py) + r[6] * pz, ((0.0 + r[1] * px) + r[4] * py) + r[7] * pz
+    return r[0] * px + r[3] * py + r[6] * pz, r[1] * px + r[4] * py + r[7] * pz
 
 
 class BipedViews:

@@ -17,7 +17,7 @@ from __future__ import annotations
 import mujoco
 import numpy as np
 
-from biped_slope_env import constants as C
+from biped_slope_env.model import constants as C
 from biped_slope_env.terrain import BOX_HALF_THICKNESS_M, MAX_SEGMENTS, RampTerrain
 
 PARK_Z = -100.0  # [m]: where the unused boxes wait, far below the robot's reach

@@ -19,7 +19,7 @@ import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
 
-from biped_slope_env import constants as C
+from biped_slope_env.model import constants as C
 from biped_slope_env.policies.residual import (
     BASE_POLICIES,
     DEFAULT_RESIDUAL_SCALE,

@@ -19,7 +19,7 @@ import pytest
 import biped_slope_env  # noqa: F401
 from biped_slope_env import cli
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 
 
 def _single_env_obs(seed: int) -> np.ndarray:

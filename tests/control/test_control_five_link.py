@@ -16,7 +16,7 @@ from biped_slope_env.control.five_link import (
     gravity_in_slope_frame,
 )
 from biped_slope_env.control.law import gravity_term, jacobian, phi_of_cop
-from biped_slope_env.model_params import robot_params
+from biped_slope_env.model.params import robot_params
 
 
 @pytest.fixture(scope="module")

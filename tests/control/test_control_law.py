@@ -5,7 +5,6 @@ import math
 import numpy as np
 import pytest
 
-from biped_slope_env import constants as C
 from biped_slope_env.control.balance import TORQUE_LIMITS, CoPBalanceController, load_cell_sides
 from biped_slope_env.control.law import (
     CoPGains,
@@ -17,7 +16,8 @@ from biped_slope_env.control.law import (
     tau_phi_law,
     theta_from_encoders,
 )
-from biped_slope_env.model_params import robot_params
+from biped_slope_env.model import constants as C
+from biped_slope_env.model.params import robot_params
 
 P = robot_params()
 

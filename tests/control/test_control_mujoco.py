@@ -8,12 +8,12 @@ import numpy as np
 import pytest
 
 from biped_slope_env import BipedSlopeEnv
-from biped_slope_env import constants as C
 from biped_slope_env.control.balance import TORQUE_LIMITS, CoPBalanceController, load_cell_sides
 from biped_slope_env.control.five_link import FiveLinkModel
 from biped_slope_env.control.law import CoPGains, cop_lateral, theta_from_encoders
 from biped_slope_env.control.stability import stationary_state
-from biped_slope_env.model_params import robot_params
+from biped_slope_env.model import constants as C
+from biped_slope_env.model.params import robot_params
 from biped_slope_env.sim.accessors import slope_rotation
 
 

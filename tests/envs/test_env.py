@@ -9,7 +9,7 @@ import pytest
 
 import biped_slope_env  # noqa: F401
 from biped_slope_env import BipedSlopeEnv
-from biped_slope_env import constants as C
+from biped_slope_env.model import constants as C
 
 
 @pytest.fixture

@@ -1,4 +1,4 @@
-"""Both ids as Gymnasium envs in their own right: checkers, determinism, pickling, action dimensions."""
+"""Every id as a Gymnasium env in their own right: checkers, determinism, pickling, action dimensions."""
 
 import pickle
 import warnings
@@ -10,13 +10,20 @@ from gymnasium.utils.env_checker import check_env
 from stable_baselines3.common.env_checker import check_env as sb3_check_env
 
 import biped_slope_env  # noqa: F401
-from biped_slope_env import constants as C
-from biped_slope_env.envs import BipedSlopeEnv, BipedSlopeResidualEnv
+from biped_slope_env.envs import BipedSlopeEnv, BipedSlopeGaitEnv, BipedSlopeResidualEnv
+from biped_slope_env.model import constants as C
 from biped_slope_env.randomization import DEFAULT_RANGES
 from biped_slope_env.wrappers import make_residual_env
 
-IDS = ["BipedSlope-v0", "BipedSlopeResidual-v0"]
-OBS_DIM = {"BipedSlope-v0": C.OBS_SENSOR_DIM, "BipedSlopeResidual-v0": C.OBS_SENSOR_DIM + 3}
+IDS = ["BipedSlope-v0", "BipedSlopeResidual-v0", "BipedSlopeGait-v0"]
+OBS_DIM = {
+    "BipedSlope-v0": C.OBS_SENSOR_DIM,
+    "BipedSlopeResidual-v0": C.OBS_SENSOR_DIM + 3,
+    "BipedSlopeGait-v0": C.OBS_SENSOR_DIM + 3 + 5,
+}
+ACT_DIM = {"BipedSlope-v0": 6, "BipedSlopeResidual-v0": 6, "BipedSlopeGait-v0": 11}
+CLASS = {"BipedSlope-v0": BipedSlopeEnv, "BipedSlopeResidual-v0": BipedSlopeResidualEnv}
+CLASS["BipedSlopeGait-v0"] = BipedSlopeGaitEnv
 
 
 def _rollout(env, seed, actions):
@@ -35,9 +42,9 @@ def _rollout(env, seed, actions):
 def test_unwrapped_is_the_env_with_its_own_spaces(env_id):
     env = gym.make(env_id)
     base = env.unwrapped
-    assert isinstance(base, BipedSlopeResidualEnv if env_id == IDS[1] else BipedSlopeEnv)
+    assert type(base) is CLASS[env_id]
     assert base.observation_space.shape == env.observation_space.shape == (OBS_DIM[env_id],)
-    assert base.action_space == env.action_space == gym.spaces.Box(-1.0, 1.0, (6,), np.float32)
+    assert base.action_space == env.action_space == gym.spaces.Box(-1.0, 1.0, (ACT_DIM[env_id],), np.float32)
     obs, _ = env.reset(seed=0)
     assert base.observation_space.contains(obs)
     env.close()
@@ -54,7 +61,7 @@ def test_checkers_pass(env_id):
 @pytest.mark.parametrize("env_id", IDS)
 @pytest.mark.parametrize("randomization", [None, DEFAULT_RANGES], ids=["nominal", "randomised"])
 def test_seeded_runs_are_identical(env_id, randomization):
-    actions = np.random.default_rng(0).uniform(-1, 1, (150, 6)).astype(np.float32)
+    actions = np.random.default_rng(0).uniform(-1, 1, (150, ACT_DIM[env_id])).astype(np.float32)
     a = _rollout(gym.make(env_id, randomization=randomization), 7, actions)
     b = _rollout(gym.make(env_id, randomization=randomization), 7, actions)
     assert len(a) == len(b) and all(np.array_equal(x, y) for x, y in zip(a, b, strict=True))
@@ -66,7 +73,7 @@ def test_pickled_env_continues_identically(env_id):
     env.reset(seed=3)
     clone = pickle.loads(pickle.dumps(env))
     assert type(clone) is type(env)
-    actions = np.random.default_rng(1).uniform(-0.5, 0.5, (50, 6))
+    actions = np.random.default_rng(1).uniform(-0.5, 0.5, (50, ACT_DIM[env_id]))
     a, b = _rollout(env, 11, actions), _rollout(clone, 11, actions)
     assert all(np.array_equal(x, y) for x, y in zip(a, b, strict=True))
 
@@ -74,14 +81,16 @@ def test_pickled_env_continues_identically(env_id):
 @pytest.mark.parametrize("env_id", IDS)
 @pytest.mark.parametrize(
     "action",
-    [np.zeros(5), np.zeros(7), np.array(0.1), np.zeros((1, 6)), np.zeros((6, 1))],
+    [lambda n: np.zeros(n - 1), lambda n: np.zeros(n + 1), lambda n: np.array(0.1)]
+    + [lambda n: np.zeros((1, n)), lambda n: np.zeros((n, 1))],
     ids=["short", "long", "scalar", "batched", "column"],
 )
 def test_wrong_action_dimension_raises_like_gymnasium_mujoco(env_id, action):
     env = gym.make(env_id, disable_env_checker=True)
     env.reset(seed=0)
-    with pytest.raises(ValueError, match=r"Action dimension mismatch\. Expected \(6,\), found"):
-        env.step(action)
+    n = ACT_DIM[env_id]
+    with pytest.raises(ValueError, match=rf"Action dimension mismatch\. Expected \({n},\), found"):
+        env.step(action(n))
 
 
 @pytest.mark.parametrize("env_id", IDS)
@@ -91,7 +100,12 @@ def test_out_of_bound_actions_act_as_the_bound(env_id):
         obs = [e.reset(seed=5)[0] for e in envs]
         for _ in range(20):
             obs = [
-                e.step(a)[0] for e, a in zip(envs, (np.full(6, scale), np.full(6, 3.0 * scale)), strict=True)
+                e.step(a)[0]
+                for e, a in zip(
+                    envs,
+                    (np.full(ACT_DIM[env_id], scale), np.full(ACT_DIM[env_id], 3.0 * scale)),
+                    strict=True,
+                )
             ]
             assert np.array_equal(*obs)
 

@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 import biped_slope_env  # noqa: F401
-from biped_slope_env import constants as C
+from biped_slope_env.model import constants as C
 from biped_slope_env.wrappers import N_PHASE_FEATURES, ResidualAction, SlopeCurriculum, make_residual_env
 
 STEPS = 300  # 3 s

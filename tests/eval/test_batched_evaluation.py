@@ -15,7 +15,7 @@ from biped_slope_env.experiments.evaluate import (
 )
 from biped_slope_env.policies.cop_walking import CoPWalkingPolicy
 
-MODEL = Path(__file__).resolve().parents[1] / "models" / "residual"
+MODEL = Path(__file__).resolve().parents[2] / "models" / "residual"
 GRID = [(s, c) for s in (-4.0, 3.0) for c in (0.0, 2.0)]
 
 

@@ -15,7 +15,7 @@ import yaml
 from biped_slope_env import distributed as D
 from biped_slope_env.experiments.evaluate import UsageError, evaluate, run_tasks
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 
 
 # --- backend choice, without Ray ----------------------------------------------------------------------

@@ -10,7 +10,7 @@ import pytest
 
 from biped_slope_env.experiments.bench_speed import bench_speed
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 LOOP_FIELDS = (
     "loop_us",
     "env_step_us",

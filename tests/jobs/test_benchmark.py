@@ -172,3 +172,45 @@ def test_bands_pool_success_and_pair_each_policy_with_cop():
     assert gentle["ratio"] == pytest.approx(1.5) and gentle["pairs"] == 10
     assert rows[("hard", "res")]["vs"]["success"]["a_only"] == 4
     assert ("randomised", "cop") not in rows and rows[("gentle", "cop")]["vs"] is None
+
+
+def _record(policy, cell, seed, success, speed):
+    return {
+        "policy": policy,
+        "slope_deg": cell[0],
+        "cross_slope_deg": cell[1],
+        "seed": seed,
+        "success": success,
+        "fell": not success,
+        "mean_speed_mps": speed,
+    }
+
+
+def test_seed_section_scores_each_seed_and_aggregates_with_rliable(tmp_path):
+    from scipy import stats
+
+    from biped_slope_env.experiments.benchmark import seed_markdown, seed_section
+
+    cells = [(0.0, 0.0), (10.0, 0.0), (0.0, 10.0)]
+    rng = np.random.default_rng(0)
+    folders = [str(tmp_path / f"seed{k}") for k in range(3)]
+    records = []
+    for c in cells:
+        for i in range(4):
+            records.append(_record("cop", c, i, True, 0.03))
+            for k, f in enumerate(folders):
+                records.append(_record(f, c, i, bool(i or k), 0.03 * (2 + k) + 0.001 * rng.random()))
+    sec = seed_section("fast", folders, records, cells, seed=0)
+    ratio = np.array(sec["speed_ratio_by_cell"])
+    assert ratio.shape == (3, 3) and np.allclose(ratio, [[2.0], [3.0], [4.0]], atol=0.05)
+    assert [r["success_rate"] for r in sec["seeds"]] == [0.75, 1.0, 1.0]
+    assert sec["cop_falls"] == 0 and sec["seeds"][0]["falls"] == 3
+    iqm = sec["rliable"]["speed_ratio"]
+    # rliable's IQM is the 25 % trimmed mean of every (seed, cell) score
+    assert iqm["iqm"] == pytest.approx(stats.trim_mean(ratio.ravel(), 0.25))
+    assert iqm["iqm_ci"][0] <= iqm["iqm"] <= iqm["iqm_ci"][1]
+    assert sec["rliable"]["success"]["mean"] == pytest.approx(np.mean(sec["success_by_cell"]))
+    md = seed_markdown(sec)
+    assert "IQM" in md and md.count("| `") == 3
+    # the intervals are reproducible from the seed
+    assert seed_section("fast", folders, records, cells, seed=0)["rliable"] == sec["rliable"]

@@ -9,12 +9,12 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from biped_slope_env import constants as C
 from biped_slope_env.cli import main
 from biped_slope_env.control.balance import CoPBalanceController
 from biped_slope_env.experiments import reproduce as R
+from biped_slope_env.model import constants as C
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 
 
 @pytest.mark.parametrize(("slope", "cross"), [(0.0, 0.0), (2.0, 0.0), (0.0, -2.0)])

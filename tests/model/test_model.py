@@ -4,9 +4,9 @@ import mujoco
 import numpy as np
 import pytest
 
-from biped_slope_env import constants as C
-from biped_slope_env import motor
-from biped_slope_env.model_params import robot_params
+from biped_slope_env.model import constants as C
+from biped_slope_env.model import motor
+from biped_slope_env.model.params import robot_params
 from biped_slope_env.policies import HoldPolicy
 from biped_slope_env.sim.accessors import BipedIndex
 

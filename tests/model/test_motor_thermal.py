@@ -5,8 +5,9 @@ import math
 import numpy as np
 import pytest
 
-from biped_slope_env import BipedSlopeEnv, motor
-from biped_slope_env.motor import ThermalParameters, WindingThermalModel
+from biped_slope_env import BipedSlopeEnv
+from biped_slope_env.model import motor
+from biped_slope_env.model.motor import ThermalParameters, WindingThermalModel
 
 
 def _run(model: WindingThermalModel, currents, seconds: float) -> tuple[list[float], list[float]]:

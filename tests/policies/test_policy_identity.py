@@ -6,7 +6,7 @@ It stores the MuJoCo and NumPy releases it was recorded on; on other releases th
 so (see ``golden.py``). Regenerate it (only for a deliberate change of behaviour or of release, and say
 why in the commit) with::
 
-    python tests/test_policy_identity.py
+    python tests/policies/test_policy_identity.py
 """
 
 from __future__ import annotations
@@ -22,7 +22,7 @@ import biped_slope_env  # noqa: F401
 from biped_slope_env.policies.cop_walking import CoPWalkingPolicy
 from biped_slope_env.randomization import DEFAULT_RANGES
 
-REFERENCE = Path(__file__).parent / "data" / "reference_policies.npz"
+REFERENCE = Path(__file__).resolve().parents[1] / "data" / "reference_policies.npz"
 STEPS = 400
 
 # (name, seed, env id, env kwargs, reset options, residual amplitude)
@@ -90,7 +90,7 @@ def _all() -> dict[str, np.ndarray]:
 
 @pytest.fixture(scope="module")
 def reference():
-    return golden.load(REFERENCE, "python tests/test_policy_identity.py")
+    return golden.load(REFERENCE, "python tests/policies/test_policy_identity.py")
 
 
 @pytest.mark.parametrize("case", CASES, ids=[c[0] for c in CASES])

@@ -12,7 +12,6 @@ import pytest
 
 import biped_slope_env
 from biped_slope_env import CoPWalkingPolicy
-from biped_slope_env import constants as C
 from biped_slope_env.control.gait import (
     LAND,
     LIFT,
@@ -27,7 +26,8 @@ from biped_slope_env.control.gait import (
     min_jerk,
 )
 from biped_slope_env.control.law import CoPGains, FrontalCoPLaw, theta_from_encoders
-from biped_slope_env.model_params import robot_params
+from biped_slope_env.model import constants as C
+from biped_slope_env.model.params import robot_params
 
 
 @pytest.fixture

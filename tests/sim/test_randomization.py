@@ -6,7 +6,7 @@ import mujoco
 import numpy as np
 import pytest
 
-from biped_slope_env import constants as C
+from biped_slope_env.model import constants as C
 from biped_slope_env.randomization import (
     DEFAULT_RANGES,
     PRIVILEGED_DIM,

@@ -16,7 +16,7 @@ from biped_slope_env.config import (
     validate,
 )
 
-CONFIGS = Path(__file__).resolve().parents[1] / "configs"
+CONFIGS = Path(__file__).resolve().parents[2] / "configs"
 
 
 def _write(tmp_path, text: str) -> Path:

@@ -23,7 +23,7 @@ from biped_slope_env.training.checkpoint import (
     set_rng_state,
 )
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 SMOKE = ROOT / "configs" / "smoke.yaml"
 SMOKE_STEPS = 384  # smoke.yaml: 3 rollouts of 2 envs x 64 steps
 

@@ -19,7 +19,7 @@ from stable_baselines3 import PPO
 import biped_slope_env  # noqa: F401
 from biped_slope_env.config import load_config
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 ZOO_FILE = ROOT / "configs" / "rl_zoo3" / "ppo.yml"
 OURS = {"BipedSlopeResidual-v0": "ppo_residual.yaml", "BipedSlope-v0": "ppo_scratch.yaml"}
 ACTIVATIONS = {"nn.Tanh": "tanh", "nn.ReLU": "relu", "nn.ELU": "elu", "nn.LeakyReLU": "leaky_relu"}

@@ -21,7 +21,8 @@ from biped_slope_env.vector import (
 )
 from biped_slope_env.wrappers import SlopeCurriculum
 
-IDS = ["BipedSlope-v0", "BipedSlopeResidual-v0"]
+IDS = ["BipedSlope-v0", "BipedSlopeResidual-v0", "BipedSlopeGait-v0"]
+ACT_DIM = {"BipedSlope-v0": 6, "BipedSlopeResidual-v0": 6, "BipedSlopeGait-v0": 11}
 STEPS = 80
 EPISODE = 30  # short episodes: several auto-resets per env
 
@@ -39,8 +40,8 @@ def _same(x, y) -> bool:
     return x == y or (x != x and y != y)
 
 
-def _actions(n_envs: int, seed: int = 0) -> np.ndarray:
-    return np.random.default_rng(seed).uniform(-1, 1, (STEPS, n_envs, 6)).astype(np.float32)
+def _actions(n_envs: int, seed: int = 0, dim: int = 6) -> np.ndarray:
+    return np.random.default_rng(seed).uniform(-1, 1, (STEPS, n_envs, dim)).astype(np.float32)
 
 
 def _single(env_id, seed, actions, **kwargs):
@@ -69,7 +70,7 @@ def _single(env_id, seed, actions, **kwargs):
 )
 def test_env_i_is_the_single_env_seeded_s_plus_i(env_id, kwargs):
     n, seed = 3, 11
-    actions = _actions(n)
+    actions = _actions(n, dim=ACT_DIM[env_id])
     venv = BipedSlopeVecEnv(n, env_id=env_id, seed=seed, n_threads=2, max_episode_steps=EPISODE, **kwargs)
     obs0 = venv.reset()
     got = [venv.step(a) for a in actions]
@@ -170,7 +171,7 @@ def test_gymnasium_vector_entry_point_is_sync_vector_env_on_threads(env_id, mode
     for v in (venv, ref):
         o, info = v.reset(seed=[3, 4, 5])
         out = [o, info]
-        for a in _actions(n, seed=2):
+        for a in _actions(n, seed=2, dim=ACT_DIM[env_id]):
             o, r, te, tr, info = v.step(a)
             out += [o, r, te, tr, info]
             ended += int(np.sum(te | tr))
