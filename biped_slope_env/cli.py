@@ -3,10 +3,32 @@
 from __future__ import annotations
 
 import argparse
+import importlib
+import inspect
 import sys
 
 from biped_slope_env.errors import UsageError
 from biped_slope_env.outputs import output_folder
+
+
+def job(target: str):
+    """The sub-command that calls the job ``"module:function"`` with the parsed arguments that are its
+    parameters (all of them for a job that takes ``**options``): each option's ``dest`` is the job's
+    parameter name, so the job's signature is the one list of what the sub-command passes."""
+
+    def run(args: argparse.Namespace) -> int:
+        module, name = target.split(":")
+        fn = getattr(importlib.import_module(module), name)
+        params = inspect.signature(fn).parameters
+        given = {k: v for k, v in vars(args).items() if k not in ("command", "func")}
+        if any(p.kind is p.VAR_KEYWORD for p in params.values()):  # job(**options): every option
+            fn(**given)
+        else:
+            fn(**{p: given[p] for p in params if p in given})
+        return 0
+
+    run.__name__ = run.__qualname__ = f"job({target})"
+    return run
 
 
 def _demo(args: argparse.Namespace) -> int:
@@ -31,112 +53,6 @@ def _model_report(args: argparse.Namespace) -> int:
     return 0
 
 
-def _evaluate(args: argparse.Namespace) -> int:
-    from biped_slope_env.experiments.evaluate import evaluate
-
-    evaluate(
-        policy=args.policy,
-        slopes=args.slopes,
-        cross_slopes=args.cross_slopes,
-        episodes=args.episodes,
-        seconds=args.seconds,
-        seed=args.seed,
-        json_path=args.json,
-        md_path=args.md,
-        success_distance=args.success_distance,
-        workers=args.workers,
-        randomization=args.randomization,
-        backend=args.backend,
-        address=args.address,
-        ramps=args.ramps,
-    )
-    return 0
-
-
-def _train(args: argparse.Namespace) -> int:
-    from biped_slope_env.experiments.train import train
-
-    train(
-        config=args.config,
-        overrides=args.overrides,
-        resume=args.resume,
-        runs_dir=args.runs_dir,
-        run_name=args.run_name,
-        export=args.export,
-    )
-    return 0
-
-
-def _benchmark(args: argparse.Namespace) -> int:
-    from biped_slope_env.experiments.benchmark import benchmark
-
-    benchmark(
-        quick=args.quick,
-        full=args.full,
-        out=args.out,
-        policies=args.policies,
-        residual=args.residual,
-        scratch=args.scratch,
-        slopes=args.slopes,
-        cross_slopes=args.cross_slopes,
-        seeds=args.seeds,
-        seconds=args.seconds,
-        seed=args.seed,
-        success_distance=args.success_distance,
-        workers=args.workers,
-        push=not args.no_push,
-        robustness=not args.no_robustness,
-        hard=not args.no_hard,
-        backend=args.backend,
-        address=args.address,
-    )
-    return 0
-
-
-def _push_recovery(args: argparse.Namespace) -> int:
-    from biped_slope_env.experiments.push_recovery import push_recovery
-
-    push_recovery(
-        policies=args.policies,
-        residual=args.residual,
-        scratch=args.scratch,
-        full=args.full,
-        out=args.out,
-        workers=args.workers,
-        backend=args.backend,
-        address=args.address,
-        slopes=args.slopes,
-        phases=args.phases,
-        directions=args.directions,
-        iterations=args.iterations,
-        max_impulse=args.max_impulse,
-        window_s=args.window,
-        seed=args.seed,
-    )
-    return 0
-
-
-def _robustness(args: argparse.Namespace) -> int:
-    from biped_slope_env.experiments.robustness import robustness
-
-    robustness(
-        policies=args.policies,
-        residual=args.residual,
-        scratch=args.scratch,
-        full=args.full,
-        out=args.out,
-        workers=args.workers,
-        backend=args.backend,
-        address=args.address,
-        slopes=args.slopes,
-        seeds=args.seeds,
-        seconds=args.seconds,
-        seed=args.seed,
-        terms=args.terms,
-    )
-    return 0
-
-
 def _soak(args: argparse.Namespace) -> int:
     from biped_slope_env.experiments.soak import soak
 
@@ -149,42 +65,6 @@ def _soak(args: argparse.Namespace) -> int:
         json_path=args.json,
     )
     return 0 if res["ok"] else 1
-
-
-def _envelope(args: argparse.Namespace) -> int:
-    from biped_slope_env.experiments.envelope import envelope
-
-    envelope(
-        axes=args.axes,
-        episodes=args.episodes,
-        seconds=args.seconds,
-        halvings=args.halvings,
-        seed=args.seed,
-        out=args.out,
-        workers=args.workers,
-        backend=args.backend,
-        address=args.address,
-    )
-    return 0
-
-
-def _hard(args: argparse.Namespace) -> int:
-    from biped_slope_env.experiments.hard import hard
-
-    hard(
-        policies=args.policies,
-        residual=args.residual,
-        scratch=args.scratch,
-        full=args.full,
-        out=args.out,
-        workers=args.workers,
-        backend=args.backend,
-        address=args.address,
-        episodes=args.episodes,
-        seconds=args.seconds,
-        seed=args.seed,
-    )
-    return 0
 
 
 def _sweep(args: argparse.Namespace) -> int:
@@ -361,9 +241,11 @@ def build_parser() -> argparse.ArgumentParser:
         help="random ramps (segments 0.3-1.0 m) of gradients in [LOW, HIGH] deg instead of the slopes",
     )
     _add_sharding(p, workers=1)
-    p.add_argument("--json", default=None, help="write episodes and summary to this JSON file")
-    p.add_argument("--md", default=None, help="write the summary table to this markdown file")
-    p.set_defaults(func=_evaluate)
+    p.add_argument(
+        "--json", dest="json_path", default=None, help="write episodes and summary to this JSON file"
+    )
+    p.add_argument("--md", dest="md_path", default=None, help="write the summary table to this markdown file")
+    p.set_defaults(func=job("biped_slope_env.experiments.evaluate:evaluate"))
 
     p = sub.add_parser("train", help="train PPO (residual or from scratch) from a YAML config")
     p.add_argument("--config", default=None, help="YAML config, e.g. configs/ppo_residual.yaml")
@@ -372,7 +254,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--runs-dir", default="runs", help="parent folder of the run folders")
     p.add_argument("--run-name", default=None, help="run folder name (default: env, config, seed, time)")
     p.add_argument("--export", default=None, metavar="DIR", help="copy the final model here, with a README")
-    p.set_defaults(func=_train)
+    p.set_defaults(func=job("biped_slope_env.experiments.train:train"))
 
     p = sub.add_parser(
         "benchmark", help="analytic controller vs shipped residual vs PPO from scratch on one grid of slopes"
@@ -394,11 +276,18 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--seconds", type=float, default=None, help="episode length [s] (default 20, full 60)")
     p.add_argument("--seed", type=int, default=0, help="first seed")
     p.add_argument("--success-distance", type=float, default=None, help="as for evaluate")
-    p.add_argument("--no-push", action="store_true", help="leave out the push-recovery section")
-    p.add_argument("--no-robustness", action="store_true", help="leave out the randomisation section")
-    p.add_argument("--no-hard", action="store_true", help="leave out the hard cells past the gait's envelope")
+    p.add_argument("--no-push", dest="push", action="store_false", help="leave out the push-recovery section")
+    p.add_argument(
+        "--no-robustness", dest="robustness", action="store_false", help="leave out the randomisation section"
+    )
+    p.add_argument(
+        "--no-hard",
+        dest="hard",
+        action="store_false",
+        help="leave out the hard cells past the gait's envelope",
+    )
     _add_sharding(p, workers=2)
-    p.set_defaults(func=_benchmark)
+    p.set_defaults(func=job("biped_slope_env.experiments.benchmark:benchmark"))
 
     p = sub.add_parser(
         "push-recovery", help="largest lateral and fore-aft push each policy survives at three gait phases"
@@ -427,10 +316,16 @@ def build_parser() -> argparse.ArgumentParser:
     )
     p.add_argument("--iterations", type=int, default=None, help="halvings of the bisection (5, full 8)")
     p.add_argument("--max-impulse", type=float, default=None, help="top of the search [N s] (default 3)")
-    p.add_argument("--window", type=float, default=None, help="survive = no fall this long after [s] (5)")
+    p.add_argument(
+        "--window",
+        dest="window_s",
+        type=float,
+        default=None,
+        help="survive = no fall this long after [s] (5)",
+    )
     p.add_argument("--seed", type=int, default=None, help="episode seed (default 0)")
     _add_sharding(p, workers=2)
-    p.set_defaults(func=_push_recovery)
+    p.set_defaults(func=job("biped_slope_env.experiments.push_recovery:push_recovery"))
 
     p = sub.add_parser(
         "robustness", help="success with each randomisation term alone and all together, per policy"
@@ -446,7 +341,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--seconds", type=float, default=None, help="episode length [s]")
     p.add_argument("--seed", type=int, default=None, help="first seed (default 0)")
     _add_sharding(p, workers=2)
-    p.set_defaults(func=_robustness)
+    p.set_defaults(func=job("biped_slope_env.experiments.robustness:robustness"))
 
     p = sub.add_parser(
         "envelope", help="the analytic gait's 50 % success point along each axis (bisection, Wilson CIs)"
@@ -460,7 +355,7 @@ def build_parser() -> argparse.ArgumentParser:
         "--out", default=None, help="folder for envelope.json and .md (default: a fresh runs/envelope/<time>)"
     )
     _add_sharding(p, workers=2)
-    p.set_defaults(func=_envelope)
+    p.set_defaults(func=job("biped_slope_env.experiments.envelope:envelope"))
 
     p = sub.add_parser("hard", help="every policy in the cells just past the analytic gait's envelope")
     p.add_argument("--full", action="store_true", help="30 episodes x 60 s per cell (default 10 x 20 s)")
@@ -479,7 +374,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--seconds", type=float, default=None, help="episode length [s]")
     p.add_argument("--seed", type=int, default=None, help="first seed (default 0)")
     _add_sharding(p, workers=2)
-    p.set_defaults(func=_hard)
+    p.set_defaults(func=job("biped_slope_env.experiments.hard:hard"))
 
     p = sub.add_parser(
         "soak", help="long run with random resets and randomisation: steps/s and memory over time (not CI)"

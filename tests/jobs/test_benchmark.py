@@ -88,7 +88,7 @@ def test_benchmark_smoke_run(tmp_path):
 def test_quick_is_the_default_and_full_excludes_it():
     parser = build_parser()
     args = parser.parse_args(["benchmark"])
-    assert not args.full and not args.no_push and not args.no_robustness and args.workers == 2
+    assert not args.full and args.push and args.robustness and args.hard and args.workers == 2
     assert parser.parse_args(["benchmark", "--quick"]).quick
     with pytest.raises(SystemExit):
         parser.parse_args(["benchmark", "--quick", "--full"])

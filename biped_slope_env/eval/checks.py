@@ -1,0 +1,111 @@
+"""Validation of the jobs' common arguments: a bad value raises UsageError naming it and what is allowed."""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from pathlib import Path
+from typing import Any
+
+from biped_slope_env.errors import UsageError
+from biped_slope_env.eval.report import jsonable
+from biped_slope_env.policies.registry import NAMED_POLICIES
+
+
+def check_randomization(value: Any) -> Any:
+    """A randomisation setting for the env kwargs: None, "default", or {term: range}; names checked.
+
+    A list (or comma-separated string) of term names turns each named term on at its default range;
+    "none" (or ``["none"]``) is off.
+    """
+    from biped_slope_env.randomization import DEFAULT_RANGES, Randomization
+
+    if value is None or value in ("none", [], ["none"], ("none",)):
+        return None
+    if isinstance(value, str):
+        value = "default" if value == "default" else [v.strip() for v in value.split(",") if v.strip()]
+    if isinstance(value, list | tuple):
+        if "default" in value:
+            if len(value) > 1:
+                raise UsageError(f"randomization: 'default' turns every term on; name no others, got {value}")
+            value = "default"
+        else:
+            unknown = sorted(set(value) - set(DEFAULT_RANGES))
+            if unknown:
+                raise UsageError(
+                    f"unknown randomization terms {unknown}; allowed: 'default' or {sorted(DEFAULT_RANGES)}"
+                )
+            value = {t: jsonable(DEFAULT_RANGES[t]) for t in value}
+    try:
+        Randomization.from_any(value)
+    except ValueError as e:
+        raise UsageError(str(e)) from None
+    return value
+
+
+def check_angles(name: str, values: Sequence[float]) -> list[float]:
+    from biped_slope_env.envs.biped_slope_v0 import MAX_SLOPE_DEG
+
+    out = []
+    for v in values:
+        v = float(v)
+        if not math.isfinite(v) or abs(v) > MAX_SLOPE_DEG:
+            raise UsageError(f"{name} must be finite angles within +-{MAX_SLOPE_DEG} degrees, got {v}")
+        out.append(v)
+    if not out:
+        raise UsageError(f"{name} must name at least one angle")
+    return out
+
+
+def check_model_path(path: str) -> None:
+    """UsageError unless ``path`` is a model folder whose files load (a corrupt zip names itself)."""
+    from biped_slope_env.training.saved_policy import SavedPolicy
+
+    if not Path(path).exists():
+        raise UsageError(
+            f"policy must be one of {list(NAMED_POLICIES)} or the path of a trained model, got {path!r}"
+        )
+    try:
+        saved = SavedPolicy(path)
+        env = saved.make_env()
+    except ValueError as e:
+        raise UsageError(str(e)) from None
+    for what in ("observation_space", "action_space"):
+        want, got = getattr(env, what).shape, getattr(saved.model, what).shape
+        if want != got:
+            raise UsageError(
+                f"{str(saved.model_path)!r} is incompatible with its env {saved.env_id}: {what} of shape "
+                f"{got}, the env has {want}"
+            )
+    env.close()
+
+
+def check_run_args(
+    episodes: int, seconds: float, seed: int, workers: int, episodes_name: str = "episodes"
+) -> None:
+    """Validate the common episode arguments (ValueError naming the bad one, ``episodes`` as
+    ``episodes_name``: "seeds" where the episodes of a cell are its seeds)."""
+    if isinstance(episodes, bool) or not isinstance(episodes, int) or episodes < 1:
+        raise UsageError(f"{episodes_name} must be an integer >= 1, got {episodes!r}")
+    if (
+        isinstance(seconds, bool)
+        or not isinstance(seconds, int | float)
+        or not math.isfinite(seconds)
+        or seconds <= 0
+    ):
+        raise UsageError(f"seconds must be a finite number > 0, got {seconds!r}")
+    if not isinstance(seed, int) or seed < 0:
+        raise UsageError(f"seed must be an integer >= 0, got {seed!r}")
+    if isinstance(workers, bool) or not isinstance(workers, int) or workers < 1:
+        raise UsageError(f"workers must be an integer >= 1, got {workers!r}")
+
+
+def check_backend(backend: str, workers: int, address: str | None) -> str:
+    """The backend episodes will run on (see :mod:`biped_slope_env.distributed`); UsageError if it
+    cannot be used (unknown name, an address without Ray, Ray not installed: the message says how)."""
+    from biped_slope_env.eval.distributed import resolve_backend
+
+    try:
+        return resolve_backend(backend, workers, address)
+    except (ValueError, ImportError) as e:
+        raise UsageError(str(e)) from None

@@ -1,0 +1,390 @@
+"""The one episode runner: policies built from their specs, episodes side by side, tasks sharded.
+
+:func:`run_episodes` runs a list of episodes on N envs side by side in one process (one batched
+``predict`` per control step, the physics in threads) and measures each with
+:class:`~biped_slope_env.eval.metrics.EpisodeMeter`; :func:`run_episode` is one of them;
+:func:`run_tasks` groups a job's episodes by policy and variant, ``EPISODE_BATCH`` at a time, and
+shards the groups over processes or Ray (:mod:`biped_slope_env.eval.distributed`). Every job
+(``evaluate``, ``benchmark``, ``robustness``, ``hard``, ``envelope``, ``sweep``) runs its episodes here.
+"""
+
+from __future__ import annotations
+
+import inspect
+import json
+import math
+import sys
+from collections import OrderedDict
+from collections.abc import Sequence
+from pathlib import Path
+from typing import Any
+
+import gymnasium as gym
+import numpy as np
+
+import biped_slope_env  # noqa: F401  (registers the env ids)
+from biped_slope_env.envs.biped_slope_v0 import BipedSlopeEnv
+from biped_slope_env.errors import UsageError
+from biped_slope_env.eval.checks import check_backend
+from biped_slope_env.eval.metrics import MIN_COT_DISTANCE, EpisodeMeter
+from biped_slope_env.eval.report import jsonable
+from biped_slope_env.model import motor
+from biped_slope_env.policies.registry import NAMED_POLICIES
+from biped_slope_env.policies.zero import ZeroPolicy
+
+
+def run_episode(
+    env: gym.Env,
+    policy,
+    slope_deg: float | None,
+    cross_slope_deg: float,
+    seed: int,
+    steps: int,
+    success_distance: float,
+    reset_options: dict[str, Any] | None = None,
+) -> dict[str, Any]:
+    """Run one episode of at most ``steps`` control steps on the given slope and measure it.
+
+    ``policy`` has the SB3 ``predict(obs, state, episode_start, deterministic)`` interface and gets
+    ``episode_start=True`` on the first observation. Returns the record documented in ``DEFINITIONS``.
+    The env is reset with ``reset_options`` if given (e.g. a ramps ``profile``; ``slope_deg`` and
+    ``cross_slope_deg`` then only label the record), else with the slope and cross slope; a
+    ``slope_deg`` of None leaves the slope to the env (on ramps: a profile drawn from its kwargs).
+    On ramps the record also holds the episode's ``profile``. (:func:`run_episodes` with one env.)
+    """
+    job = (slope_deg, cross_slope_deg, seed, reset_options)
+    return run_episodes([env], policy, [job], steps, success_distance)[0]
+
+
+class _Row:
+    """One env of :func:`run_episodes` and the episode it is running."""
+
+    def __init__(self, env: gym.Env):
+        self.env = env
+        self.job: int | None = None  # index of the episode running, None when idle
+
+    def start(
+        self, job: int, slope: float | None, cross: float, seed: int, options: dict[str, Any] | None = None
+    ) -> np.ndarray:
+        self.job, self.slope, self.cross, self.seed = job, slope, cross, seed
+        if options is None:
+            options = {"cross_slope_deg": cross}
+            if slope is not None:
+                options["slope_deg"] = slope
+        obs, info = self.env.reset(seed=int(seed), options=options)
+        self.drawn, self.insufficient = info.get("randomization"), info.get("friction_insufficient")
+        self.profile = info.get("profile")
+        self.meter = EpisodeMeter(self.env)
+        self.meter.start()
+        self.ret, self.info, self.end_reason, self.done = 0.0, info, "time_limit", False
+        return obs
+
+    def step(self, action: np.ndarray, steps: int) -> np.ndarray:
+        obs, reward, terminated, truncated, info = self.env.step(action)
+        self.ret += float(reward)
+        self.meter.step(info)
+        self.info = info
+        if terminated:
+            self.end_reason, self.done = str(info["termination_reason"]), True
+        elif truncated:
+            self.end_reason, self.done = str(info.get("truncation_reason") or "time_limit"), True
+        elif self.meter.steps >= steps:
+            self.done = True
+        return obs
+
+    def record(self, steps: int, success_distance: float) -> dict[str, Any]:
+        meter, end_reason = self.meter, self.end_reason
+        duration = meter.steps * meter.dt
+        distance = float(self.info["distance"])
+        fell = end_reason in ("tilt", "height", "contact")
+        weight_distance = meter.mass * meter.g * distance
+        cot_ok = distance >= MIN_COT_DISTANCE
+        margins = np.array(meter.margins)
+        rms = np.sqrt(meter.torque_sq / max(meter.steps, 1))
+        rec = {
+            "slope_deg": None if self.slope is None else float(self.slope),
+            "cross_slope_deg": float(self.cross),
+            "seed": int(self.seed),
+            "steps": meter.steps,
+            "duration_s": duration,
+            "distance_m": distance,
+            "mean_speed_mps": distance / duration if duration > 0 else 0.0,
+            "fell": fell,
+            "end_reason": end_reason,
+            "success": end_reason == "time_limit" and meter.steps == steps and distance >= success_distance,
+            "heading_drift_deg": meter.heading_drift_deg(),
+            "cop_margin_min_m": float(margins.min()) if len(margins) else None,
+            "cop_margin_mean_m": float(margins.mean()) if len(margins) else None,
+            "cop_margin_p05_m": float(np.percentile(margins, 5)) if len(margins) else None,
+            "positive_work_j": meter.work_pos,
+            "cost_of_transport": meter.work_pos / weight_distance if cot_ok else None,
+            "cost_of_transport_abs": meter.work_abs / weight_distance if cot_ok else None,
+            "saturation_fraction": meter.saturated / max(meter.steps, 1),
+            "return": self.ret,
+            "winding_temp_max_c": meter.winding_max if math.isfinite(meter.winding_max) else None,
+            "winding_temp_end_c": meter.winding_end,
+            "rms_torque_normalised": rms.tolist(),
+            "rms_torque_over_continuous": float(rms.max() * motor.PEAK_FACTOR),
+            "friction_insufficient": None if self.insufficient is None else bool(self.insufficient),
+            "randomization": jsonable(self.drawn) if self.drawn is not None else None,
+        }
+        if self.profile is not None:
+            rec["profile"] = self.profile
+        return rec
+
+
+def run_episodes(
+    envs: Sequence[gym.Env],
+    policy,
+    jobs: Sequence[tuple],
+    steps: int,
+    success_distance: float,
+    n_threads: int = 1,
+) -> list[dict[str, Any]]:
+    """Run the episodes ``jobs`` (slope [deg] or None, cross slope [deg], seed[, reset options]) side
+    by side on ``envs``.
+
+    Each env runs one episode at a time, taking the next job when its episode ends; every control step,
+    one batched ``policy.predict`` on the observations of all the envs (``episode_start`` true on a
+    row's first observation of an episode; an idle row's action is not used), then the running envs
+    step, in ``n_threads`` threads (:class:`biped_slope_env.vector.EnvThreads`). Each episode is what
+    :func:`run_episode` alone gives for its job (the env reset with the job's seed, the policy's row
+    restarted): bit for bit for a policy whose rows are independent (the analytic controllers), up to
+    the last bits of a batched matrix product for a network. Returns the records in job order.
+    """
+    from biped_slope_env.vector import EnvThreads
+
+    rows = [_Row(env) for env in envs]
+    records: list[dict[str, Any] | None] = [None] * len(jobs)
+    pending = iter(enumerate(jobs))
+    obs = np.zeros((len(rows), *envs[0].observation_space.shape))
+    starts = np.zeros(len(rows), dtype=bool)
+
+    def next_job(i: int) -> None:
+        job = next(pending, None)
+        rows[i].job = None
+        if job is not None:
+            obs[i] = rows[i].start(job[0], *job[1])
+            starts[i] = True
+
+    for i in range(len(rows)):
+        next_job(i)
+    threads = EnvThreads(len(rows), min(n_threads, len(rows)))
+    actions = np.zeros((len(rows), *envs[0].action_space.shape))
+
+    def step(i: int) -> None:
+        if rows[i].job is not None:
+            obs[i] = rows[i].step(actions[i], steps)
+
+    try:
+        while any(r.job is not None for r in rows):
+            actions[:] = policy.predict(obs, state=None, episode_start=starts.copy(), deterministic=True)[0]
+            starts[:] = False
+            threads.run(step)
+            for i, r in enumerate(rows):
+                if r.job is not None and r.done:
+                    records[r.job] = r.record(steps, success_distance)
+                    next_job(i)
+    finally:
+        threads.close()
+    return records  # type: ignore[return-value]
+
+
+# The episode length is set by run_episode's loop; the env's own time limit is moved out of the way.
+NO_TIME_LIMIT = 2**31 - 1
+
+
+def build_policy(spec: str, env_kwargs: dict[str, Any] | None = None) -> tuple[gym.Env, Any]:
+    """(env, policy) for a policy spec: "cop", "hold", "zero" or the path of a trained model.
+
+    ``env_kwargs`` (e.g. ``{"randomization": "default"}``) go to the env on top of its defaults (for
+    a trained model: on top of the kwargs it was trained with, except that a model trained with
+    randomisation is evaluated without it unless ``env_kwargs`` asks for it: every policy meets the
+    same env).
+    """
+    envs, policy = build_policy_envs(spec, env_kwargs, 1)
+    return envs[0], policy
+
+
+def build_policy_envs(spec: str, env_kwargs: dict[str, Any] | None, n: int) -> tuple[list[gym.Env], Any]:
+    """``n`` envs (as :func:`build_policy` makes them) and one policy for the batch of their observations."""
+    env_kwargs = dict(env_kwargs or {})
+    if spec in NAMED_POLICIES:
+        envs = [gym.make("BipedSlope-v0", max_episode_steps=NO_TIME_LIMIT, **env_kwargs) for _ in range(n)]
+        if spec == "cop":
+            from biped_slope_env.policies.cop_walking import CoPWalkingPolicy
+
+            return envs, CoPWalkingPolicy(envs[0])
+        if spec == "hold":
+            from biped_slope_env.policies.hold import HoldPolicy
+
+            return envs, HoldPolicy(envs[0])
+        return envs, ZeroPolicy()
+    if not Path(spec).exists():
+        raise UsageError(
+            f"policy must be one of {list(NAMED_POLICIES)} or the path of a trained model, got {spec!r}"
+        )
+    import torch
+
+    from biped_slope_env.training.saved_policy import SavedPolicy
+
+    torch.set_num_threads(1)
+    key = _model_key(spec)
+    if key not in _MODELS:  # the model is loaded once per process; predict() keeps no state
+        _MODELS[key] = SavedPolicy(spec)
+    policy = _MODELS[key]
+    # The world is the job's: what the model was trained on (randomisation, terrain, reward weights,
+    # the training slope ranges) is set back to BipedSlope-v0's defaults unless the job sets it.
+    for name in WORLD_KWARGS:
+        if name in policy.env_kwargs:
+            env_kwargs.setdefault(name, _ENV_DEFAULTS[name])
+    return [policy.make_env(max_episode_steps=NO_TIME_LIMIT, **env_kwargs) for _ in range(n)], policy
+
+
+WORLD_KWARGS = (
+    "randomization",
+    "terrain",
+    "ramp_length_m",
+    "slope_range_deg",
+    "cross_slope_range_deg",
+    "forward_reward_weight",
+    "healthy_reward",
+    "ctrl_cost_weight",
+    "ambient_temp_c",
+    "truncate_on_overheat",
+)
+
+
+"""BipedSlope-v0 arguments that describe the world rather than the policy's env (its spaces, base
+controller and rates): an evaluation runs every policy in the same world."""
+
+
+_ENV_DEFAULTS = {
+    name: (None if name == "randomization" else p.default)
+    for name, p in inspect.signature(BipedSlopeEnv.__init__).parameters.items()
+    if name in WORLD_KWARGS
+}
+
+
+_MODELS: dict[tuple[str, int], Any] = {}  # SavedPolicy by model file, shared by the envs of variants
+
+
+def _model_key(spec: str) -> tuple[str, int]:
+    """A model's path and its file's modification time: a model written anew is loaded anew."""
+    from biped_slope_env.training.saved_policy import resolve_model_files
+
+    model, _, _ = resolve_model_files(spec)
+    return str(Path(model).resolve()), model.stat().st_mtime_ns
+
+
+# (envs, policy) of this process, by (spec, env kwargs, number of envs); the few most recent are kept,
+# since a job's tasks come grouped by policy and variant.
+_CACHE: OrderedDict[tuple, tuple[list[gym.Env], Any]] = OrderedDict()
+
+
+_CACHE_SIZE = 4
+
+
+EPISODE_BATCH = 8  # episodes run side by side in one process by run_tasks (run_episodes)
+
+
+def cached_policy(spec: str, env_kwargs: dict[str, Any] | None = None) -> tuple[gym.Env, Any]:
+    """:func:`build_policy`, built once per process for each (spec, env kwargs)."""
+    envs, policy = cached_policy_envs(spec, env_kwargs, 1)
+    return envs[0], policy
+
+
+def cached_policy_envs(spec: str, env_kwargs: dict[str, Any] | None, n: int) -> tuple[list[gym.Env], Any]:
+    """:func:`build_policy_envs`, built once per process for each (spec, env kwargs, n)."""
+    key = (spec, json.dumps(env_kwargs or {}, sort_keys=True), n)
+    if spec not in NAMED_POLICIES:
+        key += _model_key(spec)
+    if key in _CACHE:
+        _CACHE.move_to_end(key)
+        return _CACHE[key]
+    _CACHE[key] = build_policy_envs(spec, env_kwargs, n)
+    while len(_CACHE) > _CACHE_SIZE:
+        _, (envs, _) = _CACHE.popitem(last=False)
+        for env in envs:
+            env.close()
+    return _CACHE[key]
+
+
+def _episodes_task(
+    spec: str,
+    jobs: list[tuple[float, float, int]],
+    seconds: float,
+    success_distance: float,
+    env_kwargs: dict[str, Any] | None = None,
+    n_threads: int = 1,
+) -> list[dict[str, Any]]:
+    """The episodes ``jobs`` (slope, cross slope, seed, reset options) of one policy and variant,
+    side by side (:func:`run_episodes`)."""
+    envs, policy = cached_policy_envs(spec, env_kwargs, len(jobs))
+    steps = max(1, int(round(seconds / envs[0].unwrapped.dt)))
+    records = run_episodes(envs, policy, jobs, steps, success_distance, n_threads=n_threads)
+    for rec in records:
+        if not (env_kwargs and env_kwargs.get("randomization")):
+            rec["randomization"] = None  # nominal values only: left out of the records
+    return [{"policy": spec, **rec} for rec in records]
+
+
+def run_tasks(
+    tasks: Sequence[tuple],
+    seconds: float,
+    success_distance: float,
+    workers: int = 1,
+    desc: str = "episodes",
+    backend: str = "auto",
+    address: str | None = None,
+    batch: int = EPISODE_BATCH,
+) -> list[dict[str, Any]]:
+    """Run episodes ``(policy spec, slope, cross slope, seed[, env kwargs[, reset options]])`` with a
+    progress bar (the reset options as :func:`run_episode`'s ``reset_options``).
+
+    Consecutive tasks of the same policy and env kwargs run ``batch`` at a time side by side
+    (:func:`run_episodes`: one batched policy forward per control step, the physics in threads when
+    the episodes run in this process); the batches are sharded over ``workers`` on ``backend``
+    (:func:`biped_slope_env.distributed.parallel_map`: "auto" = local processes, or Ray with an address).
+    Each episode depends only on its task (the env is reset with the seed, the policy's row with
+    ``episode_start``), so the records do not depend on the backend, the number of workers or (but for
+    the last bits of a network's batched forward pass) the batch. Returned in task order.
+    """
+    from tqdm.auto import tqdm
+
+    from biped_slope_env.eval.distributed import parallel_map
+    from biped_slope_env.vector import usable_cores
+
+    if isinstance(workers, bool) or not isinstance(workers, int) or workers < 1:
+        raise UsageError(f"workers must be >= 1, got {workers}")
+    if isinstance(batch, bool) or not isinstance(batch, int) or batch < 1:
+        raise UsageError(f"batch must be an integer >= 1, got {batch!r}")
+    groups: list[tuple[str, dict[str, Any] | None, list[tuple[float, float, int]]]] = []
+    for t in tasks:
+        if len(t) not in (4, 5, 6):
+            raise ValueError(
+                f"a task is (spec, slope, cross slope, seed[, env kwargs[, reset options]]), got {t!r}"
+            )
+        spec, slope, cross, seed = t[:4]
+        kwargs, options = (tuple(t[4:]) + (None, None))[:2]
+        if not groups or groups[-1][:2] != (spec, kwargs) or len(groups[-1][2]) == batch:
+            groups.append((spec, kwargs, []))
+        groups[-1][2].append((slope, cross, seed, options))
+    # The physics of a batch in threads only where the batches run in this process, one at a time.
+    threads = usable_cores() if check_backend(backend, workers, address) == "serial" else 1
+    args = [(spec, jobs, seconds, success_distance, kw, threads) for spec, kw, jobs in groups]
+    sizes = [len(a[1]) for a in args]
+    with tqdm(total=len(tasks), desc=desc, unit="ep", file=sys.stderr) as bar:
+        try:
+            done = iter(sizes)  # results arrive in order on the serial backend; elsewhere roughly
+            out = parallel_map(
+                _episodes_task,
+                args,
+                workers=workers,
+                address=address,
+                backend=backend,
+                progress=lambda n: bar.update(next(done, 0) * n),
+            )
+        except ImportError as e:  # Ray asked for but not installed: the message says how to install it
+            raise UsageError(str(e)) from None
+    return [rec for records in out for rec in records]
