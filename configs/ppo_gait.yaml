@@ -1,18 +1,18 @@
 # PPO that reshapes the paper's CoP-feedback walking gait (BipedSlopeGait-v0, PMTG style): each step
 # the policy sets the gait's clock rate, step angle, fore-aft and lateral CoP references and clearance
-# (WalkingGait.modulate), and adds a torque residual with the full authority of the drives
-# (residual_scale 1.0). The actor's last layer starts at zero, so training starts from the analytic
-# gait exactly. Trained on ramps (segments of 0.3-1.0 m whose gradient changes along the walk): the
-# curriculum widens the gradients from +-5 to +-15 degrees and the cross slope from 0 to +-10 degrees.
-# The control cost is 5x BipedSlope-v0's default, on the drives' thermal limits (copper losses go as
-# the torque squared). The shipped model (models/fast/README.md has the wall time):
+# (WalkingGait.modulate), and adds a torque residual (residual_scale 0.5, as configs/ppo_residual.yaml).
+# The actor's last layer starts at zero, so training starts from the analytic gait exactly. The slope
+# curriculum widens the slopes from +-5 to +-15 degrees and the cross slopes from 0 to +-10 degrees as
+# the training success rate rises. The control cost is 5x BipedSlope-v0's default, on the drives'
+# thermal limits (copper losses go as the torque squared).
+# Chosen by measurement over configs/ppo_gait_ramps.yaml (full residual authority, trained on ramps):
+# that one walked 1.6-1.9x the analytic gait's speed but fell in 6-16 of 21 validation episodes per
+# seed (models/fast/README.md). The shipped model (its README has the command and wall time):
 #   biped-slope train --config configs/ppo_gait.yaml --export models/fast
 env_id: BipedSlopeGait-v0
 env_kwargs:
-  residual_scale: 1.0
+  residual_scale: 0.5
   rate_max: 2.5
-  terrain: ramps
-  ramp_length_m: [0.3, 1.0]
   ctrl_cost_weight: 0.05
 max_episode_steps: 2000          # 20 s episodes
 policy: MlpPolicy
@@ -36,7 +36,7 @@ hyperparameters:
 normalize: {norm_obs: true, norm_reward: true, clip_obs: 10.0, clip_reward: 10.0}
 n_envs: 8
 vec_env: threaded
-n_timesteps: !!float 1.5e6
+n_timesteps: !!float 1.5e6       # 23 min wall per seed with three seeds side by side on the 2-core machine
 seed: 0
 checkpoint_freq: 100000
 success_speed: 0.01              # [m/s] a training episode succeeds with no fall and >= 0.2 m in 20 s

@@ -1,8 +1,8 @@
-# Three seeds of the gait-modulating config (configs/ppo_gait.yaml), each trained for its full budget,
-# evaluated on the benchmark's slope grid. `biped-slope sweep` trains a missing trial one after the
-# other (about 25 min each alone on the 2-core machine) and evaluates every trial; the shipped trials
-# were trained side by side (three `biped-slope train` processes at once, the commands and wall times
-# in models/fast/README.md), then evaluated by this command:
+# Three seeds of the shipped gait-modulating config (configs/ppo_gait.yaml), each trained for its full
+# budget, evaluated on the benchmark's slope grid. `biped-slope sweep` trains a missing trial (one after
+# the other) and evaluates every trial; these trials were trained side by side (three
+# `biped-slope train` processes at once; commands and wall times in models/fast/README.md), then
+# evaluated by this command:
 #   biped-slope sweep --config configs/sweep_gait.yaml
 base_config: configs/ppo_gait.yaml
 out: runs/sweep_gait

@@ -511,7 +511,7 @@ class BipedSlopeEnv(MujocoEnv, utils.EzPickle):
         if type(action) is np.ndarray and action.shape == (C.N_ACTUATORS,) and action.dtype.kind == "f":
             if not all(map(math.isfinite, action.tolist())):
                 raise ValueError(f"action must be finite (no NaN or inf), got {action}")
-            ctrl = _clip(action, self._ctrl_low, self._ctrl_high, out=self._ctrl)
+            ctrl = _clip(action, self._ctrl_low, self._ctrl_high, out=views.ctrl)  # into MjData.ctrl
         else:
             ctrl = self._checked_action(action)
         # The control cost before the step: MuJoCo zeroes ctrl when it resets MjData on a bad state.
@@ -594,7 +594,7 @@ class BipedSlopeEnv(MujocoEnv, utils.EzPickle):
 
     def reward_ctrl(self, ctrl: np.ndarray) -> float:
         """Control cost: w_c * sum(a^2) of the (clipped) normalised action."""
-        return self._ctrl_cost_weight * float(ctrl @ ctrl)
+        return self._ctrl_cost_weight * sum(a * a for a in ctrl.tolist())
 
     # --- perturbations ----------------------------------------------------------------------------
     def push(self, impulse, duration: float = 0.05) -> None:
@@ -779,7 +779,8 @@ class BipedSlopeEnv(MujocoEnv, utils.EzPickle):
         # MujocoEnv.do_simulation's hook, the one way step() runs the physics: the (clipped) action into
         # MjData.ctrl, the randomisation's action latency and push if on, then n_frames physics steps.
         # The sensors (accelerometer, touch) are computed inside mj_step; no extra rnePostConstraint.
-        self._views.ctrl[:] = ctrl
+        if ctrl is not self._views.ctrl:
+            self._views.ctrl[:] = ctrl
         if self._perturbed:
             self._perturb(ctrl)
         mujoco.mj_step(self.model, self.data, nstep=n_frames)

@@ -49,10 +49,14 @@ def cop_xy(
     f_all = sum(f)  # eq. (D.3)
     if f_all <= 1e-9:
         return math.nan, math.nan
-    # eq. (D.2), minus the ankle midpoint, one world coordinate at a time
-    px, py, pz = (
-        sum(map(operator.mul, f, p[k::3])) / f_all - 0.5 * (ankles[k] + ankles[3 + k]) for k in range(3)
-    )
+    x = y = z = 0.0  # eq. (D.2)'s numerator, sum_i f_i p_i
+    for i, fi in enumerate(f):
+        x += fi * p[3 * i]
+        y += fi * p[3 * i + 1]
+        z += fi * p[3 * i + 2]
+    px = x / f_all - 0.5 * (ankles[0] + ankles[3])  # minus the ankle midpoint
+    py = y / f_all - 0.5 * (ankles[1] + ankles[4])
+    pz = z / f_all - 0.5 * (ankles[2] + ankles[5])
     r = r_slope
     return r[0] * px + r[3] * py + r[6] * pz, r[1] * px + r[4] * py + r[7] * pz
 
