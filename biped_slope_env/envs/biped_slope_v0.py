@@ -568,13 +568,12 @@ class BipedSlopeEnv(MujocoEnv, utils.EzPickle):
             "cross_slope_deg": self._cross_slope_deg,
             "cop": np.array(cop),
             "distance": self._distance,
+            **(terms or {}),
+            "termination_reason": termination_reason,
+            "truncation_reason": truncation_reason,
+            "push_active": self._push_left > 0,
+            "winding_temp_c": np.array(windings),
         }
-        if terms is not None:
-            info.update(terms)
-        info["termination_reason"] = termination_reason
-        info["truncation_reason"] = truncation_reason
-        info["push_active"] = self._push_left > 0
-        info["winding_temp_c"] = np.array(windings)
         if reset:
             info["randomization"] = None if self._sample is None else self._sample.as_info()
             info["friction_insufficient"] = self._friction_insufficient
@@ -594,7 +593,10 @@ class BipedSlopeEnv(MujocoEnv, utils.EzPickle):
 
     def reward_ctrl(self, ctrl: np.ndarray) -> float:
         """Control cost: w_c * sum(a^2) of the (clipped) normalised action."""
-        return self._ctrl_cost_weight * sum(a * a for a in ctrl.tolist())
+        total = 0.0
+        for a in ctrl.tolist():
+            total += a * a
+        return self._ctrl_cost_weight * total
 
     # --- perturbations ----------------------------------------------------------------------------
     def push(self, impulse, duration: float = 0.05) -> None:
