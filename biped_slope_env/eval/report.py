@@ -97,12 +97,16 @@ def markdown_table(summary: Sequence[dict[str, Any]], with_policy: bool = False)
 
 
 def versions() -> dict[str, str]:
+    """The releases a result depends on, written into every result's and model's ``meta``."""
     import stable_baselines3
+    import torch
 
     return {
         "biped_slope_env": biped_slope_env.__version__,
         "mujoco": mujoco.__version__,
         "gymnasium": gym.__version__,
+        "numpy": np.__version__,
         "stable_baselines3": stable_baselines3.__version__,
+        "torch": torch.__version__,
         "python": platform.python_version(),
     }

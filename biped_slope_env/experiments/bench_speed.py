@@ -64,6 +64,8 @@ from typing import Any
 
 import numpy as np
 
+from biped_slope_env.eval.report import versions
+
 WORKER_KINDS = ("subproc", "async")
 VECTOR_ENVS = 16  # envs of the BipedSlopeVecEnv measured
 RAW_STEPS = 5  # control steps of bare mj_step per env copy after each vector block (the raw rate)
@@ -772,20 +774,6 @@ def _load() -> list[float] | None:
         return None
 
 
-def _versions() -> dict[str, str]:
-    import gymnasium
-    import mujoco
-
-    out = {"python": platform.python_version(), "numpy": np.__version__, "mujoco": mujoco.__version__}
-    out["gymnasium"] = gymnasium.__version__
-    for name in ("stable_baselines3", "torch"):
-        try:
-            out[name] = __import__(name).__version__
-        except ImportError:
-            pass
-    return out
-
-
 def _fmt(v: Any, nd: int = 1) -> str:
     if v is None:
         return "-"
@@ -980,7 +968,7 @@ def bench_speed(
         "command": " ".join(argv) if argv else "bench_speed()",
         "machine": f"{platform.system()} {platform.machine()}, {os.cpu_count()} CPU cores, {_cpu_name()}",
         "load_average_at_start": _load(),
-        "versions": _versions(),
+        "versions": versions(),
         "settings": {"seconds": seconds, "block": BLOCK, "min_blocks": MIN_BLOCKS, "seed": SEED},
     }
     res["memory"] = measure_memory()

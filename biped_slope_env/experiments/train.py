@@ -49,6 +49,7 @@ from biped_slope_env.config import (
     read_yaml,
     validate,
 )
+from biped_slope_env.eval.report import versions
 from biped_slope_env.training.checkpoint import atomic_write_bytes, atomic_write_json, latest_checkpoint
 from biped_slope_env.training.saved_policy import META_FILE, MODEL_FILE, VECNORMALIZE_FILE
 
@@ -146,24 +147,6 @@ def _find_run(resume: str | Path, runs_dir: str | Path) -> Path:
     raise ConfigError(f"--resume {str(resume)!r}: no run folder with a config.yaml there or in {runs_dir}/")
 
 
-def _versions() -> dict[str, str]:
-    import gymnasium
-    import mujoco
-    import stable_baselines3
-    import torch
-
-    import biped_slope_env
-
-    return {
-        "biped_slope_env": biped_slope_env.__version__,
-        "stable_baselines3": stable_baselines3.__version__,
-        "torch": torch.__version__,
-        "gymnasium": gymnasium.__version__,
-        "mujoco": mujoco.__version__,
-        "python": platform.python_version(),
-    }
-
-
 def _machine() -> str:
     return f"{platform.system()} {platform.machine()}, {os.cpu_count()} CPU cores"
 
@@ -217,7 +200,7 @@ def _write_meta(run_dir: Path, cfg: dict[str, Any], config: str | None, **figure
         "seed": cfg["seed"],
         "n_timesteps": cfg["n_timesteps"],
         "machine": _machine(),
-        "versions": _versions(),
+        "versions": versions(),
         **figures,
     }
     atomic_write_json(run_dir / META_FILE, meta)
