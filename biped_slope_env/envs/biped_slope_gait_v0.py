@@ -17,6 +17,7 @@ from biped_slope_env.policies.residual import (
     PHASE_HIGH,
     PHASE_LOW,
     check_residual_scale,
+    checked_vector,
 )
 
 # The gait parameters the policy modulates, in action order after the 6 torque residuals: how each
@@ -141,26 +142,10 @@ class BipedSlopeGaitEnv(BipedSlopeEnv):
         info["phase_features"] = np.array(self._phase)
         return self._observation(obs), info
 
-    def _checked(self, action) -> list[float]:
-        if type(action) is not np.ndarray or action.dtype.kind != "f":
-            try:
-                action = np.asarray(action, dtype=np.float64)
-            except (TypeError, ValueError):
-                raise ValueError(f"action must be numeric, got {type(action).__name__}") from None
-        if action.shape != (ACTION_DIM,):
-            raise ValueError(
-                f"Action dimension mismatch. Expected {(ACTION_DIM,)}, found {action.shape}: the action "
-                f"must have shape ({ACTION_DIM},), 6 torque residuals and {N_MODULATIONS} modulations"
-            )
-        values = action.tolist()
-        if not all(map(math.isfinite, values)):
-            raise ValueError(f"action must be finite (no NaN or inf), got {action}")
-        return [1.0 if v > 1.0 else -1.0 if v < -1.0 else v for v in values]
-
     def step(self, action):
         if self._sensor_obs is None:
             raise RuntimeError("call reset() before step()")
-        u = self._checked(action)
+        u = checked_vector(action, "action", ACTION_DIM)
         residual, m = u[: C.N_ACTUATORS], u[C.N_ACTUATORS :]
         base = self.base
         start = self._episode_start

@@ -332,22 +332,14 @@ def seed_scores(
     """(success, speed ratio) matrices ``(n_models, n_cells)``: per cell, the success rate and the mean
     speed over the cell's episodes divided by the analytic gait's (``cop``) on the same episodes."""
 
-    def cell(rs, c):
-        return [r for r in rs if (r["slope_deg"], r["cross_slope_deg"]) == c]
+    def per_cell(rs, key: str) -> list[float]:
+        return [
+            float(np.mean([r[key] for r in rs if (r["slope_deg"], r["cross_slope_deg"]) == c])) for c in cells
+        ]
 
-    cop_speed = [float(np.mean([r["mean_speed_mps"] for r in cell(cop, c)])) for c in cells]
-    success = np.array(
-        [[np.mean([r["success"] for r in cell(rs, c)]) for c in cells] for rs in by_model.values()]
-    )
-    speed = np.array(
-        [[np.mean([r["mean_speed_mps"] for r in cell(rs, c)]) for c in cells] for rs in by_model.values()]
-    )
-    return success.astype(float), speed / np.maximum(np.array(cop_speed), 1e-6)
-
-
-def cops(records: Sequence[dict[str, Any]], spec_of: dict[str, str]) -> list[dict[str, Any]]:
-    """The analytic gait's episodes of the grid, labelled ``cop``."""
-    return [{**r, "policy": "cop"} for r in records if r["policy"] == spec_of["cop"]]
+    success = np.array([per_cell(rs, "success") for rs in by_model.values()])
+    speed = np.array([per_cell(rs, "mean_speed_mps") for rs in by_model.values()])
+    return success, speed / np.maximum(np.array(per_cell(cop, "mean_speed_mps")), 1e-6)
 
 
 def seed_section(
@@ -510,10 +502,8 @@ def benchmark(
             **run,
         )
         walls[f"seeds_{label}"] = round(time.monotonic() - t0, 1)
-        mine = [{**r, "policy": spec} for r in records if r["policy"] == spec]
-        seed_sections.append(
-            seed_section(label, [spec, *others], mine + extra + cops(records, spec_of), cells, seed)
-        )
+        # the records are still labelled by spec: the shipped model's folder, the others', "cop"
+        seed_sections.append(seed_section(label, [spec, *others], records + extra, cells, seed))
     label_of = {spec: label for label, spec in use}
     for r in records:
         r["policy"] = label_of[r["policy"]]

@@ -82,12 +82,27 @@ def resolve_base_policy(
     return base, name
 
 
-def action_dimension_error(shape: tuple[int, ...], what: str) -> ValueError:
+def action_dimension_error(shape: tuple[int, ...], what: str, n: int = C.N_ACTUATORS) -> ValueError:
     """A wrong-shaped action, in the words of Gymnasium's MuJoCo envs (``MujocoEnv.do_simulation``)."""
     return ValueError(
-        f"Action dimension mismatch. Expected {(C.N_ACTUATORS,)}, found {shape}: "
-        f"the {what} must have shape ({C.N_ACTUATORS},)"
+        f"Action dimension mismatch. Expected {(n,)}, found {shape}: the {what} must have shape ({n},)"
     )
+
+
+def checked_vector(value, what: str, n: int = C.N_ACTUATORS) -> list[float]:
+    """``value`` as ``n`` Python floats clipped to [-1, 1]; ValueError if it is not numeric, not of
+    shape ``(n,)`` (in Gymnasium's words) or not finite."""
+    if type(value) is not np.ndarray or value.dtype.kind != "f":
+        try:
+            value = np.asarray(value, dtype=np.float64)
+        except (TypeError, ValueError):
+            raise ValueError(f"{what} must be numeric, got {type(value).__name__}") from None
+    if value.shape != (n,):
+        raise action_dimension_error(value.shape, what, n)
+    values = value.tolist()  # Python floats: exact for float16/32/64
+    if not all(map(math.isfinite, values)):
+        raise ValueError(f"{what} must be finite (no NaN or inf), got {value}")
+    return [_clip1(v) for v in values]
 
 
 class ResidualCore:
@@ -125,17 +140,7 @@ class ResidualCore:
         return r, [_clip1(x * scale + b) for x, b in zip(r, self.base_action, strict=True)]
 
     def checked_residual(self, residual) -> list[float]:
-        if type(residual) is not np.ndarray or residual.dtype.kind != "f":
-            try:
-                residual = np.asarray(residual, dtype=np.float64)
-            except (TypeError, ValueError):
-                raise ValueError(f"residual must be numeric, got {type(residual).__name__}") from None
-        if residual.shape != (C.N_ACTUATORS,):
-            raise action_dimension_error(residual.shape, "residual")
-        values = residual.tolist()  # Python floats: exact for float16/32/64
-        if not all(map(math.isfinite, values)):
-            raise ValueError(f"residual must be finite (no NaN or inf), got {residual}")
-        return [_clip1(v) for v in values]
+        return checked_vector(residual, "residual")
 
     def _call_base(self, obs: np.ndarray, episode_start: bool) -> None:
         action, _ = self.base.predict(obs, episode_start=_STARTS[episode_start], deterministic=True)
