@@ -78,6 +78,16 @@ def _sweep(args: argparse.Namespace) -> int:
     return 0
 
 
+def _add_drive(p: argparse.ArgumentParser) -> None:
+    p.add_argument(
+        "--drive",
+        default="voltage",
+        choices=["voltage", "current"],
+        help="the drive model (model/motor.py): voltage-mode drivers with a current limit (default), or "
+        "current-mode drivers (the paper's wording)",
+    )
+
+
 def _add_sharding(p: argparse.ArgumentParser, workers: int) -> None:
     p.add_argument(
         "--workers",
@@ -131,6 +141,7 @@ def _reproduce(args: argparse.Namespace) -> int:
         kwargs["slopes"] = args.slopes
     if args.cross_slopes is not None:
         kwargs["cross_slopes"] = args.cross_slopes
+    kwargs["drive"] = args.drive
     try:
         res = reproduce(args.figure, out=args.out, gains=args.gains, **kwargs)
     except ValueError as e:  # bad arguments: the message names the problem
@@ -245,6 +256,13 @@ def build_parser() -> argparse.ArgumentParser:
         "--json", dest="json_path", default=None, help="write episodes and summary to this JSON file"
     )
     p.add_argument("--md", dest="md_path", default=None, help="write the summary table to this markdown file")
+    _add_drive(p)
+    p.add_argument(
+        "--supply-voltage",
+        type=float,
+        default=24.0,
+        help="the drivers' supply [V] (default 24, the winding's)",
+    )
     p.set_defaults(func=job("biped_slope_env.experiments.evaluate:evaluate"))
 
     p = sub.add_parser("train", help="train PPO (residual or from scratch) from a YAML config")
@@ -446,6 +464,7 @@ def build_parser() -> argparse.ArgumentParser:
         choices=["paper", "lqr"],
         help="fig5: the paper's gains, or LQR-designed gains with the sway feedforward",
     )
+    _add_drive(p)
     p.set_defaults(func=_reproduce)
 
     p = sub.add_parser("video", help="film a policy walking on a slope from the side (MP4 or GIF, headless)")

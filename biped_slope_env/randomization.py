@@ -17,7 +17,8 @@ friction               (0.5, 1.2)          rubber soles on wood, vinyl, concrete
 mass_scale             (0.85, 1.15)        +-15 % per link: batteries, wiring, the paper's unknown split
 com_offset             0.01 m              +-1 cm per link and axis
 motor_strength         (0.8, 1.1)          winding temperature, driver current limits
-joint_damping_scale    (0.7, 1.3)          gear friction and back-EMF vary with temperature and wear
+joint_damping_scale    (0.7, 1.3)          the drives' damping (back-EMF, friction) varies with
+                                           temperature and wear; one scale per drive (6)
 load_cell_noise        0.3 N (std)         LMA-A-50N strain amplifier noise after A/D
 load_cell_bias         0.3 N (+-)          drift of the zero offset
 load_cell_lowpass_hz   5.0                 the paper's filter (Section 4.2)
@@ -195,7 +196,7 @@ class Sample:
     mass_scale: np.ndarray  # (5,) torso, leg_L, leg_R, foot_L, foot_R
     com_offset: np.ndarray  # (5, 3) [m]
     motor_strength: np.ndarray  # (6,)
-    joint_damping_scale: np.ndarray  # (8,) hinge dofs
+    joint_damping_scale: np.ndarray  # (6,) the drives' velocity bias, actuator order
     load_cell_bias: np.ndarray  # (8,) [N]
     action_latency: int
     obs_delay: int
@@ -208,7 +209,7 @@ class Sample:
         return {k: (v.tolist() if isinstance(v, np.ndarray) else v) for k, v in d.items()}
 
     def vector(self) -> np.ndarray:
-        """Fixed-length privileged vector (46 values) for an asymmetric critic."""
+        """Fixed-length privileged vector (44 values) for an asymmetric critic."""
         return np.concatenate(
             [
                 [self.friction],
@@ -222,7 +223,7 @@ class Sample:
         )
 
 
-PRIVILEGED_DIM = 1 + 5 + 15 + 6 + 8 + 8 + 3
+PRIVILEGED_DIM = 1 + 5 + 15 + 6 + 6 + 8 + 3
 
 
 def sample(
@@ -241,7 +242,7 @@ def sample(
         if cfg.com_offset
         else np.zeros((5, 3)),
         motor_strength=u(cfg.motor_strength, 6) if cfg.motor_strength else np.ones(6),
-        joint_damping_scale=u(cfg.joint_damping_scale, 8) if cfg.joint_damping_scale else np.ones(8),
+        joint_damping_scale=u(cfg.joint_damping_scale, 6) if cfg.joint_damping_scale else np.ones(6),
         load_cell_bias=rng.uniform(-cfg.load_cell_bias, cfg.load_cell_bias, 8)
         if cfg.load_cell_bias
         else np.zeros(8),
@@ -282,7 +283,9 @@ class ModelRandomizer:
 
     ``bodies``: the five randomised body ids (torso, leg_L, leg_R, foot_L, foot_R); ``friction_geoms``:
     the floor and the sole pads (MuJoCo takes the larger friction of a pair, so all get the sample);
-    ``hinge_dofs``: the eight joint dofs; the actuators' gears are the torque limits.
+    ``hinge_dofs``: the eight joint dofs. The motor strength s scales each actuator's gear, which is
+    what a torque constant s k_t does to the drive: stall torque and current limit by s, back-EMF
+    damping by s^2. The damping scale multiplies the actuators' velocity bias (the back-EMF).
 
     After the new masses, inertias and CoM offsets, ``mj_setConst`` recomputes the model's derived
     constants at qpos0 (``body_invweight0``, ``dof_invweight0``, ``tendon_invweight0``, ...), as the
@@ -300,7 +303,7 @@ class ModelRandomizer:
         self.ipos = model.body_ipos[bodies].copy()
         self.friction = model.geom_friction[friction_geoms, 0].copy()
         self.gear = model.actuator_gear[:, 0].copy()
-        self.damping = model.dof_damping[hinge_dofs].copy()
+        self.bias = model.actuator_biasprm[:, 2].copy()
         self._scratch = None  # MjData for mj_setConst, made on the first apply
 
     @property
@@ -314,7 +317,7 @@ class ModelRandomizer:
         m.body_ipos[self.bodies] = self.ipos + s.com_offset
         m.geom_friction[self.friction_geoms, 0] = s.friction
         m.actuator_gear[:, 0] = self.gear * s.motor_strength
-        m.dof_damping[self.hinge_dofs] = self.damping * s.joint_damping_scale
+        m.actuator_biasprm[:, 2] = self.bias * s.joint_damping_scale
         if self._scratch is None:
             self._scratch = mujoco.MjData(m)
         mujoco.mj_setConst(m, self._scratch)  # derived constants of the new inertial parameters

@@ -1,6 +1,7 @@
 # PPO that reshapes the paper's CoP-feedback walking gait (BipedSlopeGait-v0, PMTG style): each step
 # the policy sets the gait's clock rate, step angle, fore-aft and lateral CoP references and clearance
-# (WalkingGait.modulate), and adds a torque residual (residual_scale 0.5, as configs/ppo_residual.yaml).
+# (WalkingGait.modulate), and adds a torque residual (residual_scale 0.12: half the peak torque at
+# stall, as configs/ppo_residual.yaml).
 # The actor's last layer starts at zero, so training starts from the analytic gait exactly. The slope
 # curriculum widens the slopes from +-5 to +-15 degrees and the cross slopes from 0 to +-10 degrees as
 # the training success rate rises. The control cost is 5x BipedSlope-v0's default, on the drives'
@@ -11,7 +12,7 @@
 #   biped-slope train --config configs/ppo_gait.yaml --export models/fast
 env_id: BipedSlopeGait-v0
 env_kwargs:
-  residual_scale: 0.5
+  residual_scale: 0.12             # half the peak torque at stall (0.5 tau_peak / G, 24 V drive)
   rate_max: 2.5
   ctrl_cost_weight: 0.05
 max_episode_steps: 2000          # 20 s episodes

@@ -1,8 +1,8 @@
 # PPO that reshapes the paper's CoP-feedback walking gait (BipedSlopeGait-v0, PMTG style): each step
 # the policy sets the gait's clock rate, step angle, fore-aft and lateral CoP references and clearance
 # (WalkingGait.modulate), and adds a torque residual with the full authority of the drives
-# (residual_scale 1.0). The actor's last layer starts at zero, so training starts from the analytic
-# gait exactly. Trained on ramps (segments of 0.3-1.0 m whose gradient changes along the walk): the
+# (residual_scale 0.24, the peak torque at stall). The actor's last layer starts at zero, so training
+# starts from the analytic gait exactly. Trained on ramps (segments of 0.3-1.0 m whose gradient changes along the walk): the
 # curriculum widens the gradients from +-5 to +-15 degrees and the cross slope from 0 to +-10 degrees.
 # The control cost is 5x BipedSlope-v0's default, on the drives' thermal limits (copper losses go as
 # the torque squared). A variant tried and not shipped (configs/ppo_gait.yaml is the shipped one; the
@@ -11,7 +11,7 @@
 #   biped-slope train --config configs/ppo_gait_ramps.yaml
 env_id: BipedSlopeGait-v0
 env_kwargs:
-  residual_scale: 1.0
+  residual_scale: 0.24             # the peak torque at stall (tau_peak / G, 24 V drive)
   rate_max: 2.5
   terrain: ramps
   ramp_length_m: [0.3, 1.0]

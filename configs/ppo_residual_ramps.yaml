@@ -6,7 +6,7 @@
 env_id: BipedSlopeResidual-v0
 env_kwargs:
   base_policy: cop
-  residual_scale: 0.5
+  residual_scale: 0.12             # half the peak torque at stall (0.5 tau_peak / G, 24 V drive)
   terrain: ramps
   ramp_length_m: [0.3, 1.0]
 max_episode_steps: 2000          # 20 s episodes

@@ -8,7 +8,7 @@ env_id: BipedSlopeResidual-v0
 env_kwargs:
   randomization: default         # every term at its default range (randomization.DEFAULT_RANGES)
   base_policy: cop
-  residual_scale: 0.5
+  residual_scale: 0.12             # half the peak torque at stall (0.5 tau_peak / G, 24 V drive)
 max_episode_steps: 2000          # 20 s episodes
 policy: MlpPolicy
 policy_kwargs:

@@ -7,11 +7,12 @@
   eigenvalues and LQR gain design (imported on its own: it pulls in scipy).
 """
 
-from biped_slope_env.control.balance import TORQUE_LIMITS, CoPBalanceController, HoldGains
+from biped_slope_env.control.balance import ACTION_SCALE, TORQUE_LIMITS, CoPBalanceController, HoldGains
 from biped_slope_env.control.five_link import FiveLinkModel, FrontalParams
 from biped_slope_env.control.law import CoPGains, FrontalCoPLaw
 
 __all__ = [
+    "ACTION_SCALE",
     "TORQUE_LIMITS",
     "CoPBalanceController",
     "CoPGains",

@@ -22,6 +22,9 @@ from biped_slope_env.model import motor
 from biped_slope_env.model.params import RobotParams, robot_params
 
 TORQUE_LIMITS = motor.TORQUE_LIMITS  # peak torque per actuator [N m], action order (the motor model's)
+# Torque per unit action of the default drive [N m], action order: the 24 V voltage drive's stall torque
+# G, so that a torque tau is the action tau / G (motor.Drive.action_scale).
+ACTION_SCALE = motor.Drive().action_scale
 I_DIFF, I_SWAY, I_AP_L, I_AR_L, I_AP_R, I_AR_R = range(6)
 
 
@@ -51,7 +54,9 @@ class CoPBalanceController:
     [m], positive towards the right foot (the paper's convention; ``-P_d`` is ``info["cop"][1]``).
     Before ``t_start`` [s] it holds every joint at the initial posture (the paper starts control 2 s in).
     With ``bumpless=True`` the integrator ``tau_CoP`` starts where eq. (2) continues the hold's last
-    frontal torque (off by default: the paper's integrator starts at zero).
+    frontal torque (off by default: the paper's integrator starts at zero). ``action_scale``: the
+    drive's torque per unit action [N m] (``env.unwrapped.drive.action_scale``; the default drive's
+    :data:`ACTION_SCALE` when None).
     """
 
     def __init__(
@@ -62,12 +67,17 @@ class CoPBalanceController:
         params: RobotParams | None = None,
         t_start: float = 0.0,
         bumpless: bool = False,
+        action_scale: np.ndarray | None = None,
     ):
         if not (math.isfinite(dt) and dt > 0):
             raise ValueError(f"dt must be a positive number of seconds, got {dt!r}")
         if not t_start >= 0:  # math.inf: hold for ever
             raise ValueError(f"t_start must be a number of seconds >= 0 (inf: never), got {t_start!r}")
         self.bumpless = bool(bumpless)
+        scale = ACTION_SCALE if action_scale is None else np.asarray(action_scale, dtype=float)
+        if scale.shape != (C.N_ACTUATORS,) or not (np.isfinite(scale).all() and (scale > 0).all()):
+            raise ValueError(f"action_scale must be {C.N_ACTUATORS} torques > 0 [N m], got {action_scale!r}")
+        self.action_scale = scale
         self.dt = dt
         self.gains = gains or CoPGains()
         self.hold = hold or HoldGains()
@@ -110,5 +120,5 @@ class CoPBalanceController:
         return tau
 
     def act(self, obs: np.ndarray, P_d: float) -> np.ndarray:
-        """Normalised action in [-1, 1] (float32) for one observation."""
-        return np.clip(self.torques(obs, P_d) / TORQUE_LIMITS, -1.0, 1.0).astype(np.float32)
+        """The action in [-1, 1] (float32) for one observation: the torques over ``action_scale``."""
+        return np.clip(self.torques(obs, P_d) / self.action_scale, -1.0, 1.0).astype(np.float32)

@@ -42,6 +42,7 @@ except ImportError:  # NumPy < 2
         _clip = np.clip
 
 MAX_SLOPE_DEG = 30.0  # the largest |gradient| the model supports (joint ranges, contact geometry)
+MAX_RESET_NOISE = 10.0  # [m/s, rad/s]: a root velocity far past anything the robot survives
 MAX_PUSH_IMPULSE = 20.0  # [N s]: 5 m/s for the 4.12 kg robot, far past any survivable push
 PRIVILEGED_BOUND = 20.0  # bound of every entry of the privileged vector (randomization.Sample.vector)
 RESET_OPTIONS = frozenset({"slope_deg", "cross_slope_deg", "profile"})
@@ -137,18 +138,24 @@ class BipedSlopeEnv(MujocoEnv, utils.EzPickle):
     `observe_slope`) is then that of the segment under the ankles' midpoint.
 
     ## Action Space
-    `Box(-1, 1, (6,), float32)`: motor torques normalised by each drive's peak torque (maxon RE25 data
-    sheet x gear x efficiency x 2, see `biped_slope_env.model.motor`). Values outside [-1, 1] are clipped;
-    NaN, inf or a wrong shape raise `ValueError`.
+    `Box(-1, 1, (6,), float32)`: the six drives' normalised commands u (`biped_slope_env.model.motor`,
+    maxon RE25 data sheet). With the default `drive="voltage"` u is the terminal voltage over the
+    supply `supply_voltage` (24 V), and the joint torque is the data sheet's envelope
+    `clip(G u - b omega, -tau_peak, tau_peak)`: G the stall torque at full command, b the back-EMF
+    damping at the joint, tau_peak the drivers' current limit. With `drive="current"` u is the current
+    over that limit, torque `u tau_peak` as long as the supply can drive it (no back-EMF damping; the
+    motors' friction). A controller that wants the torque tau sends `tau / env.unwrapped.drive.action_scale`
+    (G, or tau_peak for the current drive). Values outside [-1, 1] are clipped; NaN, inf or a wrong shape
+    raise `ValueError`.
 
-    | Num | Actuator         | Drives                                  | Peak torque (N m) |
-    |-----|------------------|-----------------------------------------|-------------------|
-    | 0   | hip_differential | hip_pitch_R = -hip_pitch_L (111:1)      | 4.476             |
-    | 1   | hip_sway         | hip_roll_L = hip_roll_R (111:1)         | 4.476             |
-    | 2   | ankle_pitch_L    | left ankle pitch (28:1)                 | 1.210             |
-    | 3   | ankle_roll_L     | left ankle roll (66:1)                  | 2.661             |
-    | 4   | ankle_pitch_R    | right ankle pitch (28:1)                | 1.210             |
-    | 5   | ankle_roll_R     | right ankle roll (66:1)                 | 2.661             |
+    | # | Actuator         | Drives                             | G, 24 V (N m) | b (N m s/rad) | Peak, N m |
+    |---|------------------|------------------------------------|---------------|---------------|-----------|
+    | 0 | hip_differential | hip_pitch_R = -hip_pitch_L (111:1) | 18.89         | 2.059         | 4.476     |
+    | 1 | hip_sway         | hip_roll_L = hip_roll_R (111:1)    | 18.89         | 2.059         | 4.476     |
+    | 2 | ankle_pitch_L    | left ankle pitch (28:1)            | 5.105         | 0.140         | 1.210     |
+    | 3 | ankle_roll_L     | left ankle roll (66:1)             | 11.23         | 0.728         | 2.661     |
+    | 4 | ankle_pitch_R    | right ankle pitch (28:1)           | 5.105         | 0.140         | 1.210     |
+    | 5 | ankle_roll_R     | right ankle roll (66:1)            | 11.23         | 0.728         | 2.661     |
 
     Positive hip_differential swings the left foot forward; positive hip_sway moves the feet to the
     left under the body (the body to the right over the feet); positive ankle pitch puts the toe down;
@@ -211,7 +218,8 @@ class BipedSlopeEnv(MujocoEnv, utils.EzPickle):
     (m along the slope), the reward terms, `termination_reason`, `truncation_reason`, `push_active`,
     `winding_temp_c` (the six motors' winding temperatures [deg C], actuator order: the maxon RE25's
     two-node thermal model of `biped_slope_env.model.motor`, from `ambient_temp_c` at every reset, driven by
-    the current joint torque / (gear x efficiency x k_t), the resistance rising with temperature).
+    the drive's winding current, joint torque / (gear x efficiency x k_t), the resistance rising with
+    temperature).
     On ramps `slope_deg` is the gradient of the segment under the ankles' midpoint at every step,
     `distance` is along the surface (the profile's arc length between the CoM's world x at reset and
     now), and `profile` (the episode's `[[length_m, slope_deg], ...]`) and `segment` (the index of the
@@ -225,7 +233,7 @@ class BipedSlopeEnv(MujocoEnv, utils.EzPickle):
     by default): floor friction, link masses and CoM offsets, motor strength, joint damping, load-cell
     noise, bias and a 5 Hz low-pass, encoder noise, action latency, observation delay and a push at a
     random time. Sampled at every reset from the episode's seed. `observe_randomization=True` appends the
-    sampled values (46, `Sample.vector`) to the observation, for a privileged critic. `push(impulse,
+    sampled values (44, `Sample.vector`) to the observation, for a privileged critic. `push(impulse,
     duration)` pushes the hip structure now (impulse in N s in the slope frame).
 
     ## Arguments
@@ -248,9 +256,13 @@ class BipedSlopeEnv(MujocoEnv, utils.EzPickle):
     | `ramp_length_m`          | (0.3, 1.0)| range of the ramps' segment lengths along the surface [m]  |
     | `ambient_temp_c`         | 25.0      | ambient (and start) temperature of the motors [deg C]      |
     | `truncate_on_overheat`   | False     | truncate ("overheated") past the max winding temperature   |
+    | `drive`                  | "voltage" | "voltage" (voltage drivers, current limit) or "current"    |
+    | `supply_voltage`         | 24.0      | the drivers' supply [V], 5.69-48 (G scales with it)        |
 
     ## Version History
-    * v0: initial version; `terrain="ramps"` added (the plane env unchanged).
+    * v0: initial version; `terrain="ramps"` added (the plane env unchanged); the drives' torque-speed
+      envelope (`drive`, `supply_voltage`: the action became the normalised voltage of a 24 V drive,
+      whose current limit rather than its back-EMF caps the torque).
     """
 
     metadata = {"render_modes": ["human", "rgb_array", "depth_array"]}
@@ -280,6 +292,8 @@ class BipedSlopeEnv(MujocoEnv, utils.EzPickle):
         ramp_length_m: tuple[float, float] = DEFAULT_RAMP_LENGTH_M,
         ambient_temp_c: float = motor.T_AMBIENT,
         truncate_on_overheat: bool = False,
+        drive: str = motor.DEFAULT_DRIVE,
+        supply_voltage: float = motor.SUPPLY_VOLTAGE,
     ):
         utils.EzPickle.__init__(
             self,
@@ -306,6 +320,8 @@ class BipedSlopeEnv(MujocoEnv, utils.EzPickle):
             ramp_length_m,
             ambient_temp_c,
             truncate_on_overheat,
+            drive,
+            supply_voltage,
         )
         if terrain not in TERRAINS:
             raise ValueError(f"terrain must be one of {list(TERRAINS)}, got {terrain!r}")
@@ -321,6 +337,8 @@ class BipedSlopeEnv(MujocoEnv, utils.EzPickle):
         if not isinstance(truncate_on_overheat, bool | np.bool_):
             raise ValueError(f"truncate_on_overheat must be True or False, got {truncate_on_overheat!r}")
         self._truncate_on_overheat = bool(truncate_on_overheat)
+        self.drive = motor.Drive(drive, supply_voltage)  # checks both
+        self._current_drive = self.drive.mode == "current"
         self._slope_range_deg = check_range("slope_range_deg", slope_range_deg)
         self._cross_slope_range_deg = check_range("cross_slope_range_deg", cross_slope_range_deg)
         self._observe_slope = bool(observe_slope)
@@ -339,6 +357,11 @@ class BipedSlopeEnv(MujocoEnv, utils.EzPickle):
         self._max_tilt_deg = _check_positive("max_tilt_deg", max_tilt_deg, allow_zero=False)
         self._min_height = _check_positive("min_height", min_height)
         self._reset_noise_scale = _check_positive("reset_noise_scale", reset_noise_scale)
+        if self._reset_noise_scale > MAX_RESET_NOISE:
+            raise ValueError(
+                f"reset_noise_scale must be <= {MAX_RESET_NOISE} (m/s and rad/s of root velocity), got "
+                f"{self._reset_noise_scale}"
+            )
         self._cos_max_tilt = math.cos(math.radians(self._max_tilt_deg))
         self._rand = Randomization.from_any(randomization)
         if not isinstance(observe_randomization, bool | np.bool_):
@@ -393,14 +416,13 @@ class BipedSlopeEnv(MujocoEnv, utils.EzPickle):
         self._com0_list = [0.0, 0.0, 0.0]
         self._distance = 0.0
         self._warnings = 0
+        self._apply_drive()
         self._bind_views()
-        # Winding temperatures (motor.WindingThermalModel): current = joint torque / (N eta k_t) of each
-        # actuator's drive, the joint torque = actuator gear x actuator force.
+        # Winding temperatures (motor.WindingThermalModel): current = actuator force / (N eta k_t), the
+        # actuator force being the joint-side torque (gear 1; a randomised motor strength s scales the
+        # gear as it scales k_t, and the current of the force stays force / (N eta k_t)).
         self._thermal = motor.WindingThermalModel(self.model.nu, self._dt, thermal)
-        self._amps_per_force = [
-            float(g) / (d.gear * d.efficiency * motor.K_T)
-            for g, d in zip(self.model.actuator_gear[:, 0], motor.DRIVES, strict=True)
-        ]
+        self._amps_per_force = self.drive.amps_per_torque.tolist()
         self._t_max_winding = thermal.t_max
 
         # Randomisation: the model's nominal values, the sensor and actuator pipelines, the push state.
@@ -785,7 +807,38 @@ class BipedSlopeEnv(MujocoEnv, utils.EzPickle):
             self._views.ctrl[:] = ctrl
         if self._perturbed:
             self._perturb(ctrl)
+        if self._current_drive:
+            self._step_current_drive(n_frames)
+            return
         mujoco.mj_step(self.model, self.data, nstep=n_frames)
+
+    def _step_current_drive(self, n_frames: int) -> None:
+        """drive="current": the supply's voltage limit on the current command, at every physics step
+        (motor.Drive.command_limits of the axis speeds), the command itself held over the control step."""
+        views, m, d = self._views, self.model, self.data
+        u = views.ctrl.tolist()
+        for _ in range(n_frames):
+            lo, hi = self.drive.command_limits(views.actuator_velocity.tolist())
+            views.ctrl[:] = [min(max(a, l), h) for a, l, h in zip(u, lo, hi, strict=True)]
+            mujoco.mj_step(m, d)
+        views.ctrl[:] = u
+
+    def _apply_drive(self) -> None:
+        """The MJCF's actuators are the default drive (24 V, voltage mode); another ``drive`` or
+        ``supply_voltage`` rewrites them: gain, velocity bias and, for the current drive, the motors'
+        Coulomb friction on their axes (the hip motors' on their tendons)."""
+        dr = self.drive
+        if dr.mode == motor.DEFAULT_DRIVE and dr.supply_voltage == motor.SUPPLY_VOLTAGE:
+            return
+        m = self.model
+        m.actuator_gainprm[:, 0] = dr.action_scale
+        m.actuator_biasprm[:, 2] = -dr.damping
+        for i in range(m.nu):
+            target = int(m.actuator_trnid[i, 0])
+            if m.actuator_trntype[i] == mujoco.mjtTrn.mjTRN_TENDON:
+                m.tendon_frictionloss[target] = dr.friction[i]
+            else:
+                m.dof_frictionloss[m.jnt_dofadr[target]] = dr.friction[i]
 
     def _check(self, sensors: list[float], xpos: list[float]) -> tuple[str | None, str | None]:
         """After a step: update the distance; return (termination_reason, truncation_reason).

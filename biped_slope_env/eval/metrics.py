@@ -8,9 +8,10 @@ Success: no fall, the full episode, and at least ``success_distance`` along the 
 0.6 m per 60 s (1 cm/s on average, the walking baseline's criterion), scaled linearly with the episode length.
 
 Cost of transport (mechanical, positive work only): ``CoT = W+ / (m g d)`` with ``W+`` the sum, over
-control steps and the six drives, of ``max(tau_i * dq_i, 0)``, ``tau_i`` the drive's output torque
-(constant over a control step) and ``dq_i`` the change of its motor-axis coordinate (the encoder angle:
-a joint, or a hip tendon); ``m`` the robot's mass, ``g`` gravity and ``d`` the distance walked along
+control steps and the six drives, of the drive's work ``W_i`` at its output over the step (where the
+drive is within its current limit, its torque ``G u - b v`` integrated with the speed linear over the
+step; at the limit, the torque times the change ``dq_i`` of its motor-axis coordinate, the encoder
+angle: a joint, or a hip tendon), counted where positive; ``m`` the robot's mass, ``g`` gravity and ``d`` the distance walked along
 the slope. Negative work (braking) is not credited; ``cost_of_transport_abs`` counts it as positive.
 The CoT is undefined (null) below 1 cm of progress. It is the work at the output shafts, not the
 electrical energy (no winding losses).
@@ -70,7 +71,7 @@ DEFINITIONS = {
     "cost_of_transport": "positive_work_j / (m g distance_m), m the robot's mass; null when distance_m < "
     "0.01 m (dimensionless)",
     "cost_of_transport_abs": "the same with |W| (positive and negative work) instead of max(W, 0)",
-    "saturation_fraction": "fraction of control steps with any actuator at |ctrl| >= 1 after clipping",
+    "saturation_fraction": "fraction of control steps with any drive at its current limit (peak torque)",
     "return": "sum of the env's rewards",
     "winding_temp_max_c": "hottest motor winding over the episode and the six drives "
     "(info['winding_temp_c'], the RE25's two-node thermal model of biped_slope_env.model.motor, from ambient "
@@ -129,13 +130,15 @@ def support_margin(p: np.ndarray, points: np.ndarray) -> float:
     return -float(np.hypot(closest[:, 0] - p[0], closest[:, 1] - p[1]).min())
 
 
-def actuator_coordinate_matrix(model: mujoco.MjModel) -> np.ndarray:
-    """Matrix A (nu x nq) with A @ qpos = each actuator's motor-axis coordinate (joint or fixed tendon)."""
-    A = np.zeros((model.nu, model.nq))
+def actuator_coordinate_matrix(model: mujoco.MjModel, velocity: bool = False) -> np.ndarray:
+    """Matrix A (nu x nq) with A @ qpos = each actuator's motor-axis coordinate (joint or fixed tendon);
+    with ``velocity=True`` (nu x nv), A @ qvel = its speed."""
+    jnt = model.jnt_dofadr if velocity else model.jnt_qposadr
+    A = np.zeros((model.nu, model.nv if velocity else model.nq))
     for i in range(model.nu):
         trn, tid = model.actuator_trntype[i], model.actuator_trnid[i, 0]
         if trn == mujoco.mjtTrn.mjTRN_JOINT:
-            A[i, model.jnt_qposadr[tid]] = 1.0
+            A[i, jnt[tid]] = 1.0
         elif trn == mujoco.mjtTrn.mjTRN_TENDON:
             adr, num = model.tendon_adr[tid], model.tendon_num[tid]
             for w in range(adr, adr + num):
@@ -143,7 +146,7 @@ def actuator_coordinate_matrix(model: mujoco.MjModel) -> np.ndarray:
                     raise ValueError(
                         f"actuator {i} drives a spatial tendon; only fixed tendons are supported"
                     )
-                A[i, model.jnt_qposadr[model.wrap_objid[w]]] += model.wrap_prm[w]
+                A[i, jnt[model.wrap_objid[w]]] += model.wrap_prm[w]
         else:
             raise ValueError(f"actuator {i} has an unsupported transmission {trn}")
     return A
@@ -158,6 +161,7 @@ class EpisodeMeter:
         model = base.model
         self.index = base.index
         self.A = actuator_coordinate_matrix(model)
+        self.A_vel = actuator_coordinate_matrix(model, velocity=True)
         self.gear = model.actuator_gear[:, 0].copy()
         self.mass = float(model.body_subtreemass[self.index.torso])
         self.g = float(np.linalg.norm(model.opt.gravity))
@@ -165,12 +169,15 @@ class EpisodeMeter:
         self.loaded = LOADED_FOOT_FRACTION * self.mass * self.g
         # Joint-side torque over the drive's peak torque: actuator force x gear / tau_max.
         self.torque_scale = self.gear / np.array([d.torque_limit for d in motor.DRIVES])
+        # A drive at its current limit: the actuator force at its forcerange (MuJoCo's clamp).
+        self.force_limit = model.actuator_forcerange[:, 1] * (1.0 - 1e-9)
 
     def start(self) -> None:
         data = self.base.data
         self.r = self.base.slope_frame.copy()
         self.yaw0 = self._yaw()
         self.q_prev = self.A @ data.qpos
+        self.v_prev = self.A_vel @ data.qvel
         self.work_pos = 0.0
         self.work_abs = 0.0
         self.saturated = 0
@@ -188,11 +195,24 @@ class EpisodeMeter:
     def step(self, info: dict[str, Any]) -> None:
         data = self.base.data
         self.steps += 1
-        if np.any(np.abs(data.ctrl) >= 1.0):
+        if np.any(np.abs(data.actuator_force) >= self.force_limit):
             self.saturated += 1
-        q = self.A @ data.qpos
-        w = data.actuator_force * self.gear * (q - self.q_prev)
-        self.q_prev = q
+        q, v = self.A @ data.qpos, self.A_vel @ data.qvel
+        # Work of each drive over the step, in actuator units (length gear x q, force F): within the
+        # current limit F = g u + beta v (the envelope's affine law, u held over the step), so
+        # W = g u dL + beta int v^2 dt with v linear over the step; at the limit F is constant, W = F dL;
+        # across it, the mean of the forces at the step's two ends times dL.
+        m = self.base.model
+        gear = m.actuator_gear[:, 0]
+        g, beta = m.actuator_gainprm[:, 0], m.actuator_biasprm[:, 2]
+        v0, v1, dL = gear * self.v_prev, gear * v, gear * (q - self.q_prev)
+        f_free0 = g * data.ctrl + beta * v0
+        f0 = np.clip(f_free0, m.actuator_forcerange[:, 0], m.actuator_forcerange[:, 1])
+        f1 = data.actuator_force
+        free = (f0 == f_free0) & (np.abs(f1) < self.force_limit)
+        v_sq_dt = (v0 * v0 + v0 * v1 + v1 * v1) / 3.0 * self.dt
+        w = np.where(free, g * data.ctrl * dL + beta * v_sq_dt, 0.5 * (f0 + f1) * dL)
+        self.q_prev, self.v_prev = q, v
         self.work_pos += float(np.maximum(w, 0.0).sum())
         self.work_abs += float(np.abs(w).sum())
         self.torque_sq += (data.actuator_force * self.torque_scale) ** 2

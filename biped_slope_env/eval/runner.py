@@ -252,6 +252,8 @@ WORLD_KWARGS = (
     "ctrl_cost_weight",
     "ambient_temp_c",
     "truncate_on_overheat",
+    "drive",
+    "supply_voltage",
 )
 
 

@@ -77,6 +77,7 @@ from biped_slope_env.eval.runner import (
     run_tasks,
 )
 from biped_slope_env.eval.stats import SUMMARY_METRICS, mean_interval, summarize, wilson_interval
+from biped_slope_env.model.motor import DEFAULT_DRIVE, SUPPLY_VOLTAGE, Drive
 from biped_slope_env.policies.registry import NAMED_POLICIES
 from biped_slope_env.policies.zero import ZeroPolicy
 
@@ -135,10 +136,14 @@ def evaluate(
     backend: str = "auto",
     address: str | None = None,
     ramps: Sequence[float] | None = None,
+    drive: str = "voltage",
+    supply_voltage: float = 24.0,
 ) -> dict[str, Any]:
     """Evaluate ``policy`` on every (slope, cross slope) of the grid; returns (and writes) the results.
 
     ``ramps``: (low, high) [deg]: random ramps of gradients in that range instead of the slopes.
+
+    ``drive``, ``supply_voltage``: the env's drive model (``motor.Drive``; checked there).
 
     ``randomization``: None, "default" or term names (:func:`check_randomization`); ``backend``,
     ``address``: where the episodes run (:mod:`biped_slope_env.distributed`).
@@ -155,6 +160,12 @@ def evaluate(
         check_model_path(policy)
     randomization = check_randomization(randomization)
     env_kwargs = {"randomization": randomization} if randomization is not None else {}
+    try:
+        Drive(drive, supply_voltage)
+    except ValueError as e:
+        raise UsageError(str(e)) from None
+    if (drive, float(supply_voltage)) != (DEFAULT_DRIVE, SUPPLY_VOLTAGE):
+        env_kwargs.update(drive=drive, supply_voltage=float(supply_voltage))
     if ramps is not None:
         lo, hi = check_angles("ramps", ramps) if len(ramps) == 2 else (None, None)
         if lo is None or lo > hi:
@@ -188,6 +199,8 @@ def evaluate(
             "success_distance_m": success_distance,
             "randomization": randomization,
             "ramps_deg": None if ramps is None else env_kwargs["slope_range_deg"],
+            "drive": drive,
+            "supply_voltage": float(supply_voltage),
             "backend": kind,
             "workers": workers,
             "command": command_line(argv),

@@ -84,11 +84,11 @@ def shift_reference(t: float, t0: float = T_START, ramp: float = 5.0, target: fl
 
 
 # --- set-up ---------------------------------------------------------------------------------------
-def make_env(timestep: float = 0.001, frame_skip: int = 10):
+def make_env(timestep: float = 0.001, frame_skip: int = 10, drive: str = "voltage"):
     """A BipedSlope-v0 without time limit or initial velocity noise (the experiments start at rest)."""
     from biped_slope_env.envs import BipedSlopeEnv
 
-    return BipedSlopeEnv(reset_noise_scale=0.0, timestep=timestep, frame_skip=frame_skip)
+    return BipedSlopeEnv(reset_noise_scale=0.0, timestep=timestep, frame_skip=frame_skip, drive=drive)
 
 
 def reset_with_foot_offset(env, slope_deg: float, cross_slope_deg: float, offset: float, seed: int = 0):
@@ -159,10 +159,11 @@ def run_trial(
     t, P, P_d, phi, tau_phi = (np.full(n, np.nan) for _ in range(5))
     sat, fell = 0, None
     frontal = [1, 3, 5]
+    limit = env.model.actuator_forcerange[frontal, 1] * (1.0 - 1e-9)  # the drives' current limit
     for k in range(n):
         a = controller.act(obs, reference(k * env.dt))
-        sat += bool(np.any(np.abs(a[frontal]) >= 1.0))
         obs, _, term, trunc, info = env.step(a)
+        sat += bool(np.any(np.abs(env.data.actuator_force[frontal]) >= limit))
         tk = (k + 1) * env.dt
         q = obs[C.OBS_ENCODER_POS]
         t[k], P[k], P_d[k] = tk, -float(info["cop"][1]), reference(tk)
@@ -226,8 +227,11 @@ def reproduce_fig5(
     foot_offset: float = 0.04,
     rest_seconds: float = 4.0,
     seed: int = 0,
+    drive: str = "voltage",
 ) -> dict:
-    """Fig. 5: CoP tracking of a 4 cm sway on each floor; writes PNG, JSON and markdown to ``out``."""
+    """Fig. 5: CoP tracking of a 4 cm sway on each floor; writes PNG, JSON and markdown to ``out``.
+
+    ``drive``: the env's drive model (``motor.Drive``), "voltage" (the default) or "current"."""
     if gains not in GAIN_SETS:
         raise ValueError(f"gains must be one of {GAIN_SETS}, got {gains!r}")
     if not (math.isfinite(rest_seconds) and rest_seconds >= 1.0):
@@ -235,7 +239,7 @@ def reproduce_fig5(
             f"rest_seconds must be >= 1 s (phi at rest is the mean of the last second), got {rest_seconds}"
         )
     grounds = _grounds(slopes, cross_slopes)
-    env = make_env()
+    env = make_env(drive=drive)
     design = None
     if gains == "paper":
         g = FIG5_GAINS
@@ -247,7 +251,9 @@ def reproduce_fig5(
     trials = []
     for slope, cross in grounds:
         obs = reset_with_foot_offset(env, slope, cross, foot_offset, seed)
-        ctrl = CoPBalanceController(env.dt, gains=g, t_start=T_START, bumpless=bumpless)
+        ctrl = CoPBalanceController(
+            env.dt, gains=g, t_start=T_START, bumpless=bumpless, action_scale=env.drive.action_scale
+        )
         trials.append(run_trial(env, ctrl, sway_reference, seconds, obs, _ground_label(slope, cross)))
     env.close()
 
@@ -453,6 +459,7 @@ def reproduce_fig6(
     seconds: float = 16.0,
     target: float = -0.02,
     seed: int = 0,
+    drive: str = "voltage",
 ) -> dict:
     """Fig. 6: the CoP's response to a 2 cm shift to the left, with and without gravity compensation."""
     if not K_p or not all(isinstance(k, int | float) and math.isfinite(k) and k >= 0 for k in K_p):
@@ -464,7 +471,7 @@ def reproduce_fig6(
             f"seconds must be >= {T_START + ramp_seconds + 3.0} (2 s + ramp + 3 s), got {seconds}"
         )
     grounds = _grounds(slopes, cross_slopes)
-    env = make_env()
+    env = make_env(drive=drive)
 
     def ref(t: float) -> float:
         return shift_reference(t, T_START, ramp_seconds, target)
@@ -476,7 +483,9 @@ def reproduce_fig6(
             for kp in K_p:
                 g = replace(FIG6_GAINS, K_p=float(kp), gravity_compensation=comp)
                 obs, _ = env.reset(seed=seed, options={"slope_deg": slope, "cross_slope_deg": cross})
-                ctrl = CoPBalanceController(env.dt, gains=g, t_start=T_START)
+                ctrl = CoPBalanceController(
+                    env.dt, gains=g, t_start=T_START, action_scale=env.drive.action_scale
+                )
                 tr = run_trial(env, ctrl, ref, seconds, obs, f"K_p {kp:g}")
                 trials[(slope, cross, comp, kp)] = tr
                 stable, ev = is_stabilising(g, dt=env.dt, P_d=target, slope_deg=slope, cross_slope_deg=cross)

@@ -15,18 +15,46 @@ and for the gearheads (maxon GP 32 A planetary, catalogue "max. efficiency"):
     2 stages (28:1)         eta = 0.75
     3 stages (66:1, 111:1)  eta = 0.70
 
-Joint-side (output) quantities for a gear ratio N:
+Joint-side (output) quantities for a gear ratio N, with the gearhead's efficiency eta taken on the
+torque that the winding's current makes (tau = eta N k_t i, the data sheet's forward efficiency; the
+same eta then divides the current of a joint torque, so the heat and the torque come from one current):
 
-    torque limit     tau_max = T_c * peak_factor * N * eta     (peak_factor = 2: the drivers allow a
-                                                              short overload; continuous = 1)
-    armature         I_a = J_m * N^2                          (reflected rotor inertia)
-    damping          b = (k_t^2 / R + k_t I_0 / omega_0) * N^2 (back-EMF of a voltage-driven winding,
-                                                              plus the no-load friction as viscous)
+    peak torque      tau_peak = eta N k_t i_peak = T_c * peak_factor * N * eta
+                                                  (i_peak = peak_factor T_c / k_t: the drivers' current
+                                                  limit, a short overload of 2x; continuous = 1)
+    armature         I_a = J_m * N^2              (reflected rotor inertia)
 
-Limitation: the actuator's torque is capped at ``tau_max`` before the damping acts, so under a full
-command the joint's top speed is ``tau_max / b`` (about 1.5 rad/s at the hip), below the RE25's no-load
-speed behind the gear (9660 rpm / 111 = 9.1 rad/s); a voltage-limited motor model (``tau = k_t (V -
-k_e omega) / R``, capped by the current limit) would lift it.
+The drive (:class:`Drive`, the env's ``drive`` and ``supply_voltage`` arguments) turns the normalised
+action u in [-1, 1] into joint torque:
+
+``drive="voltage"`` (default): a voltage-mode driver, terminal voltage u V_s, with the current limit
+i_peak. The winding's current is i = (u V_s - k_e N omega) / R (k_e = k_t in SI units), so
+
+    tau = clip(G u - b omega, -tau_peak, tau_peak)                                  (the envelope)
+    G = eta N k_t V_s / R                     stall torque at full command
+    b = eta N^2 (k_t k_e / R + k_t I_0 / omega_0)
+                                              back-EMF damping, plus the no-load friction as viscous
+                                              (0.3 % of it)
+
+i.e. the data sheet's torque-speed line of the supply, cut by the current limit: at 24 V the hip keeps
+its peak torque up to (G - tau_peak) / b = 7.0 rad/s and stops at G / b = 9.2 rad/s. The small-signal
+plant is a torque command G u minus the back-EMF damping b omega, which is what the paper's low K_d
+relies on (``../control/stability.py``); a controller that wants the torque tau sends u = tau / G
+(:attr:`Drive.action_scale`), with no compensation of the back-EMF. The MJCF carries it natively: a
+``<general>`` actuator with gain G, an affine velocity bias -b and ``forcerange`` +-tau_peak (MuJoCo
+clamps the force after the bias, so the clamp is the current limit), gear 1 (the actuator force is the
+joint-side torque [N m]); the joints carry no damping of their own.
+
+``drive="current"``: the paper's wording ("motor drivers ... supplied the electric current required",
+Section 4.1): a current loop, tau = u tau_peak, with no back-EMF damping inside the loop, as long as the
+supply can drive that current, |i| <= (V_s -+ k_e N omega) / R, i.e. the torque stays within
+[-G - b omega, G - b omega] (applied at every physics step). The only damping left is mechanical: the
+motor's no-load friction k_t I_0 (the data sheet's no-load current) behind the gear, eta N k_t I_0, as
+Coulomb friction (MuJoCo ``frictionloss`` on the motor axes; about 11 % more time per ``mj_step``,
+which is why the voltage drive keeps its viscous equivalent instead).
+
+Where a figure is missing from the data sheet (the gearhead's friction), the motor's own is used and
+the gearhead's losses are the efficiency on the torque.
 
 The MJCF (``assets/biped.xml``) carries these values in its default classes; ``tests/model/test_model.py``
 checks that the compiled model matches :func:`drive_parameters`, so this module is the derivation and
@@ -68,6 +96,10 @@ T_CONTINUOUS = 28.8e-3  # max. continuous torque [N m]
 I_NO_LOAD = 0.0319  # no-load current [A]
 OMEGA_NO_LOAD = 9660.0 * 2.0 * math.pi / 60.0  # no-load speed [rad/s]
 PEAK_FACTOR = 2.0  # short-term overload the drivers allow, relative to T_CONTINUOUS
+SUPPLY_VOLTAGE = 24.0  # [V], the winding's nominal voltage: the drivers' supply by default
+MAX_SUPPLY_VOLTAGE = 48.0  # [V], the largest supply_voltage accepted
+DRIVE_MODES = ("voltage", "current")
+DEFAULT_DRIVE = "voltage"
 # Thermal data, same data sheet.
 R_TH_HOUSING_AMBIENT = 14.0  # R_th1 [K/W]
 R_TH_WINDING_HOUSING = 3.1  # R_th2 [K/W]
@@ -87,31 +119,37 @@ EFFICIENCY = {GEAR_HIP: 0.70, GEAR_ANKLE_ROLL: 0.70, GEAR_ANKLE_PITCH: 0.75}
 
 @dataclass(frozen=True)
 class DriveParameters:
-    """Output-side parameters of one geared RE25 drive."""
+    """Output-side parameters of one geared RE25 drive (module docstring)."""
 
     gear: float
     efficiency: float
-    torque_limit: float  # [N m], peak
+    torque_limit: float  # [N m], peak: eta N k_t i_peak, the drivers' current limit
     torque_continuous: float  # [N m]
     armature: float  # [kg m^2]
-    damping: float  # [N m s / rad]
+    damping: float  # [N m s / rad], eta N^2 (k_t k_e / R + k_t I_0 / omega_0): back-EMF + friction
+    friction: float  # [N m], eta N k_t I_0: the no-load friction as Coulomb friction
+
+    def stall_torque(self, supply_voltage: float = SUPPLY_VOLTAGE) -> float:
+        """G = eta N k_t V_s / R [N m]: the voltage drive's torque at full command and standstill."""
+        return self.efficiency * self.gear * K_T * supply_voltage / R_TERMINAL
 
 
 def drive_parameters(gear: float, peak_factor: float = PEAK_FACTOR) -> DriveParameters:
-    """Joint-side torque limit, armature and damping of an RE25 behind a gear of ratio ``gear``."""
+    """Joint-side torque limit, armature, damping and friction of an RE25 behind a gear of ratio ``gear``."""
     if gear not in EFFICIENCY:
         raise ValueError(f"unknown gear ratio {gear}; the robot has {sorted(EFFICIENCY)}")
     if peak_factor <= 0:
         raise ValueError(f"peak_factor must be positive, got {peak_factor}")
     eta = EFFICIENCY[gear]
-    b_motor = K_T**2 / R_TERMINAL + K_T * I_NO_LOAD / OMEGA_NO_LOAD
+    b_motor = K_T * K_T / R_TERMINAL + K_T * I_NO_LOAD / OMEGA_NO_LOAD
     return DriveParameters(
         gear=gear,
         efficiency=eta,
         torque_limit=T_CONTINUOUS * peak_factor * gear * eta,
         torque_continuous=T_CONTINUOUS * gear * eta,
         armature=J_ROTOR * gear**2,
-        damping=b_motor * gear**2,
+        damping=eta * b_motor * gear**2,
+        friction=eta * gear * K_T * I_NO_LOAD,
     )
 
 
@@ -120,8 +158,80 @@ ANKLE_PITCH = drive_parameters(GEAR_ANKLE_PITCH)
 ANKLE_ROLL = drive_parameters(GEAR_ANKLE_ROLL)
 # The six drives in the action order (constants.ACTUATORS).
 DRIVES = (HIP, HIP, ANKLE_PITCH, ANKLE_ROLL, ANKLE_PITCH, ANKLE_ROLL)
-# Peak torque of each actuator [N m], action order: the normalisation of the action.
+# Peak torque of each actuator [N m], action order: the drivers' current limit.
 TORQUE_LIMITS = np.array([d.torque_limit for d in DRIVES])
+# The supply below which the drivers cannot drive the peak current even at standstill: R i_peak [V].
+MIN_SUPPLY_VOLTAGE = R_TERMINAL * PEAK_FACTOR * T_CONTINUOUS / K_T
+
+
+class Drive:
+    """The six drives of one env: how the normalised action becomes joint torque (module docstring).
+
+    ``Drive(mode="voltage", supply_voltage=24.0)``. ``mode``: "voltage" (the default: a voltage-mode
+    driver with the current limit, tau = clip(G u - b omega, +-tau_peak)) or "current" (a current loop,
+    tau = u tau_peak within the supply's voltage limit, no back-EMF damping). Per actuator, action
+    order: :attr:`action_scale` [N m per unit action: what a controller divides its torque by],
+    :attr:`torque_limits`, :attr:`stall_torque` G, :attr:`damping` (the actuator's velocity bias, 0 in
+    current mode) and :attr:`friction` (the Coulomb friction the current drive adds).
+    """
+
+    def __init__(self, mode: str = DEFAULT_DRIVE, supply_voltage: float = SUPPLY_VOLTAGE):
+        if mode not in DRIVE_MODES:
+            raise ValueError(f"drive must be one of {list(DRIVE_MODES)}, got {mode!r}")
+        if isinstance(supply_voltage, bool | str | bytes):
+            raise ValueError(f"supply_voltage must be a number of volts, got {supply_voltage!r}")
+        try:
+            v = float(supply_voltage)
+        except (TypeError, ValueError):
+            raise ValueError(f"supply_voltage must be a number of volts, got {supply_voltage!r}") from None
+        if not (math.isfinite(v) and MIN_SUPPLY_VOLTAGE <= v <= MAX_SUPPLY_VOLTAGE):
+            raise ValueError(
+                f"supply_voltage must lie in [{MIN_SUPPLY_VOLTAGE:.2f}, {MAX_SUPPLY_VOLTAGE}] V (from R "
+                f"i_peak, below which the peak current cannot flow, to twice the winding's 24 V), got {v}"
+            )
+        self.mode, self.supply_voltage = mode, v
+        n = len(DRIVES)
+        self.torque_limits = np.array([d.torque_limit for d in DRIVES])
+        self.stall_torque = np.array([d.stall_torque(v) for d in DRIVES])
+        self.back_emf_damping = np.array([d.damping for d in DRIVES])
+        current = mode == "current"
+        self.action_scale = self.torque_limits.copy() if current else self.stall_torque.copy()
+        self.damping = np.zeros(n) if current else self.back_emf_damping.copy()
+        self.friction = np.array([d.friction for d in DRIVES]) if current else np.zeros(n)
+        # Winding current per unit of joint torque: 1 / (N eta k_t).
+        self.amps_per_torque = np.array([1.0 / (d.gear * d.efficiency * K_T) for d in DRIVES])
+        self._limits = (
+            self.stall_torque.tolist(),
+            self.back_emf_damping.tolist(),
+            self.torque_limits.tolist(),
+        )
+
+    def __repr__(self) -> str:
+        return f"Drive(mode={self.mode!r}, supply_voltage={self.supply_voltage})"
+
+    def torque(self, u, omega) -> np.ndarray:
+        """Joint-side torque [N m] of the normalised action ``u`` at the motor-axis speed ``omega``
+        [rad/s]: the closed form of what the simulator applies (friction left out)."""
+        u = np.clip(np.asarray(u, dtype=float), -1.0, 1.0)
+        omega = np.asarray(omega, dtype=float)
+        g, b, t = self.stall_torque, self.back_emf_damping, self.torque_limits
+        if self.mode == "current":
+            return np.clip(u * t, np.maximum(-t, -g - b * omega), np.minimum(t, g - b * omega))
+        return np.clip(g * u - self.damping * omega, -t, t)
+
+    def no_load_speed(self) -> np.ndarray:
+        """Each axis's speed [rad/s] under full command with no load: G / b (the supply's back-EMF
+        limit, both modes; friction left out)."""
+        return self.stall_torque / self.back_emf_damping
+
+    def command_limits(self, omega: list[float]) -> tuple[list[float], list[float]]:
+        """Current mode: the bounds of the normalised command at these axis speeds [rad/s], from the
+        supply's voltage limit |i| <= (V_s -+ k_e N omega) / R, within [-1, 1]."""
+        lo, hi = [], []
+        for w, g, b, t in zip(omega, *self._limits, strict=True):
+            lo.append(max(-1.0, (-g - b * w) / t))
+            hi.append(min(1.0, (g - b * w) / t))
+        return lo, hi
 
 
 def winding_current(torque: float, drive: DriveParameters) -> float:

@@ -18,7 +18,8 @@ or in tests. Symbols follow the paper's Table 1 (Appendix A, Fig. A1):
     d_F        depth of a foot's CoM below its ankle axis [m] (its weight acts on the load cells)
 
 and the joints' motor terms as the simulator applies them (the MJCF's default classes, per joint, so
-a hip motor's armature and damping appear halved, once on each of the two coupled joints):
+a hip motor's armature and damping appear halved, once on each of the two coupled joints; the damping
+is the default drive's back-EMF, the velocity bias of each joint's actuator, ``-biasprm[2]``):
 
     armature_hip, damping_hip                  reflected rotor inertia [kg m^2], back-EMF damping
     armature_ankle_roll, damping_ankle_roll    [N m s/rad] of each hip-roll / ankle-roll / ankle-pitch
@@ -115,6 +116,30 @@ def _joint_attribute(root: ET.Element, joint_name: str, attribute: str) -> float
     return 0.0
 
 
+def _actuator_damping(root: ET.Element, cls: str) -> float:
+    """The velocity bias ``-biasprm[2]`` [N m s/rad] of the ``<general>`` actuator of default class ``cls``
+    (its own value, else its ancestors'): the drive's back-EMF damping on its axis."""
+    parents: dict[str, str | None] = {}
+    generals: dict[str, ET.Element | None] = {}
+
+    def walk(el: ET.Element, parent: str | None) -> None:
+        for d in el.findall("default"):
+            name = d.get("class", "main")
+            parents[name], generals[name] = parent, d.find("general")
+            walk(d, name)
+
+    walk(root, None)
+    if cls not in parents:
+        raise ValueError(f"the MJCF has no default class {cls!r}")
+    c: str | None = cls
+    while c is not None:
+        g = generals.get(c)
+        if g is not None and g.get("biasprm") is not None:
+            return -float(g.get("biasprm").split()[2])
+        c = parents.get(c)
+    return 0.0
+
+
 @functools.cache
 def robot_params(xml_path: str = C.ROBOT_XML) -> RobotParams:
     """Read :class:`RobotParams` from the robot MJCF."""
@@ -163,9 +188,9 @@ def robot_params(xml_path: str = C.ROBOT_XML) -> RobotParams:
         load_cell_xy=load_cell_xy,
         d_F=float(-com_F[2]),
         armature_hip=_joint_attribute(root, C.HIP_ROLL_L, "armature"),
-        damping_hip=_joint_attribute(root, C.HIP_ROLL_L, "damping"),
+        damping_hip=0.5 * _actuator_damping(root, "hip_motor"),  # the motor axis moves two joints
         armature_ankle_roll=_joint_attribute(root, C.ANKLE_ROLL_L, "armature"),
-        damping_ankle_roll=_joint_attribute(root, C.ANKLE_ROLL_L, "damping"),
+        damping_ankle_roll=_actuator_damping(root, "ankle_roll"),
         armature_ankle_pitch=_joint_attribute(root, C.ANKLE_PITCH_L, "armature"),
-        damping_ankle_pitch=_joint_attribute(root, C.ANKLE_PITCH_L, "damping"),
+        damping_ankle_pitch=_actuator_damping(root, "ankle_pitch"),
     )

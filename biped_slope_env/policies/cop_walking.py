@@ -10,25 +10,10 @@ import numpy as np
 from biped_slope_env.control.gait import N_PHASE_FEATURES, GaitConfig, WalkingGains, WalkingGait
 from biped_slope_env.control.gait_batch import GaitRow, WalkingGaitBatch
 from biped_slope_env.model import constants as C
-from biped_slope_env.model.motor import TORQUE_LIMITS
 from biped_slope_env.model.params import RobotParams, robot_params
+from biped_slope_env.policies.env_info import env_drive, env_dt
 
 __all__ = ["N_PHASE_FEATURES", "CoPWalkingPolicy"]
-
-
-def _env_dt(env) -> float:
-    """Control period of a (wrapped) Gymnasium env or of a VecEnv of BipedSlope envs [s]."""
-    if hasattr(env, "get_attr") and hasattr(env, "num_envs"):  # an SB3 VecEnv
-        dts = [float(d) for d in env.get_attr("dt")]
-        if len(set(dts)) != 1:
-            raise ValueError(f"the VecEnv's envs must share one control period, got dt = {sorted(set(dts))}")
-        return dts[0]
-    base = getattr(env, "unwrapped", env)
-    if not hasattr(base, "dt"):
-        raise ValueError(
-            f"env must be a BipedSlope env (or a wrapper or VecEnv of one) with a dt, got {env!r}"
-        )
-    return float(base.dt)
 
 
 # Rows from which a batch runs the gait vectorised over the rows (WalkingGaitBatch) rather than one
@@ -45,9 +30,12 @@ class CoPWalkingPolicy:
     """Straight walking with the paper's CoP feedback (:mod:`biped_slope_env.control.gait`).
 
     ``CoPWalkingPolicy(env, gait=None, gains=None, params=None, vectorize_from=VECTORIZE_FROM)``:
-    ``env`` is a BipedSlope env, any wrapper of one or an SB3 VecEnv of them; only its control period
-    and spaces are read. ``gait`` is a :class:`~biped_slope_env.control.gait.GaitConfig`, ``gains`` a
-    :class:`~biped_slope_env.control.gait.WalkingGains` (one set for every slope).
+    ``env`` is a BipedSlope env, any wrapper of one or an SB3 VecEnv of them; only its control period,
+    its spaces and its drive (``env.unwrapped.drive``: the torque per unit action, and the damping the
+    gait's feedforward compensates) are read. ``gait`` is a
+    :class:`~biped_slope_env.control.gait.GaitConfig`, ``gains`` a
+    :class:`~biped_slope_env.control.gait.WalkingGains` (one set for every slope; by default the
+    drive's damping as ``b_hip`` and ``b_ankle_roll``).
 
     ``predict(observation, state=None, episode_start=None, deterministic=True) -> (action, state)``
     as in Stable-Baselines3, for one observation ``(obs_dim,)`` or a batch ``(n, obs_dim)`` (one
@@ -56,8 +44,9 @@ class CoPWalkingPolicy:
     single controllers and cheaper than single calls from there on). Only the 30 sensor values are
     used (encoders, load cells, IMU); an appended slope (``observe_slope=True``) is ignored. Each row's
     clock, phase and integrators restart where ``episode_start`` is true, and on the first call.
-    ``state`` is passed through (the controller keeps its own). The action is the normalised torque,
-    float32, clipped to [-1, 1].
+    ``state`` is passed through (the controller keeps its own). The action is the gait's torque over
+    the drive's torque per unit action (``Drive.action_scale``: the stall torque G of the voltage drive,
+    the peak torque of the current drive), float32, clipped to [-1, 1].
 
     ``phase_features()`` gives, for the last ``predict`` call, an ``(n, 3)`` array: sin and cos of
     2 pi times the stride phase, and the phase id (0 start, 1 shift, 2 lift, 3 swing, 4 land).
@@ -78,7 +67,8 @@ class CoPWalkingPolicy:
         if isinstance(vectorize_from, bool) or not isinstance(vectorize_from, int) or vectorize_from < 2:
             raise ValueError(f"vectorize_from must be an integer >= 2, got {vectorize_from!r}")
         self.vectorize_from = vectorize_from
-        self.dt = _env_dt(env)
+        self.dt = env_dt(env)
+        self.drive = env_drive(env)
         obs_space, act_space = env.observation_space, env.action_space
         if not isinstance(obs_space, gym.spaces.Box) or len(obs_space.shape) != 1:
             raise ValueError(f"env must have a flat Box observation space, got {obs_space}")
@@ -91,9 +81,13 @@ class CoPWalkingPolicy:
             raise ValueError(f"env must have a Box action space of shape ({C.N_ACTUATORS},), got {act_space}")
         self.obs_dim = int(obs_space.shape[0])
         self.gait = gait or GaitConfig()
-        self.gains = gains or WalkingGains()
+        # The gait's damping feedforward is the env's drive's (none for the current drive).
+        self.gains = gains or WalkingGains(
+            b_hip=float(self.drive.damping[0]), b_ankle_roll=float(self.drive.damping[3])
+        )
         self.params = params or robot_params()
-        self._inv_limit = [1.0 / float(v) for v in TORQUE_LIMITS]
+        # Torque [N m] to action: divided by the drive's torque per unit action (no back-EMF compensation).
+        self._inv_limit = [1.0 / float(v) for v in self.drive.action_scale]
         self._inv_limit_array = np.array(self._inv_limit)
         self._controllers: list[WalkingGait] = []
         self._batch: WalkingGaitBatch | None = None  # the controllers of a batch of n > 1 rows

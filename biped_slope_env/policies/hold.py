@@ -6,19 +6,14 @@ import gymnasium as gym
 import numpy as np
 
 from biped_slope_env.model import constants as C
-from biped_slope_env.model import motor
-
-
-def torque_limits() -> np.ndarray:
-    """Peak torque of each actuator [N m], action order (the normalisation of the action)."""
-    hip, ap, ar = motor.HIP.torque_limit, motor.ANKLE_PITCH.torque_limit, motor.ANKLE_ROLL.torque_limit
-    return np.array([hip, hip, ap, ar, ap, ar])
+from biped_slope_env.policies.env_info import env_drive
 
 
 class HoldPolicy:
     """PD hold of the motor encoders at the angles read at episode start (a joint hold).
 
-    ``tau = K_p (q_0 - q) - K_d dq`` per motor axis, normalised by the torque limits. Used for the
+    ``tau = K_p (q_0 - q) - K_d dq`` per motor axis, over the env's drive's torque per unit action
+    (``env.unwrapped.drive.action_scale``; the default drive without an env). Used for the
     standing checks and as the demo's reference behaviour; it has no balance feedback.
     """
 
@@ -30,7 +25,7 @@ class HoldPolicy:
     ):
         self.kp = np.broadcast_to(np.asarray(kp, dtype=float), (C.N_ACTUATORS,)).copy()
         self.kd = np.broadcast_to(np.asarray(kd, dtype=float), (C.N_ACTUATORS,)).copy()
-        self._scale = 1.0 / torque_limits()
+        self._scale = 1.0 / env_drive(env).action_scale
         self._q0: np.ndarray | None = None
         self._n = 1
 

@@ -74,6 +74,7 @@ class BipedViews:
         "data",
         "ctrl",
         "actuator_force",
+        "actuator_velocity",
         "qvel",
         "obs",
         "sensordata",
@@ -91,6 +92,7 @@ class BipedViews:
         self.data = data
         self.ctrl = data.ctrl
         self.actuator_force = data.actuator_force
+        self.actuator_velocity = data.actuator_velocity
         self.qvel = data.qvel
         self.obs = data.sensordata[: C.OBS_SENSOR_DIM]
         self.sensordata = data.sensordata

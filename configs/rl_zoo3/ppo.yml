@@ -22,7 +22,7 @@ BipedSlopeResidual-v0:
   policy_kwargs: "dict(net_arch=dict(pi=[64, 64], vf=[64, 64]), activation_fn=nn.Tanh, log_std_init=-2.0, ortho_init=True)"
   env_kwargs:
     base_policy: cop
-    residual_scale: 0.5
+    residual_scale: 0.12             # half the peak torque at stall (0.5 tau_peak / G, 24 V drive)
   normalize: "{'norm_obs': True, 'norm_reward': True, 'clip_obs': 10.0, 'clip_reward': 10.0}"
   env_wrapper:
     - biped_slope_env.wrappers.curriculum.SlopeCurriculum:

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from biped_slope_env import BipedSlopeEnv
-from biped_slope_env.control.balance import TORQUE_LIMITS, CoPBalanceController, load_cell_sides
+from biped_slope_env.control.balance import ACTION_SCALE, CoPBalanceController, load_cell_sides
 from biped_slope_env.control.five_link import FiveLinkModel
 from biped_slope_env.control.law import CoPGains, cop_lateral, theta_from_encoders
 from biped_slope_env.control.stability import stationary_state
@@ -57,14 +57,22 @@ def test_motor_terms_of_the_model_are_the_simulators():
     """One source of truth: armature and damping of the analytic model are the compiled MJCF's."""
     m = mujoco.MjModel.from_xml_path(C.SCENE_XML)
     p = robot_params()
-    for joint, arm, damp in [
-        ("hip_roll_L", p.armature_hip, p.damping_hip),
-        ("hip_roll_R", p.armature_hip, p.damping_hip),
-        ("ankle_roll_L", p.armature_ankle_roll, p.damping_ankle_roll),
-        ("ankle_pitch_R", p.armature_ankle_pitch, p.damping_ankle_pitch),
+    for joint, arm in [
+        ("hip_roll_L", p.armature_hip),
+        ("hip_roll_R", p.armature_hip),
+        ("ankle_roll_L", p.armature_ankle_roll),
+        ("ankle_pitch_R", p.armature_ankle_pitch),
     ]:
         dof = m.joint(joint).dofadr[0]
-        assert m.dof_armature[dof] == pytest.approx(arm) and m.dof_damping[dof] == pytest.approx(damp)
+        assert m.dof_armature[dof] == pytest.approx(arm) and m.dof_damping[dof] == 0.0
+    # The damping is the actuators' velocity bias; a hip motor's axis moves two joints, each sees half.
+    for actuator, damp, share in [
+        ("hip_sway", p.damping_hip, 0.5),
+        ("hip_differential", p.damping_hip, 0.5),
+        ("ankle_roll_L", p.damping_ankle_roll, 1.0),
+        ("ankle_pitch_R", p.damping_ankle_pitch, 1.0),
+    ]:
+        assert -share * m.actuator(actuator).biasprm[2] == pytest.approx(damp)
     assert p.d_F == pytest.approx(-m.body(C.FOOT_L).ipos[2])
 
 
@@ -81,7 +89,7 @@ def test_jacobian_matches_the_simulated_closed_chain(model5):
             tau = 20.0 * (q0 - q) - 0.2 * dq  # sagittal hold
             tau[1] = 40.0 * (s_target - q[1]) - 0.5 * dq[1]
             tau[3] = tau[5] = 0.0  # ankle rolls limp: the chain closes through the feet
-            obs, *_ = env.step(np.clip(tau / TORQUE_LIMITS, -1, 1))
+            obs, *_ = env.step(np.clip(tau / ACTION_SCALE, -1, 1))
         q = obs[C.OBS_ENCODER_POS]
         thetas.append(theta_from_encoders(q[1], q[3], q[5]))
         mid = 0.5 * (env.data.body(C.FOOT_L).xpos + env.data.body(C.FOOT_R).xpos)
@@ -152,7 +160,7 @@ def test_cop_response_to_a_torque_matches_the_model(model5, tau_phi):
     # Frontal motor torques of eq. (4) for the parallelogram J = [-1, -1, 1, 1]: sway tau/2, rolls -tau/4.
     ctrl = np.zeros(6)
     ctrl[1], ctrl[3], ctrl[5] = 0.5 * tau_phi, -0.25 * tau_phi, -0.25 * tau_phi
-    d.ctrl[:] = ctrl / TORQUE_LIMITS
+    d.ctrl[:] = ctrl / ACTION_SCALE  # the torque as the default drive's action
     P0 = _contact_cop(m, d, np.eye(3))
     for _ in range(30):
         mujoco.mj_step(m, d)

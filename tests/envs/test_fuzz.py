@@ -111,6 +111,7 @@ def test_fuzz_reset_options(opts, seed):
 
 kwarg_values = st.one_of(
     floats,
+    st.sampled_from(["voltage", "current", "Current", ""]),
     st.integers(-5, 50),
     st.tuples(floats, floats),
     st.tuples(st.integers(-40, 40), st.integers(-40, 40)),
@@ -130,6 +131,8 @@ kwarg_names = st.sampled_from(
         "max_tilt_deg",
         "min_height",
         "reset_noise_scale",
+        "drive",
+        "supply_voltage",
     ]
 )
 

@@ -87,11 +87,12 @@ class _Sine:
     def predict(self, obs, state=None, episode_start=None, deterministic=True):
         self.t += 1
         hold, _ = self.hold.predict(obs, episode_start=[self.t == 1])
-        return hold + 0.25 * np.sin(0.2 * self.t + np.arange(6)), state
+        return hold + 0.06 * np.sin(0.2 * self.t + np.arange(6)), state
 
 
 def test_work_matches_a_fine_integration_of_actuator_power():
-    """Per-step tau * dq summed over control steps vs sum of qfrc_actuator . qvel * dt over 1 ms steps."""
+    """The meter's per-control-step work of each drive (positive, and absolute) vs the actuator power
+    F v summed over the 1 ms physics steps of the same trajectory, drive by drive and step by step."""
     env = gym.make("BipedSlope-v0", max_episode_steps=10**6)
     env.reset(seed=1, options={"slope_deg": 0.0, "cross_slope_deg": 0.0})
     meter = EpisodeMeter(env)
@@ -99,21 +100,25 @@ def test_work_matches_a_fine_integration_of_actuator_power():
     ref = gym.make("BipedSlope-v0").unwrapped
     ref.reset(seed=1, options={"slope_deg": 0.0, "cross_slope_deg": 0.0})
     m, d = ref.model, ref.data
-    pi, fine = _Sine(), 0.0
+    A_vel = actuator_coordinate_matrix(m, velocity=True)
+    pi, fine_pos, fine_abs = _Sine(), 0.0, 0.0
     obs = ref._get_obs()
     for _ in range(150):
         a, _ = pi.predict(obs)
         obs, _, term, _, info = env.step(a)
         meter.step(info)
         d.ctrl[:] = np.clip(a, -1, 1)
+        w = np.zeros(m.nu)
         for _ in range(ref.frame_skip):
-            v0 = d.qvel.copy()
+            v0 = A_vel @ d.qvel
             mujoco.mj_step(m, d)
-            fine += float(d.qfrc_actuator @ (0.5 * (v0 + d.qvel))) * m.opt.timestep
+            w += d.actuator_force * 0.5 * (v0 + A_vel @ d.qvel) * m.opt.timestep
+        fine_pos += float(np.maximum(w, 0.0).sum())
+        fine_abs += float(np.abs(w).sum())
         assert not term
-    net = 2 * meter.work_pos - meter.work_abs  # positive minus negative work
-    assert meter.work_abs > 0.05  # the test moves the joints a lot
-    assert net == pytest.approx(fine, rel=0.02, abs=2e-3)
+    assert meter.work_abs > 0.2  # the test moves the joints a lot
+    assert meter.work_pos == pytest.approx(fine_pos, rel=0.03)
+    assert meter.work_abs == pytest.approx(fine_abs, rel=0.03)
     env.close()
 
 
@@ -141,9 +146,12 @@ def test_saturation_fall_and_heading():
 
     rec = run_episode(env, Full(), 0.0, 0.0, seed=0, steps=400, success_distance=0.0)
     assert rec["saturation_fraction"] == 1.0
-    # Every drive at its peak torque all along: RMS 1 of the peak, twice the continuous rating; the
-    # windings heat up from ambient, the hottest being the one the env reports at the end.
-    np.testing.assert_allclose(rec["rms_torque_normalised"], np.ones(6), rtol=1e-9)
+    # Every drive at full voltage all along: at its current limit (the peak torque) wherever its joint
+    # is held or slow, below it only while it moves fast (the envelope's back-EMF: 7 rad/s at the
+    # hip); so RMS at most 1 of the peak, twice the continuous rating, and not far below. The windings
+    # heat up from ambient, the hottest being the one the env reports at the end.
+    rms = np.array(rec["rms_torque_normalised"])
+    assert (rms <= 1.0 + 1e-9).all() and (rms > 0.85).all()
     assert rec["rms_torque_over_continuous"] == pytest.approx(2.0)
     assert (
         rec["winding_temp_max_c"] == pytest.approx(max(rec["winding_temp_end_c"]))

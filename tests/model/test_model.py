@@ -70,12 +70,21 @@ def test_model_params_match_compiled_model(model):
     ],
 )
 def test_motor_model_matches_datasheet_derivation(model, drive, joints, actuator, share):
+    """The MJCF is the default drive (24 V, voltage mode) of model/motor.py: armature on the joints,
+    the envelope clip(G u - b omega, +-tau_peak) in the actuator, no joint damping."""
     for j in joints:
         dof = model.joint(j).dofadr[0]
         assert model.dof_armature[dof] == pytest.approx(share * drive.armature, rel=1e-4)
-        assert model.dof_damping[dof] == pytest.approx(share * drive.damping, rel=1e-4)
-    assert model.actuator(actuator).gear[0] == pytest.approx(drive.torque_limit, rel=1e-4)
-    assert tuple(model.actuator(actuator).ctrlrange) == (-1.0, 1.0)
+        assert model.dof_damping[dof] == 0.0
+        assert model.dof_frictionloss[dof] == 0.0
+    a = model.actuator(actuator)
+    assert a.gear[0] == 1.0  # the actuator force is the joint-side torque [N m]
+    assert a.gainprm[0] == pytest.approx(drive.stall_torque(24.0), rel=1e-6)
+    assert a.biastype == mujoco.mjtBias.mjBIAS_AFFINE
+    assert tuple(a.biasprm[:3]) == pytest.approx((0.0, 0.0, -drive.damping), rel=1e-6)
+    assert a.forcelimited and tuple(a.forcerange) == pytest.approx((-drive.torque_limit, drive.torque_limit))
+    assert tuple(a.ctrlrange) == (-1.0, 1.0)
+    np.testing.assert_allclose(motor.Drive().stall_torque[C.ACTUATORS.index(actuator)], a.gainprm[0], rtol=1e-6)
 
 
 def test_drive_parameters_rejects_unknown_gear():

@@ -100,7 +100,7 @@ def test_env_reports_winding_temperatures_from_the_drive_currents():
     env = BipedSlopeEnv(ambient_temp_c=20.0)
     _, info = env.reset(seed=0)
     np.testing.assert_array_equal(info["winding_temp_c"], np.full(6, 20.0))
-    action = np.array([1.0, -0.5, 0.0, 0.0, 0.0, 0.0])
+    action = np.array([0.2, -0.1, 0.0, 0.0, 0.0, 0.0])  # below the current limit: 3.8 and 1.9 N m at rest
     model = WindingThermalModel(6, env.dt, ThermalParameters(ambient=20.0))
     for _ in range(50):
         _, _, term, trunc, info = env.step(action)
@@ -110,7 +110,9 @@ def test_env_reports_winding_temperatures_from_the_drive_currents():
             break
     np.testing.assert_allclose(info["winding_temp_c"], want, rtol=1e-12)
     w = info["winding_temp_c"]
-    assert w[0] > w[1] > 20.0 and w[2] == 20.0
+    # An idle drive (u = 0: its winding shorted through the driver) still carries the back-EMF's current
+    # while its joint moves, a little of it.
+    assert w[0] > w[1] > 20.0 and 20.0 <= w[2] < 20.05
     _, info = env.reset(seed=0)  # every episode starts at ambient
     np.testing.assert_array_equal(info["winding_temp_c"], np.full(6, 20.0))
 

@@ -262,7 +262,7 @@ def test_double_support_frontal_torques_are_the_papers_law(env):
         expected = (tau_joint[2] - tau_joint[1], -tau_joint[3], tau_joint[0])  # sway, roll L, roll R
         np.testing.assert_allclose([tau[1], tau[3], tau[5]], expected, rtol=1e-9, atol=1e-12)
         assert gait.tau_cop_frontal == pytest.approx(law.state.tau_cop, abs=1e-15)
-        obs, *_ = env.step(np.clip(np.array(tau) / biped_slope_env.control.TORQUE_LIMITS, -1, 1))
+        obs, *_ = env.step(np.clip(np.array(tau) / biped_slope_env.control.ACTION_SCALE, -1, 1))
 
 
 def test_phase_sequence_and_features(env):

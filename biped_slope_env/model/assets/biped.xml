@@ -31,16 +31,22 @@
   The tendon coefficients are +-0.5, so a tendon's length is the motor-axis angle and its force the
   motor-axis torque.
 
-  Motors: maxon RE25 with 111:1 (hip), 28:1 (ankle pitch) and 66:1 (ankle roll) gearheads; the
-  numbers below are derived in biped_slope_env/motor.py from the RE25 data sheet (k_t 23.5 mNm/A,
-  R 2.32 ohm, J_rotor 10.7 gcm^2, T_cont 28.8 mNm, I_0 31.9 mA at 9660 rpm; gearhead efficiency 0.70
-  for 3 stages, 0.75 for 2 stages; peak torque 2 x continuous):
-    axis          torque limit   armature (J N^2)   damping ((k_t^2/R + k_t I_0/w_0) N^2)
-    hip (motor)   4.4755 N m     0.013183 kg m^2    2.9420 N m s/rad
-    ankle pitch   1.2096 N m     0.00083888         0.18720
-    ankle roll    2.6611 N m     0.0046609          1.0401
-  A hip motor's armature and damping act on its motor axis, which moves both coupled joints, so each
-  of the two joints carries half of them.
+  Motors: maxon RE25 (24 V winding 118752) with 111:1 (hip), 28:1 (ankle pitch) and 66:1 (ankle roll)
+  gearheads, on voltage-mode drivers with a current limit (the default drive of
+  biped_slope_env/model/motor.py, which derives every number below from the RE25 data sheet: k_t 23.5
+  mNm/A, R 2.32 ohm, J_rotor 10.7 gcm^2, T_cont 28.8 mNm, I_0 31.9 mA at 9660 rpm; gearhead efficiency
+  eta 0.70 for 3 stages, 0.75 for 2 stages; peak current 2 x continuous; supply 24 V). Each actuator is
+  the data sheet's torque-speed envelope, tau = clip(G u - b omega, +-tau_peak), u in [-1, 1] the
+  normalised terminal voltage: a <general> actuator of gear 1 (its force is the joint-side torque in N m),
+  gain G, an affine velocity bias -b, and forcerange +-tau_peak, which MuJoCo applies after the bias:
+    axis          G = eta N k_t V/R   b = eta N^2 (k_t^2/R + k_t I_0/w_0)   tau_peak   armature (J N^2)
+    hip (motor)   18.889 N m          2.0594 N m s/rad                      4.4755     0.013183 kg m^2
+    ankle pitch    5.1052             0.14040                               1.2096     0.00083888
+    ankle roll    11.231              0.72809                               2.6611     0.0046609
+  The joints carry no damping of their own: the back-EMF damping is the actuators' bias. A hip motor's
+  armature acts on its motor axis, which moves both coupled joints, so each of the two joints carries
+  half of it. The env's drive="current" and supply_voltage arguments rewrite these actuators at
+  construction (motor.Drive).
 
   Sensors as on the robot (Section 4.1): the six motor encoders (angle and velocity), eight load cells
   (the normal force under each sole corner: a touch sensor over a contact pad), and an IMU on the hip
@@ -58,18 +64,21 @@
       <joint limited="true"/>
       <equality solref="0.004 1"/>
       <default class="hip">
-        <joint armature="0.006591735" damping="1.471003" range="-0.6 0.6"/>
+        <joint armature="0.006591735" range="-0.6 0.6"/>
       </default>
       <default class="ankle_pitch">
-        <joint armature="0.00083888" damping="0.1872034" range="-0.8 0.8"/>
-        <motor gear="1.2096" ctrlrange="-1 1"/>
+        <joint armature="0.00083888" range="-0.8 0.8"/>
+        <general ctrlrange="-1 1" gainprm="5.1051724" biastype="affine" biasprm="0 0 -0.14040255"
+                 forcerange="-1.2096 1.2096"/>
       </default>
       <default class="ankle_roll">
-        <joint armature="0.00466092" damping="1.040125" range="-0.8 0.8"/>
-        <motor gear="2.66112" ctrlrange="-1 1"/>
+        <joint armature="0.00466092" range="-0.8 0.8"/>
+        <general ctrlrange="-1 1" gainprm="11.231379" biastype="affine" biasprm="0 0 -0.72808753"
+                 forcerange="-2.66112 2.66112"/>
       </default>
       <default class="hip_motor">
-        <motor gear="4.47552" ctrlrange="-1 1"/>
+        <general ctrlrange="-1 1" gainprm="18.889138" biastype="affine" biasprm="0 0 -2.0594046"
+                 forcerange="-4.47552 4.47552"/>
       </default>
       <default class="visual">
         <geom contype="0" conaffinity="0" group="2"/>
@@ -176,17 +185,16 @@
   </equality>
 
   <actuator>
-    <motor name="hip_differential" class="hip_motor" tendon="hip_differential"/>
-    <motor name="hip_sway" class="hip_motor" tendon="hip_sway"/>
-    <motor name="ankle_pitch_L" class="ankle_pitch" joint="ankle_pitch_L"/>
-    <motor name="ankle_roll_L" class="ankle_roll" joint="ankle_roll_L"/>
-    <motor name="ankle_pitch_R" class="ankle_pitch" joint="ankle_pitch_R"/>
-    <motor name="ankle_roll_R" class="ankle_roll" joint="ankle_roll_R"/>
+    <general name="hip_differential" class="hip_motor" tendon="hip_differential"/>
+    <general name="hip_sway" class="hip_motor" tendon="hip_sway"/>
+    <general name="ankle_pitch_L" class="ankle_pitch" joint="ankle_pitch_L"/>
+    <general name="ankle_roll_L" class="ankle_roll" joint="ankle_roll_L"/>
+    <general name="ankle_pitch_R" class="ankle_pitch" joint="ankle_pitch_R"/>
+    <general name="ankle_roll_R" class="ankle_roll" joint="ankle_roll_R"/>
   </actuator>
 
   <sensor>
-    <!-- Encoders read the motor axes (joint side of the gears): the two hip tendons and the ankles.
-         (actuatorpos would read gear x angle, since a motor's gear here is its torque limit.) -->
+    <!-- Encoders read the motor axes (joint side of the gears): the two hip tendons and the ankles. -->
     <tendonpos name="enc_hip_differential" tendon="hip_differential"/>
     <tendonpos name="enc_hip_sway" tendon="hip_sway"/>
     <jointpos name="enc_ankle_pitch_L" joint="ankle_pitch_L"/>
