@@ -375,6 +375,24 @@ def build_parser() -> argparse.ArgumentParser:
     _add_sharding(p, workers=2)
     p.set_defaults(func=job("biped_slope_env.experiments.envelope:envelope"))
 
+    p = sub.add_parser(
+        "drives", help="the drives' torque-speed envelope, top speeds and walking on each drive"
+    )
+    p.add_argument("--seconds", type=float, default=20.0, help="length of each walk [s]")
+    p.add_argument("--out", default=None, help="folder (default: a fresh runs/drives/<time>)")
+    p.set_defaults(func=job("biped_slope_env.experiments.drives:drives"))
+
+    p = sub.add_parser(
+        "gait-search", help="the fastest GaitConfig that never falls on the grid and keeps its motors cool"
+    )
+    p.add_argument("--candidates", dest="candidates_n", type=int, default=40, help="random GaitConfigs")
+    p.add_argument("--seeds", type=int, default=2, help="screening episodes per grid cell")
+    p.add_argument("--finalists", type=int, default=3, help="the best screened, checked in order")
+    p.add_argument("--seed", type=int, default=0, help="seed of the candidates' draw")
+    p.add_argument("--workers", type=int, default=2, help="local worker processes")
+    p.add_argument("--out", default=None, help="folder (default: a fresh runs/gait_search/<time>)")
+    p.set_defaults(func=job("biped_slope_env.experiments.gait_search:gait_search"))
+
     p = sub.add_parser("hard", help="every policy in the cells just past the analytic gait's envelope")
     p.add_argument("--full", action="store_true", help="30 episodes x 60 s per cell (default 10 x 20 s)")
     p.add_argument(

@@ -192,6 +192,10 @@ class GaitConfig:
         return self.t_shift + self.t_clear + self.t_swing
 
 
+# Named gaits. "paper": the default GaitConfig; the policy "cop" walks it.
+GAITS: dict[str, GaitConfig] = {"paper": GaitConfig()}
+
+
 @dataclass(frozen=True)
 class JointPD:
     """A PD on one coordinate: K_p [N m/rad], K_d [N m s/rad]."""

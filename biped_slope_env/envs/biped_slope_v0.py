@@ -22,6 +22,7 @@ from biped_slope_env.randomization import (
     SensorPipeline,
     sample,
 )
+from biped_slope_env.sim import drive as drive_sim
 from biped_slope_env.sim.accessors import BipedIndex, cop_xy, dot3, slope_rotation
 from biped_slope_env.sim.ramps import RampFloor, ramps_model
 from biped_slope_env.terrain import (
@@ -416,7 +417,7 @@ class BipedSlopeEnv(MujocoEnv, utils.EzPickle):
         self._com0_list = [0.0, 0.0, 0.0]
         self._distance = 0.0
         self._warnings = 0
-        self._apply_drive()
+        drive_sim.apply_drive(self.model, self.drive)  # the MJCF's actuators are the default drive
         self._bind_views()
         # Winding temperatures (motor.WindingThermalModel): current = actuator force / (N eta k_t), the
         # actuator force being the joint-side torque (gear 1; a randomised motor strength s scales the
@@ -807,38 +808,10 @@ class BipedSlopeEnv(MujocoEnv, utils.EzPickle):
             self._views.ctrl[:] = ctrl
         if self._perturbed:
             self._perturb(ctrl)
-        if self._current_drive:
-            self._step_current_drive(n_frames)
+        if self._current_drive:  # the supply's voltage limit at every physics step (sim.drive)
+            drive_sim.step(self.model, self.data, self.drive, n_frames)
             return
         mujoco.mj_step(self.model, self.data, nstep=n_frames)
-
-    def _step_current_drive(self, n_frames: int) -> None:
-        """drive="current": the supply's voltage limit on the current command, at every physics step
-        (motor.Drive.command_limits of the axis speeds), the command itself held over the control step."""
-        views, m, d = self._views, self.model, self.data
-        u = views.ctrl.tolist()
-        for _ in range(n_frames):
-            lo, hi = self.drive.command_limits(views.actuator_velocity.tolist())
-            views.ctrl[:] = [min(max(a, l), h) for a, l, h in zip(u, lo, hi, strict=True)]
-            mujoco.mj_step(m, d)
-        views.ctrl[:] = u
-
-    def _apply_drive(self) -> None:
-        """The MJCF's actuators are the default drive (24 V, voltage mode); another ``drive`` or
-        ``supply_voltage`` rewrites them: gain, velocity bias and, for the current drive, the motors'
-        Coulomb friction on their axes (the hip motors' on their tendons)."""
-        dr = self.drive
-        if dr.mode == motor.DEFAULT_DRIVE and dr.supply_voltage == motor.SUPPLY_VOLTAGE:
-            return
-        m = self.model
-        m.actuator_gainprm[:, 0] = dr.action_scale
-        m.actuator_biasprm[:, 2] = -dr.damping
-        for i in range(m.nu):
-            target = int(m.actuator_trnid[i, 0])
-            if m.actuator_trntype[i] == mujoco.mjtTrn.mjTRN_TENDON:
-                m.tendon_frictionloss[target] = dr.friction[i]
-            else:
-                m.dof_frictionloss[m.jnt_dofadr[target]] = dr.friction[i]
 
     def _check(self, sensors: list[float], xpos: list[float]) -> tuple[str | None, str | None]:
         """After a step: update the distance; return (termination_reason, truncation_reason).

@@ -11,10 +11,10 @@ Cost of transport (mechanical, positive work only): ``CoT = W+ / (m g d)`` with 
 control steps and the six drives, of the drive's work ``W_i`` at its output over the step (where the
 drive is within its current limit, its torque ``G u - b v`` integrated with the speed linear over the
 step; at the limit, the torque times the change ``dq_i`` of its motor-axis coordinate, the encoder
-angle: a joint, or a hip tendon), counted where positive; ``m`` the robot's mass, ``g`` gravity and ``d`` the distance walked along
-the slope. Negative work (braking) is not credited; ``cost_of_transport_abs`` counts it as positive.
-The CoT is undefined (null) below 1 cm of progress. It is the work at the output shafts, not the
-electrical energy (no winding losses).
+angle: a joint, or a hip tendon), counted where positive; ``m`` the robot's mass, ``g`` gravity and
+``d`` the distance walked along the slope. Negative work (braking) is not credited;
+``cost_of_transport_abs`` counts it as positive. The CoT is undefined (null) below 1 cm of progress. It
+is the work at the output shafts, not the electrical energy (no winding losses).
 
 Thermal load: the hottest winding over the episode (the env's two-node RE25 model, from ambient at
 reset) and, per drive, the RMS of its torque over its peak torque; ``rms_torque_over_continuous`` is
@@ -66,8 +66,8 @@ DEFINITIONS = {
     "cop_margin_p05_m": "its 5th percentile over the steps with load [m] (0 = the CoP on an edge: the "
     "foot about to tip)",
     "positive_work_j": "mechanical positive work of the six drives at their output shafts: per control "
-    "step and actuator W = tau * dq (tau constant over the step, dq the change of the motor-axis "
-    "coordinate), summed over max(W, 0) [J]",
+    "step and actuator W = int tau dq (tau = G u - b v within the current limit, v linear over the step; "
+    "at the limit tau dq, dq the change of the motor-axis coordinate), summed over max(W, 0) [J]",
     "cost_of_transport": "positive_work_j / (m g distance_m), m the robot's mass; null when distance_m < "
     "0.01 m (dimensionless)",
     "cost_of_transport_abs": "the same with |W| (positive and negative work) instead of max(W, 0)",

@@ -84,7 +84,8 @@ def test_motor_model_matches_datasheet_derivation(model, drive, joints, actuator
     assert tuple(a.biasprm[:3]) == pytest.approx((0.0, 0.0, -drive.damping), rel=1e-6)
     assert a.forcelimited and tuple(a.forcerange) == pytest.approx((-drive.torque_limit, drive.torque_limit))
     assert tuple(a.ctrlrange) == (-1.0, 1.0)
-    np.testing.assert_allclose(motor.Drive().stall_torque[C.ACTUATORS.index(actuator)], a.gainprm[0], rtol=1e-6)
+    g_default = motor.Drive().stall_torque[C.ACTUATORS.index(actuator)]
+    np.testing.assert_allclose(g_default, a.gainprm[0], rtol=1e-6)
 
 
 def test_drive_parameters_rejects_unknown_gear():

@@ -1,0 +1,153 @@
+"""``biped-slope drives``: what the drives can do, by the data sheet and in the simulator.
+
+    biped-slope drives [--out DIR] [--seconds 20]
+
+For each drive model (``voltage``, the default, and ``current``; ``biped_slope_env.model.motor``) and
+each axis: the stall torque G at 24 V, the back-EMF damping b, the peak torque (the current limit),
+the speed up to which full command keeps the peak torque, ``(G - tau_peak) / b``, the no-load speed
+``G / b``, and the top speed measured under full command with no load (``sim.drive.no_load_rig``:
+the hip structure fixed in the air, no gravity, contacts or joint limits). Then the analytic gait
+(``CoPWalkingPolicy``, and the fastest hand-tuned ``GaitConfig``, ``cop_fast``) walking on 0° and ±5°
+on each drive: its speed, the peak speed of every axis, and the share of steps with a drive at its
+current limit. Writes ``drives.json`` and ``drives.md``.
+"""
+
+from __future__ import annotations
+
+import json
+from collections.abc import Sequence
+from pathlib import Path
+from typing import Any
+
+import gymnasium as gym
+import numpy as np
+
+from biped_slope_env.control.gait import GAITS
+from biped_slope_env.errors import UsageError
+from biped_slope_env.eval.report import command_line, versions
+from biped_slope_env.eval.runner import NO_TIME_LIMIT
+from biped_slope_env.model import constants as C
+from biped_slope_env.model import motor
+from biped_slope_env.outputs import output_folder
+from biped_slope_env.sim import drive as drive_sim
+
+SLOPES = (-5.0, 0.0, 5.0)
+
+
+def axes_table(mode: str) -> list[dict[str, Any]]:
+    """Per actuator: the data sheet's figures of the drive and its measured no-load top speed."""
+    d = motor.Drive(mode)
+    rows = []
+    for i, name in enumerate(C.ACTUATORS):
+        rows.append(
+            {
+                "actuator": name,
+                "stall_torque_nm": float(d.stall_torque[i]),
+                "back_emf_damping_nms": float(d.back_emf_damping[i]),
+                "peak_torque_nm": float(d.torque_limits[i]),
+                "peak_torque_up_to_rad_s": float(
+                    (d.stall_torque[i] - d.torque_limits[i]) / d.back_emf_damping[i]
+                ),
+                "no_load_speed_rad_s": float(d.no_load_speed()[i]),
+                "measured_no_load_top_speed_rad_s": drive_sim.top_speed(d, i),
+            }
+        )
+    return rows
+
+
+def walk(mode: str, gait: str, slope: float, seconds: float) -> dict[str, Any]:
+    """One episode of the analytic gait ``gait`` (a name of ``GAITS``) on ``slope`` with drive ``mode``."""
+    from biped_slope_env.policies.cop_walking import CoPWalkingPolicy
+
+    env = gym.make("BipedSlope-v0", drive=mode, max_episode_steps=NO_TIME_LIMIT)
+    base = env.unwrapped
+    policy = CoPWalkingPolicy(env, gait=GAITS[gait])
+    obs, info = env.reset(seed=0, options={"slope_deg": slope})
+    peak = np.zeros(C.N_ACTUATORS)
+    limit = base.model.actuator_forcerange[:, 1] * (1.0 - 1e-9)
+    at_limit, steps, end = 0, int(round(seconds / base.dt)), "time_limit"
+    for k in range(steps):
+        action, _ = policy.predict(obs, episode_start=np.array([k == 0]))
+        obs, _, term, trunc, info = env.step(action)
+        peak = np.maximum(peak, np.abs(base.data.actuator_velocity))
+        at_limit += bool(np.any(np.abs(base.data.actuator_force) >= limit))
+        if term or trunc:
+            end = info["termination_reason"] or info["truncation_reason"]
+            break
+    env.close()
+    return {
+        "drive": mode,
+        "gait": gait,
+        "slope_deg": slope,
+        "end_reason": end,
+        "speed_mps": float(info["distance"]) / ((k + 1) * base.dt),
+        "peak_speed_rad_s": dict(zip(C.ACTUATORS, peak.tolist(), strict=True)),
+        "at_current_limit_fraction": at_limit / (k + 1),
+        "hottest_winding_c": float(np.max(info["winding_temp_c"])),
+    }
+
+
+def drives(out: str | Path | None = None, seconds: float = 20.0, argv: Sequence[str] | None = None) -> dict:
+    """The report (module docstring); returns it and writes ``drives.json`` and ``drives.md`` to ``out``."""
+    if not (isinstance(seconds, int | float) and 1.0 <= seconds <= 600.0):
+        raise UsageError(f"seconds must lie in [1, 600], got {seconds!r}")
+    folder = output_folder(out, "drives")
+    res = {
+        "meta": {"seconds": seconds, "command": command_line(argv), "versions": versions()},
+        "axes": {mode: axes_table(mode) for mode in motor.DRIVE_MODES},
+        "walking": [walk(m, g, s, seconds) for m in motor.DRIVE_MODES for g in GAITS for s in SLOPES],
+    }
+    (folder / "drives.json").write_text(json.dumps(res, indent=1) + "\n")
+    md = markdown(res)
+    (folder / "drives.md").write_text(md)
+    print(md)
+    print(f"wrote {folder}/drives.json, .md")
+    return res
+
+
+def markdown(res: dict[str, Any]) -> str:
+    lines = [
+        "# The drives: torque-speed envelope and top speeds",
+        "",
+        f"Command: `{res['meta']['command']}`",
+        "",
+        "Per axis, from the RE25 data sheet at 24 V (`biped_slope_env/model/motor.py`), and the top speed "
+        "measured under full command with no load (hip structure fixed in the air, no gravity, contacts or "
+        "joint limits; 3 s from rest). The voltage drive keeps its peak torque up to the knee speed and "
+        "stops at the no-load speed; the current drive has no back-EMF damping but the same supply limit.",
+        "",
+    ]
+    for mode, rows in res["axes"].items():
+        lines += [
+            f"**drive = {mode}**",
+            "",
+            "| axis | G at 24 V [N m] | b [N m s/rad] | peak [N m] | peak torque up to [rad/s] | "
+            "no-load speed [rad/s] | measured top speed [rad/s] |",
+            "|---|---|---|---|---|---|---|",
+        ]
+        for r in rows:
+            lines.append(
+                f"| {r['actuator']} | {r['stall_torque_nm']:.2f} | {r['back_emf_damping_nms']:.3f} | "
+                f"{r['peak_torque_nm']:.3f} | {r['peak_torque_up_to_rad_s']:.2f} | "
+                f"{r['no_load_speed_rad_s']:.2f} | {r['measured_no_load_top_speed_rad_s']:.2f} |"
+            )
+        lines.append("")
+    lines += [
+        f"Walking ({res['meta']['seconds']:g} s, seed 0): the speed, the peak speed of the hip "
+        "differential, the sway and the ankles, and the share of control steps with a drive at its current "
+        "limit.",
+        "",
+        "| drive | gait | slope | end | speed [cm/s] | peak hip diff. / sway / ankle pitch / ankle roll "
+        "[rad/s] | at current limit | hottest winding [°C] |",
+        "|---|---|---|---|---|---|---|---|",
+    ]
+    for w in res["walking"]:
+        p = w["peak_speed_rad_s"]
+        ap = max(p["ankle_pitch_L"], p["ankle_pitch_R"])
+        ar = max(p["ankle_roll_L"], p["ankle_roll_R"])
+        lines.append(
+            f"| {w['drive']} | {w['gait']} | {w['slope_deg']:+g}° | {w['end_reason']} | "
+            f"{100 * w['speed_mps']:.2f} | {p['hip_differential']:.2f} / {p['hip_sway']:.2f} / {ap:.2f} / "
+            f"{ar:.2f} | {100 * w['at_current_limit_fraction']:.0f} % | {w['hottest_winding_c']:.1f} |"
+        )
+    return "\n".join(lines) + "\n"
