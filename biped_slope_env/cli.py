@@ -223,7 +223,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument(
         "--policy",
         required=True,
-        help="cop (the CoP-feedback walking gait), hold, zero, or the folder of a model saved by train",
+        help="cop (the CoP-feedback walking gait), cop_fast (it with the fastest hand-tuned GaitConfig), "
+        "hold, zero, or the folder of a model saved by train",
     )
     p.add_argument("--slopes", type=float, nargs="+", default=[0.0], help="slopes along the walk [deg]")
     p.add_argument("--cross-slopes", type=float, nargs="+", default=[0.0], help="slopes across it [deg]")
@@ -487,7 +488,9 @@ def build_parser() -> argparse.ArgumentParser:
 
     p = sub.add_parser("video", help="film a policy walking on a slope from the side (MP4 or GIF, headless)")
     p.add_argument(
-        "--policy", default="cop", help="cop (the CoP-feedback gait), hold, zero, or a saved model folder"
+        "--policy",
+        default="cop",
+        help="cop (the CoP-feedback gait), cop_fast, hold, zero, or a saved model folder",
     )
     p.add_argument("--slope", type=float, default=5.0, help="slope along the walk [deg] (positive uphill)")
     p.add_argument(

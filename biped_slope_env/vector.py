@@ -11,8 +11,14 @@ seeded ``s`` with the same actions (``tests/vector/test_vector.py``).
 
 - :class:`ThreadedVecEnv`: SB3's ``DummyVecEnv`` (auto-reset with ``terminal_observation`` and
   ``TimeLimit.truncated`` in the info, seeding ``seed(s)`` -> env ``i`` gets ``s + i``, options,
-  ``get_attr``/``set_attr``/``env_method``; rewards in float64, as ``SubprocVecEnv`` gives them) whose
-  ``step`` runs the envs in the thread pool.
+  ``get_attr``/``set_attr``/``env_method``) whose ``step`` runs the envs in the thread pool. Where it
+  differs from ``DummyVecEnv``: the rewards are float64, the envs' own values, as ``SubprocVecEnv``
+  stacks them (``DummyVecEnv`` rounds them into a float32 buffer), so that a run on it is the same run
+  as on ``SubprocVecEnv``; a ``VecMonitor`` on top sums them into its float32 returns from float64, so
+  its episode returns can differ from ``DummyVecEnv``'s in the last digits, and
+  ``VecNormalize.get_original_reward()`` is float64. A wrong number of actions raises ``ValueError``
+  before any env steps (``DummyVecEnv`` raises ``IndexError`` for too few after stepping the first
+  envs, and drops extra ones).
 - :class:`BipedSlopeVecEnv`: a ``ThreadedVecEnv`` of ``BipedSlope-v0`` or ``BipedSlopeResidual-v0``.
 - :class:`ThreadedSyncVectorEnv`: Gymnasium's ``SyncVectorEnv`` (its autoreset modes) on the same
   threads; :func:`make_vector_env` is the ``vector_entry_point`` of both ids, so
@@ -21,6 +27,7 @@ seeded ``s`` with the same actions (``tests/vector/test_vector.py``).
 
 from __future__ import annotations
 
+import copy
 import functools
 import os
 from collections.abc import Callable, Sequence
@@ -121,6 +128,15 @@ class ThreadedVecEnv(DummyVecEnv):
     def n_threads(self) -> int:
         return self.threads.n_threads
 
+    def step_async(self, actions: np.ndarray) -> None:
+        n = len(actions) if hasattr(actions, "__len__") else None
+        if n != self.num_envs:
+            raise ValueError(
+                f"got {'no sequence of' if n is None else n} actions for {self.num_envs} envs: step needs "
+                f"one action per env, shape ({self.num_envs}, *{self.action_space.shape})"
+            )
+        self.actions = actions
+
     def step_wait(self) -> VecEnvStepReturn:
         envs, actions, infos = self.envs, self.actions, [{}] * self.num_envs
         rews, dones = self.buf_rews, self.buf_dones
@@ -205,7 +221,17 @@ class ThreadedSyncVectorEnv(SyncVectorEnv):
 
     def step(self, actions):
         mode = self.autoreset_mode
-        actions = list(iterate(self.action_space, actions))
+        try:
+            actions = list(iterate(self.action_space, actions))
+        except (TypeError, ValueError, IndexError, KeyError) as e:
+            raise ValueError(
+                f"actions do not fit the batched action space {self.action_space}: {e}"
+            ) from None
+        if len(actions) != self.num_envs:  # checked before any env steps
+            raise ValueError(
+                f"got {len(actions)} actions for {self.num_envs} envs: step needs one action per env "
+                f"(batched action space {self.action_space})"
+            )
         env_infos: list[dict[str, Any]] = [{}] * self.num_envs
         final: list[tuple[Any, dict[str, Any]] | None] = [None] * self.num_envs
         obs, rews, terms, truncs = self._env_obs, self._rewards, self._terminations, self._truncations
@@ -232,7 +258,7 @@ class ThreadedSyncVectorEnv(SyncVectorEnv):
         self._observations = concatenate(self.single_observation_space, obs, self._observations)
         self._autoreset_envs = np.logical_or(terms, truncs)
         return (
-            self._observations.copy() if self.copy else self._observations,
+            copy.deepcopy(self._observations) if self.copy else self._observations,  # as SyncVectorEnv
             np.copy(rews),
             np.copy(terms),
             np.copy(truncs),

@@ -601,7 +601,7 @@ class BipedSlopeEnv(MujocoEnv, utils.EzPickle):
             info["randomization"] = None if self._sample is None else self._sample.as_info()
             info["friction_insufficient"] = self._friction_insufficient
         if self._ramps:
-            info["profile"] = self._profile_info
+            info["profile"] = [p[:] for p in self._profile_info]  # a copy: no env state through an info
             info["segment"] = self._segment
         return info
 

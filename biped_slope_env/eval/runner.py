@@ -195,7 +195,7 @@ NO_TIME_LIMIT = 2**31 - 1
 
 
 def build_policy(spec: str, env_kwargs: dict[str, Any] | None = None) -> tuple[gym.Env, Any]:
-    """(env, policy) for a policy spec: "cop", "hold", "zero" or the path of a trained model.
+    """(env, policy) for a policy spec: "cop", "cop_fast", "hold", "zero" or the path of a trained model.
 
     ``env_kwargs`` (e.g. ``{"randomization": "default"}``) go to the env on top of its defaults (for
     a trained model: on top of the kwargs it was trained with, except that a model trained with
@@ -211,10 +211,11 @@ def build_policy_envs(spec: str, env_kwargs: dict[str, Any] | None, n: int) -> t
     env_kwargs = dict(env_kwargs or {})
     if spec in NAMED_POLICIES:
         envs = [gym.make("BipedSlope-v0", max_episode_steps=NO_TIME_LIMIT, **env_kwargs) for _ in range(n)]
-        if spec == "cop":
+        if spec in ("cop", "cop_fast"):
+            from biped_slope_env.control.gait import GAITS
             from biped_slope_env.policies.cop_walking import CoPWalkingPolicy
 
-            return envs, CoPWalkingPolicy(envs[0])
+            return envs, CoPWalkingPolicy(envs[0], gait=GAITS["paper" if spec == "cop" else "fast"])
         if spec == "hold":
             from biped_slope_env.policies.hold import HoldPolicy
 

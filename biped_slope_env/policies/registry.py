@@ -1,7 +1,8 @@
 """Policy names of the jobs: the analytic controllers and the shipped models, resolved to specs.
 
 A spec is what the episode runner builds a policy from (:func:`biped_slope_env.experiments.evaluate.
-build_policy`): ``"cop"``, ``"hold"``, ``"zero"``, or the folder of a saved model.
+build_policy`): ``"cop"``, ``"cop_fast"`` (the analytic gait with ``GAITS["fast"]``, the fastest
+hand-tuned GaitConfig), ``"hold"``, ``"zero"``, or the folder of a saved model.
 """
 
 from __future__ import annotations
@@ -14,8 +15,8 @@ from pathlib import Path
 from biped_slope_env.errors import UsageError
 from biped_slope_env.training.saved_policy import SavedPolicy
 
-NAMED_POLICIES = ("cop", "hold", "zero")  # the analytic controllers, built by name (no model folder)
-KNOWN = ("cop", "residual", "residual_rand", "scratch", "fast", "hold", "zero")
+NAMED_POLICIES = ("cop", "cop_fast", "hold", "zero")  # the analytic controllers, built by name
+KNOWN = ("cop", "cop_fast", "residual", "residual_rand", "scratch", "fast", "hold", "zero")
 RESIDUAL_RAND = "models/residual_rand"  # the residual trained with domain randomisation on
 FAST = "models/fast"  # the policy that reshapes the gait (BipedSlopeGait-v0)
 DEFAULT_POLICIES = "cop,residual,residual_rand,scratch,fast"
@@ -53,7 +54,7 @@ def resolve_policies(
             else:
                 use.append((name, "cop"))
             continue
-        if name in ("hold", "zero"):
+        if name in ("cop_fast", "hold", "zero"):
             use.append((name, name))
             continue
         folders = {"residual": residual, "residual_rand": RESIDUAL_RAND, "scratch": scratch, "fast": FAST}
