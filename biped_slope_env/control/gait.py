@@ -192,8 +192,23 @@ class GaitConfig:
         return self.t_shift + self.t_clear + self.t_swing
 
 
-# Named gaits. "paper": the default GaitConfig; the policy "cop" walks it.
-GAITS: dict[str, GaitConfig] = {"paper": GaitConfig()}
+# Named gaits. "paper": the default GaitConfig; the policy "cop" walks it. "fast": the fastest
+# GaitConfig that `biped-slope gait-search` found among 40 random ones (docs/results/gait_search/: no
+# fall on the benchmark's grid, every winding below 125 deg C over 10-minute walks on 0 and +10 deg;
+# 1.31x the paper gait's speed, geometric mean over the grid's cells): the policy "cop_fast", the
+# hand-tuned ceiling a learned gait has to beat. Its fields rounded to 4 digits.
+GAITS: dict[str, GaitConfig] = {
+    "paper": GaitConfig(),
+    "fast": GaitConfig(
+        step_angle=0.1223,
+        clearance=0.0157,
+        t_shift=0.7475,
+        t_lift=0.2951,
+        t_clear=0.1497,
+        t_swing=0.2909,
+        t_land=0.1674,
+    ),
+}
 
 
 @dataclass(frozen=True)

@@ -149,8 +149,8 @@ def run_episodes(
     row's first observation of an episode; an idle row's action is not used), then the running envs
     step, in ``n_threads`` threads (:class:`biped_slope_env.vector.EnvThreads`). Each episode is what
     :func:`run_episode` alone gives for its job (the env reset with the job's seed, the policy's row
-    restarted): bit for bit for a policy whose rows are independent (the analytic controllers), up to
-    the last bits of a batched matrix product for a network. Returns the records in job order.
+    restarted): bit for bit for a policy whose rows are independent (the analytic controllers, and a
+    saved network, whose forward pass runs on fixed blocks of rows). Returns the records in job order.
     """
     from biped_slope_env.vector import EnvThreads
 
@@ -350,8 +350,8 @@ def run_tasks(
     the episodes run in this process); the batches are sharded over ``workers`` on ``backend``
     (:func:`biped_slope_env.distributed.parallel_map`: "auto" = local processes, or Ray with an address).
     Each episode depends only on its task (the env is reset with the seed, the policy's row with
-    ``episode_start``), so the records do not depend on the backend, the number of workers or (but for
-    the last bits of a network's batched forward pass) the batch. Returned in task order.
+    ``episode_start``), so the records do not depend on the backend, the number of workers or the
+    batch (``SavedPolicy.predict`` runs a network on fixed blocks of rows). Returned in task order.
     """
     from tqdm.auto import tqdm
 

@@ -30,8 +30,8 @@ side in one process (:func:`biped_slope_env.eval.runner.run_episodes`: one batch
 control step, the physics in threads), and the batches are sharded over ``--workers``: local processes
 by default, Ray tasks with ``--backend ray`` or an ``--address`` / ``RAY_ADDRESS``
 (:mod:`biped_slope_env.eval.distributed`); the records
-are the same on every backend and, for the analytic controllers, bit for bit those of one episode at a
-time (a network's batched forward pass may differ in the last bits).
+are the same on every backend and bit for bit those of one episode at a time (a saved network runs on
+fixed blocks of rows, ``SavedPolicy.predict``, so its rounding does not depend on the batch).
 
 The layers below: :mod:`biped_slope_env.eval` (runner, metrics, statistics, checks, reports). The names
 that lived here before are re-exported for one release.

@@ -73,7 +73,7 @@ CELLS = (
 )
 QUICK = {"episodes": 10, "seconds": 20.0}
 FULL = {"episodes": 30, "seconds": 60.0}
-DEFAULT_POLICIES = "cop,residual,residual_rand,fast"
+DEFAULT_POLICIES = "cop,cop_fast,residual,residual_rand,fast"
 
 
 def run_section(

@@ -146,7 +146,7 @@ class PhaseTrigger:
 def phase_source(spec: str) -> str:
     """Where a policy's gait phase is read: "policy" (cop), "env" (a residual on the walking gait), or
     "cop_clock" (no gait phase: pushed when the cop gait would be in the phase)."""
-    if spec == "cop":
+    if spec in ("cop", "cop_fast"):
         return "policy"
     if spec in ("hold", "zero"):
         return "cop_clock"

@@ -19,7 +19,7 @@ NAMED_POLICIES = ("cop", "cop_fast", "hold", "zero")  # the analytic controllers
 KNOWN = ("cop", "cop_fast", "residual", "residual_rand", "scratch", "fast", "hold", "zero")
 RESIDUAL_RAND = "models/residual_rand"  # the residual trained with domain randomisation on
 FAST = "models/fast"  # the policy that reshapes the gait (BipedSlopeGait-v0)
-DEFAULT_POLICIES = "cop,residual,residual_rand,scratch,fast"
+DEFAULT_POLICIES = "cop,cop_fast,residual,residual_rand,scratch,fast"
 # The other training seeds of a shipped model's config (its own folder first): the benchmark reports
 # the policy across them (rliable's IQM) beside the shipped seed.
 SEED_MODELS = {"fast": (FAST, "models/fast_seeds/seed1", "models/fast_seeds/seed2")}

@@ -26,6 +26,9 @@ from biped_slope_env.training.checkpoint import latest_checkpoint
 MODEL_FILE = "model.zip"
 VECNORMALIZE_FILE = "vecnormalize.pkl"
 META_FILE = "meta.json"
+# Rows per forward pass of a saved policy: every batch is cut (and padded) into blocks of this size, so
+# an episode's actions are bitwise the same alone, in any batch and on any number of workers.
+PREDICT_BLOCK = 8
 
 
 class ModelFileError(UsageError):
@@ -110,7 +113,25 @@ class SavedPolicy:
         return gym.make(self.env_id, **{**self.env_kwargs, **overrides})
 
     def predict(self, observation, state=None, episode_start=None, deterministic: bool = True):
+        """The action of one observation ``(obs_dim,)`` or of each row of ``(n, obs_dim)``.
+
+        A row's action does not depend on how rows are batched: the network runs on blocks of exactly
+        :data:`PREDICT_BLOCK` rows (zero rows pad the last), since a batched matrix product rounds
+        differently for different batch sizes (a lone episode and the same episode in a batch of 8
+        would otherwise part in the last bits, and walking amplifies that). The policy keeps no state
+        (an MLP): ``state`` and ``episode_start`` pass through."""
         obs = np.asarray(observation, dtype=np.float64)
         if self.vec_normalize is not None and self.vec_normalize.norm_obs:
             obs = self.vec_normalize.normalize_obs(obs)
-        return self.model.predict(obs, state=state, episode_start=episode_start, deterministic=deterministic)
+        rows = np.atleast_2d(obs)
+        n = rows.shape[0]
+        pad = -n % PREDICT_BLOCK
+        if pad:
+            rows = np.concatenate([rows, np.zeros((pad, *rows.shape[1:]), dtype=rows.dtype)])
+        actions = np.concatenate(
+            [
+                self.model.predict(rows[i : i + PREDICT_BLOCK], deterministic=deterministic)[0]
+                for i in range(0, len(rows), PREDICT_BLOCK)
+            ]
+        )[:n]
+        return (actions[0] if obs.ndim == 1 else actions), state

@@ -1,5 +1,5 @@
 env_id: BipedSlopeResidual-v0
-env_kwargs: {base_policy: cop, residual_scale: 0.5}
+env_kwargs: {base_policy: cop, residual_scale: 0.12}
 max_episode_steps: 2000
 policy: MlpPolicy
 policy_kwargs:
@@ -15,7 +15,7 @@ hyperparameters: {learning_rate: 0.0003, n_steps: 512, batch_size: 256, n_epochs
   vf_coef: 0.5, max_grad_norm: 0.5, target_kl: null}
 normalize: {norm_obs: true, norm_reward: true, clip_obs: 10.0, clip_reward: 10.0}
 n_envs: 8
-vec_env: subproc
+vec_env: threaded
 n_timesteps: 1000000
 seed: 0
 checkpoint_freq: 100000
