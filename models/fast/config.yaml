@@ -1,5 +1,5 @@
 env_id: BipedSlopeGait-v0
-env_kwargs: {residual_scale: 0.5, rate_max: 2.5, ctrl_cost_weight: 0.05}
+env_kwargs: {residual_scale: 0.12, rate_max: 2.5, ctrl_cost_weight: 0.05}
 max_episode_steps: 2000
 policy: MlpPolicy
 policy_kwargs:
