@@ -62,13 +62,13 @@ class Cell:
 # episodes: with the default seeds the quick run repeats the envelope's episodes there, where the gait
 # succeeded in fewer than half).
 CELLS = (
-    Cell("uphill", "uphill", 21.25, 21.1),
-    Cell("crest", "kink_up_down", 52.1875, 51.2),
+    Cell("uphill", "uphill", 23.75, 23.6),
+    Cell("crest", "kink_up_down", 50.625, 49.1),
     Cell("friction_uphill", "friction_uphill", 0.2359375, 0.249),
-    Cell("cross_slope", "cross_slope", 18.75, 18.5),
-    Cell("push_lateral", "push_lateral", 2.45, 2.3),
-    Cell("push_fore_aft", "push_fore_aft", 1.7, 1.63),
-    Cell("latency", "action_latency", 3.0, 2.62),
+    Cell("cross_slope", "cross_slope", 17.5, 17.4),
+    Cell("push_lateral", "push_lateral", 1.7, 1.63),
+    Cell("push_fore_aft", "push_fore_aft", 1.55, 1.4),
+    Cell("latency", "action_latency", 3.0, 2.38),
     Cell("mass", "mass_scale", 1.75, 1.72),
 )
 QUICK = {"episodes": 10, "seconds": 20.0}
