@@ -16,7 +16,8 @@ term                   default             why
 friction               (0.5, 1.2)          rubber soles on wood, vinyl, concrete
 mass_scale             (0.85, 1.15)        +-15 % per link: batteries, wiring, the paper's unknown split
 com_offset             0.01 m              +-1 cm per link and axis
-motor_strength         (0.8, 1.1)          winding temperature, driver current limits
+motor_strength         (0.8, 1.1)          the torque constant (magnet temperature, wear): stall
+                                           torque and current limit x s, back-EMF damping x s^2
 joint_damping_scale    (0.7, 1.3)          the drives' damping (back-EMF, friction) varies with
                                            temperature and wear; one scale per drive (6)
 load_cell_noise        0.3 N (std)         LMA-A-50N strain amplifier noise after A/D
