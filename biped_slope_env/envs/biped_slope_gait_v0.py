@@ -92,7 +92,7 @@ class BipedSlopeGaitEnv(BipedSlopeEnv):
     ## Arguments
     | Argument         | Default | Meaning                                                          |
     |------------------|---------|------------------------------------------------------------------|
-    | `residual_scale` | 0.5     | gain of the torque residual on the normalised torques, in [0, 2] |
+    | `residual_scale` | 0.5     | gain of the torque residual on the drive commands, in [0, 2]     |
     | `rate_max`       | 2.5     | the clock rate spans [1/rate_max, rate_max], rate_max in [1, 4]  |
     | `**env_kwargs`   |         | every `BipedSlopeEnv` argument                                   |
 

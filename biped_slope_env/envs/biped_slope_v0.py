@@ -231,7 +231,7 @@ class BipedSlopeEnv(MujocoEnv, utils.EzPickle):
 
     ## Randomisation
     `randomization=None | "default" | {term: range}` (see `biped_slope_env.randomization`, every term off
-    by default): floor friction, link masses and CoM offsets, motor strength, joint damping, load-cell
+    by default): floor friction, link masses and CoM offsets, motor strength, the drives' damping, load-cell
     noise, bias and a 5 Hz low-pass, encoder noise, action latency, observation delay and a push at a
     random time. Sampled at every reset from the episode's seed. `observe_randomization=True` appends the
     sampled values (44, `Sample.vector`) to the observation, for a privileged critic. `push(impulse,
