@@ -73,20 +73,34 @@ def _vec(s: str | None, n: int = 3) -> np.ndarray:
     return np.zeros(n) if s is None else np.array([float(v) for v in s.split()])
 
 
-def _joint_attribute(root: ET.Element, joint_name: str, attribute: str) -> float:
-    """A joint's ``attribute`` as MuJoCo resolves it: the joint's own value, else its default class
-    (its ``class``, else the nearest enclosing body's ``childclass``), else that class's ancestors;
-    0 when no class sets it (MuJoCo's default for armature and damping)."""
+def _class_attribute(root: ET.Element, cls: str, tag: str, attribute: str) -> str | None:
+    """``attribute`` of the ``<tag>`` element of default class ``cls`` as MuJoCo resolves it: the
+    class's own value, else its ancestors'; None when no class sets it."""
     parents: dict[str, str | None] = {}
-    joint_defaults: dict[str, ET.Element | None] = {}
+    elements: dict[str, ET.Element | None] = {}
 
     def walk(el: ET.Element, parent: str | None) -> None:
         for d in el.findall("default"):
             name = d.get("class", "main")
-            parents[name], joint_defaults[name] = parent, d.find("joint")
+            parents[name], elements[name] = parent, d.find(tag)
             walk(d, name)
 
     walk(root, None)
+    if cls not in parents:
+        raise ValueError(f"the MJCF has no default class {cls!r}")
+    c: str | None = cls
+    while c is not None:
+        e = elements.get(c)
+        if e is not None and e.get(attribute) is not None:
+            return e.get(attribute)
+        c = parents.get(c)
+    return None
+
+
+def _joint_attribute(root: ET.Element, joint_name: str, attribute: str) -> float:
+    """A joint's ``attribute`` as MuJoCo resolves it: the joint's own value, else its default class
+    (its ``class``, else the nearest enclosing body's ``childclass``), else that class's ancestors;
+    0 when no class sets it (MuJoCo's default for armature and damping)."""
     body_of: dict[str, tuple[ET.Element, list[ET.Element]]] = {}
 
     def find(el: ET.Element, chain: list[ET.Element]) -> None:
@@ -107,37 +121,15 @@ def _joint_attribute(root: ET.Element, joint_name: str, attribute: str) -> float
     cls = joint.get("class") or next(
         (b.get("childclass") for b in reversed(chain) if b.get("childclass")), None
     )
-    cls = cls or "main"
-    while cls is not None:
-        d = joint_defaults.get(cls)
-        if d is not None and d.get(attribute) is not None:
-            return float(d.get(attribute))
-        cls = parents.get(cls)
-    return 0.0
+    value = _class_attribute(root, cls or "main", "joint", attribute)
+    return 0.0 if value is None else float(value)
 
 
 def _actuator_damping(root: ET.Element, cls: str) -> float:
     """The velocity bias ``-biasprm[2]`` [N m s/rad] of the ``<general>`` actuator of default class ``cls``
     (its own value, else its ancestors'): the drive's back-EMF damping on its axis."""
-    parents: dict[str, str | None] = {}
-    generals: dict[str, ET.Element | None] = {}
-
-    def walk(el: ET.Element, parent: str | None) -> None:
-        for d in el.findall("default"):
-            name = d.get("class", "main")
-            parents[name], generals[name] = parent, d.find("general")
-            walk(d, name)
-
-    walk(root, None)
-    if cls not in parents:
-        raise ValueError(f"the MJCF has no default class {cls!r}")
-    c: str | None = cls
-    while c is not None:
-        g = generals.get(c)
-        if g is not None and g.get("biasprm") is not None:
-            return -float(g.get("biasprm").split()[2])
-        c = parents.get(c)
-    return 0.0
+    value = _class_attribute(root, cls, "general", "biasprm")
+    return 0.0 if value is None else -float(value.split()[2])
 
 
 @functools.cache
