@@ -264,6 +264,13 @@ def build_parser() -> argparse.ArgumentParser:
         default=24.0,
         help="the drivers' supply [V] (default 24, the winding's)",
     )
+    p.add_argument(
+        "--command-speed",
+        type=float,
+        default=None,
+        metavar="V",
+        help="commanded speed [m/s] of a model trained at one (default: the top of its training range)",
+    )
     p.set_defaults(func=job("biped_slope_env.experiments.evaluate:evaluate"))
 
     p = sub.add_parser("train", help="train PPO (residual or from scratch) from a YAML config")
@@ -382,6 +389,21 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--seconds", type=float, default=20.0, help="length of each walk [s]")
     p.add_argument("--out", default=None, help="folder (default: a fresh runs/drives/<time>)")
     p.set_defaults(func=job("biped_slope_env.experiments.drives:drives"))
+
+    p = sub.add_parser(
+        "tracking", help="how well a model trained at a commanded speed tracks 1x, 2x and its top command"
+    )
+    p.add_argument("--policy", required=True, help="folder of a model trained with a command_speed_range")
+    p.add_argument("--slopes", type=float, nargs="+", default=[-10.0, -5.0, 0.0, 5.0, 10.0], metavar="DEG")
+    p.add_argument(
+        "--multiples", type=float, nargs="+", default=[1.0, 2.0], help="commands as multiples of cop's speed"
+    )
+    p.add_argument("--episodes", type=int, default=3, help="episodes per command and slope")
+    p.add_argument("--seconds", type=float, default=30.0, help="length of each episode [s]")
+    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--workers", type=int, default=2)
+    p.add_argument("--out", default=None, help="folder (default: a fresh runs/tracking/<time>)")
+    p.set_defaults(func=job("biped_slope_env.experiments.tracking:tracking"))
 
     p = sub.add_parser(
         "gait-search", help="the fastest GaitConfig that never falls on the grid and keeps its motors cool"

@@ -31,7 +31,24 @@ ACTIVATIONS = ("tanh", "relu", "elu", "leaky_relu")
 # "batched" (the retired BatchedSubprocVecEnv) still loads, as "threaded", for one release.
 VEC_ENVS = ("threaded", "subproc", "dummy", "batched")
 RESIDUAL_ONLY_KWARGS = ("residual_scale", "base_policy")
-GAIT_ONLY_KWARGS = ("residual_scale", "rate_max")
+GAIT_ONLY_KWARGS = (
+    "residual_scale",
+    "rate_max",
+    "hip_residual_scale",
+    "modulation_filter_hz",
+    "command_speed_range",
+    "tracking_reward_weight",
+    "tracking_sigma",
+    "tracking_tau_s",
+    "termination_penalty",
+    "overload_cost_weight",
+    "observe_temperature",
+    "housing_temp_range_c",
+)
+# Observation groups a privileged critic may see alone (policy_kwargs.critic_only; BipedSlopeGait-v0's
+# observation_groups()).
+CRITIC_ONLY_GROUPS = ("slope", "randomization", "temperature")
+CURRICULUM_MODES = ("global", "per_env")
 # Env kwargs that make no sense in a training config (rendering of the workers).
 FORBIDDEN_ENV_KWARGS = ("render_mode", "width", "height", "camera_name", "camera_id", "default_camera_config")
 
@@ -51,6 +68,7 @@ DEFAULTS: dict[str, Any] = {
         "activation_fn": "tanh",
         "log_std_init": 0.0,
         "ortho_init": True,
+        # optional "critic_only": observation groups only the critic sees (training.asymmetric)
     },
     "zero_init_actor": False,  # zero the actor's last layer, so the initial mean action is 0
     "hyperparameters": {
@@ -80,6 +98,10 @@ DEFAULTS: dict[str, Any] = {
     "success_speed": 0.01,  # [m/s]: a training episode succeeds with no fall and >= this mean speed
     "curriculum": {
         "enabled": False,
+        # "global": one level for all envs, up on the training success rate (CurriculumSchedule);
+        # "per_env": each env its own level over slope, cross slope and command, up or down on its own
+        # episodes (wrappers.CommandCurriculum; needs BipedSlopeGait-v0 with a command_speed_range).
+        "mode": "global",
         "slope_start_deg": 5.0,
         "slope_max_deg": 15.0,
         "cross_start_deg": 0.0,
@@ -87,6 +109,12 @@ DEFAULTS: dict[str, Any] = {
         "levels": 4,
         "success_threshold": 0.8,
         "window": 40,
+        "command_min_mps": 0.02,
+        "command_start_mps": 0.035,
+        "command_max_mps": 0.08,
+        "promote_ratio": 0.8,
+        "demote_ratio": 0.5,
+        "random_share": 0.2,
     },
 }
 
@@ -210,6 +238,7 @@ SCHEMA: dict[str, Any] = {
         "log_std_init": _float(-20.0, 5.0),
         "ortho_init": _bool,
         "share_features_extractor": _bool,
+        "critic_only": "critic_only",  # group names, see _critic_only
     },
     "zero_init_actor": _bool,
     "hyperparameters": {
@@ -254,8 +283,21 @@ SCHEMA: dict[str, Any] = {
         "levels": _int(1),
         "success_threshold": _float(0.0, 1.0, lo_open=True),
         "window": _int(1),
+        "mode": _choice(*CURRICULUM_MODES),
+        "command_min_mps": _float(0.0, 0.5),
+        "command_start_mps": _float(0.0, 0.5),
+        "command_max_mps": _float(0.0, 0.5),
+        "promote_ratio": _float(0.0),
+        "demote_ratio": _float(0.0),
+        "random_share": _float(0.0, 1.0),
     },
 }
+
+
+def _critic_only(key: str, v: Any) -> list[str]:
+    if not isinstance(v, list) or any(x not in CRITIC_ONLY_GROUPS for x in v):
+        raise _fail(key, f"a list of observation groups out of {list(CRITIC_ONLY_GROUPS)}", v)
+    return list(v)
 
 
 # --- env kwargs -------------------------------------------------------------------------------------
@@ -319,6 +361,8 @@ def _validate_section(schema: Mapping[str, Any], cfg: Any, prefix: str) -> dict[
         spec = schema[k]
         if spec == "env_kwargs":
             out[k] = v  # checked once env_id is known
+        elif spec == "critic_only":
+            out[k] = _critic_only(key, v)
         elif isinstance(spec, dict):
             out[k] = _validate_section(spec, v, prefix=f"{key}.")
         else:
@@ -346,6 +390,22 @@ def validate(cfg: Mapping[str, Any]) -> dict[str, Any]:
             raise ConfigError(
                 f"config key 'curriculum.{a}': {cur[a]} is larger than curriculum.{b} = {cur[b]}"
             )
+    if cur["enabled"] and cur["mode"] == "per_env":
+        if out["env_id"] != "BipedSlopeGait-v0" or out["env_kwargs"].get("command_speed_range") is None:
+            raise ConfigError(
+                "config key 'curriculum.mode': per_env needs env_id BipedSlopeGait-v0 with "
+                "env_kwargs.command_speed_range (its levels span the commanded speed)"
+            )
+        lo, start, top = cur["command_min_mps"], cur["command_start_mps"], cur["command_max_mps"]
+        if not lo <= start <= top:
+            raise ConfigError(
+                "config keys 'curriculum.command_*_mps' need command_min <= command_start <= command_max, "
+                f"got {lo}, {start}, {top}"
+            )
+        if cur["demote_ratio"] > cur["promote_ratio"]:
+            raise ConfigError("config key 'curriculum.demote_ratio' must be <= curriculum.promote_ratio")
+    if out["policy_kwargs"].get("critic_only") and out["env_id"] != "BipedSlopeGait-v0":
+        raise ConfigError("config key 'policy_kwargs.critic_only' needs env_id BipedSlopeGait-v0")
     if out["device"] == "cuda":
         import torch
 

@@ -12,6 +12,7 @@ from gymnasium import spaces, utils
 from biped_slope_env.control.gait import GaitConfig
 from biped_slope_env.envs.biped_slope_v0 import BipedSlopeEnv
 from biped_slope_env.model import constants as C
+from biped_slope_env.model import motor
 from biped_slope_env.policies.cop_walking import CoPWalkingPolicy
 from biped_slope_env.policies.residual import (
     PHASE_HIGH,
@@ -19,6 +20,7 @@ from biped_slope_env.policies.residual import (
     check_residual_scale,
     checked_vector,
 )
+from biped_slope_env.randomization import PRIVILEGED_DIM
 
 # The gait parameters the policy modulates, in action order after the 6 torque residuals: how each
 # normalised action m in [-1, 1] maps to the value (the config's value at m = 0).
@@ -30,6 +32,14 @@ STEP_ANGLE_SPAN = 0.8  # step_angle * (1 + 0.8 m)
 COP_X_SPAN = 0.03  # cop_x + 0.03 m [m]
 CLEARANCE_SPAN = 0.5  # clearance * (1 + 0.5 m)
 SWAY_COP_SPAN = 0.5  # sway_cop * (1 + 0.5 m)
+# The largest commanded speed accepted [m/s]: a bound on the task's argument, not a cap on the robot
+# (the analytic gait walks about 3 cm/s; nothing caps how fast the policy may actually walk).
+MAX_COMMAND_MPS = 0.5
+TEMP_LOW_C, TEMP_HIGH_C = -40.0, 250.0  # bounds of the observed winding temperatures [deg C]
+RESET_OPTIONS = frozenset({"command_speed_mps"})
+# The continuous torque rating of each drive at the joint (T_c N eta, maxon RE25 data sheet), actuator
+# order: the over-rating penalty's reference (its current is the winding's continuous current).
+TORQUE_CONTINUOUS = np.array([d.torque_continuous for d in motor.DRIVES])
 
 
 def modulation_values(m: list[float], cfg: GaitConfig, log_rate_max: float) -> dict[str, float]:
@@ -76,53 +86,179 @@ class BipedSlopeGaitEnv(BipedSlopeEnv):
     Values outside [-1, 1] are clipped; NaN, inf or a non-numeric value raise `ValueError`, a wrong shape
     raises `ValueError("Action dimension mismatch ...")` as Gymnasium's MuJoCo envs do.
 
+    With `modulation_filter_hz=f` the modulations pass a first-order low-pass of corner f before they
+    reach the gait (`m_f += (1 - exp(-2 pi f dt)) (m - m_f)`, from 0 at reset), as PMTG smooths its
+    trajectory generator's parameters: the policy then shapes the gait over strides rather than
+    jittering it step to step. `hip_residual_scale` sets the hip differential's residual gain apart
+    (default: `residual_scale`), so that step length can be left to the step-angle modulation.
+
     ## Observation Space
     `BipedSlope-v0`'s observation (30, or more with `observe_slope` / `observe_randomization`), then the
     gait's 3 phase features before this step (sin, cos of 2 pi phase, phase id in [0, 16]), then the
-    modulation in force (5, normalised as the action: the rate, and the latched geometry).
+    modulation in force (5, normalised as the action: the rate, and the latched geometry); then, with a
+    `command_speed_range`, the commanded speed (1, m/s); then, with `observe_temperature=True`, the six
+    winding temperatures (deg C, actuator order: what a drive's on-board I^2 t model estimates).
+    `observation_groups()` names the index range of each part, e.g. for a critic that alone sees the
+    slope and the randomisation (`biped_slope_env.training.asymmetric`).
 
-    ## Rewards, Starting State, Episode End
-    As `BipedSlope-v0`; the control cost is on the action the motors receive.
+    ## Commanded speed
+    With `command_speed_range=(lo, hi)` [m/s] each episode draws a commanded walking speed uniformly from
+    it (`reset(options={"command_speed_mps": v})` sets it; v in [0, 0.5]); it is observed and reported in
+    `info["command_speed_mps"]`. The measured speed is the progress along the slope low-passed with time
+    constant `tracking_tau_s` (a step takes about 1 s, so the raw per-step speed swings from 0 to several
+    times its mean within each step): `info["speed_mps"]`.
+
+    ## Rewards
+    `BipedSlope-v0`'s terms (progress, alive bonus, control cost on the action the motors receive), plus
+
+    | Term (`info`)        | Value                                                              |
+    |----------------------|--------------------------------------------------------------------|
+    | `reward_tracking`    | `tracking_reward_weight * exp(-(v - v_cmd)^2 / tracking_sigma)`      |
+    | `reward_termination` | `termination_penalty` on the step that ends in a fall (a cost)     |
+    | `reward_overload`    | `overload_cost_weight * sum(max(0, abs(tau) / tau_c - 1)^2)` (cost)   |
+
+    `reward = forward + healthy + tracking - ctrl - termination - overload`; tau_c the continuous
+    torque rating of each drive (`TORQUE_CONTINUOUS`, T_c N eta), so the overload term charges torque
+    that the windings cannot carry for long (the 612-s thermal time constant is far beyond an episode).
+    Every new weight is 0 by default: the env is then `BipedSlope-v0`'s reward exactly.
+
+    ## Starting State
+    As `BipedSlope-v0`; with `housing_temp_range_c=(lo, hi)` each motor's housing and winding start at
+    a temperature drawn uniformly from it (a robot that has been walking), instead of the ambient.
 
     ## Info
     `BipedSlope-v0`'s info plus `base_action` (6, the gait's command this step), `residual` (6, after
-    clipping), `action` (6, what the motors received), `modulation` (5, after clipping),
-    `gait_rate` (the clock rate this step), `gait_steps` (touchdowns so far) and `phase_features` (3).
+    clipping), `action` (6, what the motors received), `modulation` (5, after clipping; the filtered
+    one with `modulation_filter_hz`), `gait_rate` (the clock rate this step), `gait_steps` (touchdowns so
+    far), `phase_features` (3), and with a command `command_speed_mps` and `speed_mps`.
 
     ## Arguments
-    | Argument         | Default | Meaning                                                          |
-    |------------------|---------|------------------------------------------------------------------|
-    | `residual_scale` | 0.5     | gain of the torque residual on the drive commands, in [0, 2]     |
-    | `rate_max`       | 2.5     | the clock rate spans [1/rate_max, rate_max], rate_max in [1, 4]  |
-    | `**env_kwargs`   |         | every `BipedSlopeEnv` argument                                   |
+    | Argument                 | Default | Meaning                                                       |
+    |--------------------------|---------|---------------------------------------------------------------|
+    | `residual_scale`         | 0.5     | gain of the torque residual on the drive commands, in [0, 2]  |
+    | `rate_max`               | 2.5     | the clock rate spans [1/rate_max, rate_max], in [1, 4]        |
+    | `hip_residual_scale`     | None    | the hip differential's residual gain (None: residual_scale)   |
+    | `modulation_filter_hz`   | None    | low-pass corner of the modulations [Hz], (0, 50]; None: off   |
+    | `command_speed_range`    | None    | range of the commanded speed [m/s] within [0, 0.5]; None: off |
+    | `tracking_reward_weight` | 0.0     | weight of the speed-tracking term (needs a command)           |
+    | `tracking_sigma`         | 0.001   | its width [(m/s)^2]                                           |
+    | `tracking_tau_s`         | 1.0     | time constant of the measured speed's low-pass [s]            |
+    | `termination_penalty`    | 0.0     | cost of a fall, paid once                                     |
+    | `overload_cost_weight`   | 0.0     | weight of the torque-over-continuous-rating cost              |
+    | `observe_temperature`    | False   | append the winding temperatures to the observation            |
+    | `housing_temp_range_c`   | None    | range of the motors' start temperature [deg C]; None: ambient |
+    | `**env_kwargs`           |         | every `BipedSlopeEnv` argument                                |
 
     ## Version History
-    * v0: initial version.
+    * v0: initial version; commanded speed, tracking, fall and overload terms, the modulation filter,
+      the hip residual's own gain, temperatures observed and drawn at reset (all off by default: the
+      env unchanged).
     """
 
-    def __init__(self, residual_scale: float = 0.5, rate_max: float = DEFAULT_RATE_MAX, **env_kwargs: Any):
+    def __init__(
+        self,
+        residual_scale: float = 0.5,
+        rate_max: float = DEFAULT_RATE_MAX,
+        hip_residual_scale: float | None = None,
+        modulation_filter_hz: float | None = None,
+        command_speed_range: tuple[float, float] | None = None,
+        tracking_reward_weight: float = 0.0,
+        tracking_sigma: float = 0.001,
+        tracking_tau_s: float = 1.0,
+        termination_penalty: float = 0.0,
+        overload_cost_weight: float = 0.0,
+        observe_temperature: bool = False,
+        housing_temp_range_c: tuple[float, float] | None = None,
+        **env_kwargs: Any,
+    ):
         residual_scale = check_residual_scale(residual_scale)
         if isinstance(rate_max, bool) or not isinstance(rate_max, int | float) or not 1.0 <= rate_max <= 4.0:
             raise ValueError(f"rate_max must be a number in [1, 4], got {rate_max!r}")
+        hip_scale = residual_scale if hip_residual_scale is None else check_residual_scale(hip_residual_scale)
+        if modulation_filter_hz is not None:
+            modulation_filter_hz = _number(
+                "modulation_filter_hz", modulation_filter_hz, 0.0, 50.0, open_low=True
+            )
+        if command_speed_range is not None:
+            command_speed_range = _pair("command_speed_range", command_speed_range, 0.0, MAX_COMMAND_MPS)
+        tracking_reward_weight = _number("tracking_reward_weight", tracking_reward_weight, 0.0, math.inf)
+        if tracking_reward_weight > 0 and command_speed_range is None:
+            raise ValueError("tracking_reward_weight > 0 needs a command_speed_range (the speed to track)")
+        tracking_sigma = _number("tracking_sigma", tracking_sigma, 0.0, math.inf, open_low=True)
+        tracking_tau_s = _number("tracking_tau_s", tracking_tau_s, 0.0, 60.0, open_low=True)
+        termination_penalty = _number("termination_penalty", termination_penalty, 0.0, math.inf)
+        overload_cost_weight = _number("overload_cost_weight", overload_cost_weight, 0.0, math.inf)
+        if not isinstance(observe_temperature, bool | np.bool_):
+            raise ValueError(f"observe_temperature must be True or False, got {observe_temperature!r}")
+        if housing_temp_range_c is not None:
+            housing_temp_range_c = _pair("housing_temp_range_c", housing_temp_range_c, -40.0, 120.0)
         super().__init__(**env_kwargs)
-        utils.EzPickle.__init__(self, residual_scale=residual_scale, rate_max=rate_max, **env_kwargs)
+        own = dict(
+            residual_scale=residual_scale,
+            rate_max=rate_max,
+            hip_residual_scale=hip_residual_scale,
+            modulation_filter_hz=modulation_filter_hz,
+            command_speed_range=command_speed_range,
+            tracking_reward_weight=tracking_reward_weight,
+            tracking_sigma=tracking_sigma,
+            tracking_tau_s=tracking_tau_s,
+            termination_penalty=termination_penalty,
+            overload_cost_weight=overload_cost_weight,
+            observe_temperature=bool(observe_temperature),
+            housing_temp_range_c=housing_temp_range_c,
+        )
+        utils.EzPickle.__init__(self, **own, **env_kwargs)
         self.residual_scale = residual_scale
+        self._scales = [hip_scale] + [residual_scale] * (C.N_ACTUATORS - 1)
         self.rate_max = float(rate_max)
         self._log_rate_max = math.log(self.rate_max)
+        dt = self.dt
+        self._mod_alpha = (
+            None if modulation_filter_hz is None else 1.0 - math.exp(-2 * math.pi * modulation_filter_hz * dt)
+        )
+        self._command_range = command_speed_range
+        self._w_track, self._sigma_track = tracking_reward_weight, tracking_sigma
+        self._speed_alpha = 1.0 - math.exp(-dt / tracking_tau_s)
+        self._w_fall, self._w_overload = termination_penalty, overload_cost_weight
+        self._inv_tau_c = (1.0 / TORQUE_CONTINUOUS).tolist()
+        self._observe_temp = bool(observe_temperature)
+        self._housing_range = housing_temp_range_c
         # The analytic gait, built on the plain env's spaces (it reads the 30 sensor values).
         self.base = CoPWalkingPolicy(self)
         self.sensor_observation_space = inner = self.observation_space
-        mod_low, mod_high = -np.ones(N_MODULATIONS), np.ones(N_MODULATIONS)
-        self.observation_space = spaces.Box(
-            np.concatenate([inner.low, PHASE_LOW, mod_low]),
-            np.concatenate([inner.high, PHASE_HIGH, mod_high]),
-            dtype=np.float64,
-        )
+        n_inner = inner.shape[0]
+        low = [inner.low, PHASE_LOW, -np.ones(N_MODULATIONS)]
+        high = [inner.high, PHASE_HIGH, np.ones(N_MODULATIONS)]
+        groups = {"sensors": (0, C.OBS_SENSOR_DIM)}
+        at = C.OBS_SENSOR_DIM
+        if self._observe_slope:
+            groups["slope"] = (at, at + 2)
+            at += 2
+        if self._observe_rand:
+            groups["randomization"] = (at, at + PRIVILEGED_DIM)
+            at += PRIVILEGED_DIM
+        groups["phase"] = (n_inner, n_inner + 3)
+        groups["modulation"] = (n_inner + 3, n_inner + 3 + N_MODULATIONS)
+        at = n_inner + 3 + N_MODULATIONS
+        if command_speed_range is not None:
+            low.append([0.0])
+            high.append([MAX_COMMAND_MPS])
+            groups["command"] = (at, at + 1)
+            at += 1
+        if self._observe_temp:
+            low.append(np.full(C.N_ACTUATORS, TEMP_LOW_C))
+            high.append(np.full(C.N_ACTUATORS, TEMP_HIGH_C))
+            groups["temperature"] = (at, at + C.N_ACTUATORS)
+        self._groups = groups
+        self.observation_space = spaces.Box(np.concatenate(low), np.concatenate(high), dtype=np.float64)
         self.action_space = spaces.Box(-1.0, 1.0, (ACTION_DIM,), np.float32)
         self._sensor_obs: np.ndarray | None = None
         self._episode_start = True
         self._phase = [0.0, 1.0, 0.0]
         self._mod_obs = [0.0] * N_MODULATIONS
+        self._mod_f = [0.0] * N_MODULATIONS
+        self._command = 0.0 if command_speed_range is None else command_speed_range[0]
+        self._speed = 0.0
 
     @property
     def gait(self):
@@ -130,15 +266,61 @@ class BipedSlopeGaitEnv(BipedSlopeEnv):
         ctrls = self.base.controllers
         return ctrls[0] if ctrls else None
 
+    @property
+    def command_speed_mps(self) -> float | None:
+        """This episode's commanded speed [m/s] (None without a ``command_speed_range``)."""
+        return None if self._command_range is None else self._command
+
+    @property
+    def command_speed_range(self) -> tuple[float, float] | None:
+        return self._command_range
+
+    def set_command_range(self, command_speed_range: Any) -> None:
+        """A new ``command_speed_range`` for the next resets (the env must have been built with one)."""
+        if self._command_range is None:
+            raise ValueError("this env has no commanded speed: build it with command_speed_range=(lo, hi)")
+        self._command_range = _pair("command_speed_range", command_speed_range, 0.0, MAX_COMMAND_MPS)
+
+    def observation_groups(self) -> dict[str, tuple[int, int]]:
+        """Index range ``[start, stop)`` of each part of the observation, by name: "sensors", "slope",
+        "randomization", "phase", "modulation", "command", "temperature" (those present)."""
+        return dict(self._groups)
+
     def _observation(self, obs: np.ndarray) -> np.ndarray:
-        return np.concatenate([obs, self._phase, self._mod_obs])
+        parts = [obs, self._phase, self._mod_obs]
+        if self._command_range is not None:
+            parts.append([self._command])
+        if self._observe_temp:
+            parts.append(_clip_list(self._thermal.winding, TEMP_LOW_C, TEMP_HIGH_C))
+        return np.concatenate(parts)
 
     def reset(self, *, seed: int | None = None, options: Mapping[str, Any] | None = None):
+        options = dict(options or {})
+        own = {k: options.pop(k) for k in RESET_OPTIONS if k in options}
+        if "command_speed_mps" in own and self._command_range is None:
+            raise ValueError("reset option command_speed_mps needs an env built with a command_speed_range")
         obs, info = super().reset(seed=seed, options=options)
+        if self._command_range is not None:
+            if "command_speed_mps" in own:
+                self._command = _number(
+                    "reset option command_speed_mps", own["command_speed_mps"], 0.0, MAX_COMMAND_MPS
+                )
+            else:
+                lo, hi = self._command_range
+                self._command = float(self.np_random.uniform(lo, hi)) if lo < hi else lo
+            info["command_speed_mps"] = self._command
+            info["speed_mps"] = 0.0
+        if self._housing_range is not None:
+            lo, hi = self._housing_range
+            start = self.np_random.uniform(lo, hi, size=C.N_ACTUATORS).tolist()
+            self._thermal.reset(winding=start, housing=start)
+            info["winding_temp_c"] = np.array(start)
         self._sensor_obs = obs
         self._episode_start = True
         self._phase = [0.0, 1.0, 0.0]  # START, phase 0
         self._mod_obs = [0.0] * N_MODULATIONS
+        self._mod_f = [0.0] * N_MODULATIONS
+        self._speed = 0.0
         info["phase_features"] = np.array(self._phase)
         return self._observation(obs), info
 
@@ -147,6 +329,9 @@ class BipedSlopeGaitEnv(BipedSlopeEnv):
             raise RuntimeError("call reset() before step()")
         u = checked_vector(action, "action", ACTION_DIM)
         residual, m = u[: C.N_ACTUATORS], u[C.N_ACTUATORS :]
+        if self._mod_alpha is not None:  # the modulations' low-pass (PMTG-style smoothing)
+            k = self._mod_alpha
+            self._mod_f = m = [f + k * (x - f) for f, x in zip(self._mod_f, m, strict=True)]
         base = self.base
         start = self._episode_start
         if start:  # the gait's first update builds (or restarts) its controller; modulate after it
@@ -158,9 +343,10 @@ class BipedSlopeGaitEnv(BipedSlopeEnv):
             base_action, _ = base.predict(self._sensor_obs, episode_start=_RUNNING, deterministic=True)
         gait = self.gait
         b = base_action.tolist()
-        scale = self.residual_scale
-        a = [_clip1(r * scale + x) for r, x in zip(residual, b, strict=True)]
+        a = [_clip1(r * k + x) for r, k, x in zip(residual, self._scales, b, strict=True)]
+        d_prev = self._distance
         obs, reward, terminated, truncated, info = super().step(np.array(a))
+        reward += self._extra_reward(d_prev, terminated, info)
         self._sensor_obs = obs
         self._phase = base.phase_features()[0].tolist()
         info["base_action"] = base_action.astype(np.float64)
@@ -171,6 +357,34 @@ class BipedSlopeGaitEnv(BipedSlopeEnv):
         info["gait_steps"] = gait.steps
         info["phase_features"] = np.array(self._phase)
         return self._observation(obs), reward, terminated, truncated, info
+
+    def _extra_reward(self, d_prev: float, terminated: bool, info: dict[str, Any]) -> float:
+        """The terms this env adds to BipedSlope-v0's reward (class docstring), into ``info``."""
+        extra = 0.0
+        if self._command_range is not None:
+            v = (self._distance - d_prev) / self._dt
+            self._speed += self._speed_alpha * (v - self._speed)
+            info["command_speed_mps"] = self._command
+            info["speed_mps"] = self._speed
+            if self._w_track:
+                err = self._speed - self._command
+                track = self._w_track * math.exp(-err * err / self._sigma_track)
+                info["reward_tracking"] = track
+                extra += track
+        if self._w_fall:
+            fall = self._w_fall if terminated else 0.0
+            info["reward_termination"] = fall
+            extra -= fall
+        if self._w_overload:
+            over = 0.0
+            for f, inv in zip(self._views.actuator_force.tolist(), self._inv_tau_c, strict=True):
+                x = abs(f) * inv - 1.0
+                if x > 0.0:
+                    over += x * x
+            over *= self._w_overload
+            info["reward_overload"] = over
+            extra -= over
+        return extra
 
     def _modulate(self, m: list[float]) -> dict[str, float]:
         gait = self.gait
@@ -199,5 +413,42 @@ def _clip1(x: float) -> float:
     return 1.0 if x > 1.0 else -1.0 if x < -1.0 else x
 
 
+def _clip_list(values: list[float], lo: float, hi: float) -> list[float]:
+    return [min(max(v, lo), hi) for v in values]
+
+
+def _number(name: str, value: Any, lo: float, hi: float, open_low: bool = False) -> float:
+    """``value`` as a float in [lo, hi] (``(lo, hi]`` with ``open_low``); ValueError naming ``name``."""
+    what = f"{'(' if open_low else '['}{lo}, {hi}]"
+    if isinstance(value, bool | str | bytes | np.bool_):
+        raise ValueError(f"{name} must be a number in {what}, got {value!r}")
+    try:
+        v = float(value)
+    except (TypeError, ValueError):
+        raise ValueError(f"{name} must be a number in {what}, got {value!r}") from None
+    if math.isnan(v) or v < lo or v > hi or (open_low and v == lo):
+        raise ValueError(f"{name} must be a number in {what}, got {v}")
+    return v
+
+
+def _pair(name: str, value: Any, lo: float, hi: float) -> tuple[float, float]:
+    """``value`` as a pair (low <= high) within [lo, hi]; ValueError naming ``name``."""
+    try:
+        a, b = value
+    except (TypeError, ValueError):
+        raise ValueError(f"{name} must be a pair (low, high) within [{lo}, {hi}], got {value!r}") from None
+    a, b = _number(name, a, lo, hi), _number(name, b, lo, hi)
+    if a > b:
+        raise ValueError(f"{name} must have low <= high, got {value!r}")
+    return a, b
+
+
 _START, _RUNNING = np.array([True]), np.array([False])
-__all__ = ["ACTION_DIM", "MODULATIONS", "BipedSlopeGaitEnv", "modulation_values"]
+__all__ = [
+    "ACTION_DIM",
+    "MAX_COMMAND_MPS",
+    "MODULATIONS",
+    "TORQUE_CONTINUOUS",
+    "BipedSlopeGaitEnv",
+    "modulation_values",
+]

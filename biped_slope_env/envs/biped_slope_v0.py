@@ -233,9 +233,12 @@ class BipedSlopeEnv(MujocoEnv, utils.EzPickle):
     `randomization=None | "default" | {term: range}` (see `biped_slope_env.randomization`, every term off
     by default): floor friction, link masses and CoM offsets, motor strength, the drives' damping, load-cell
     noise, bias and a 5 Hz low-pass, encoder noise, action latency, observation delay and a push at a
-    random time. Sampled at every reset from the episode's seed. `observe_randomization=True` appends the
-    sampled values (44, `Sample.vector`) to the observation, for a privileged critic. `push(impulse,
-    duration)` pushes the hip structure now (impulse in N s in the slope frame).
+    random time. Sampled at every reset from the episode's seed; with `randomization_share` p < 1 an
+    episode is randomised with probability p (drawn from the same seed) and nominal otherwise
+    (`info["randomization"]` None), so that training sees both the nominal robot and the spread.
+    `observe_randomization=True` appends the sampled values (44, `Sample.vector`) to the observation,
+    for a privileged critic. `push(impulse, duration)` pushes the hip structure now (impulse in N s in
+    the slope frame).
 
     ## Arguments
     | Argument                 | Default   | Meaning                                                    |
@@ -259,6 +262,7 @@ class BipedSlopeEnv(MujocoEnv, utils.EzPickle):
     | `truncate_on_overheat`   | False     | truncate ("overheated") past the max winding temperature   |
     | `drive`                  | "voltage" | "voltage" (voltage drivers, current limit) or "current"    |
     | `supply_voltage`         | 24.0      | the drivers' supply [V], 5.69-48 (G scales with it)        |
+    | `randomization_share`    | 1.0       | share of the episodes randomised (the rest nominal), [0, 1] |
 
     ## Version History
     * v0: initial version; `terrain="ramps"` added (the plane env unchanged); the drives' torque-speed
@@ -295,6 +299,7 @@ class BipedSlopeEnv(MujocoEnv, utils.EzPickle):
         truncate_on_overheat: bool = False,
         drive: str = motor.DEFAULT_DRIVE,
         supply_voltage: float = motor.SUPPLY_VOLTAGE,
+        randomization_share: float = 1.0,
     ):
         utils.EzPickle.__init__(
             self,
@@ -323,6 +328,7 @@ class BipedSlopeEnv(MujocoEnv, utils.EzPickle):
             truncate_on_overheat,
             drive,
             supply_voltage,
+            randomization_share,
         )
         if terrain not in TERRAINS:
             raise ValueError(f"terrain must be one of {list(TERRAINS)}, got {terrain!r}")
@@ -368,6 +374,13 @@ class BipedSlopeEnv(MujocoEnv, utils.EzPickle):
         if not isinstance(observe_randomization, bool | np.bool_):
             raise ValueError(f"observe_randomization must be True or False, got {observe_randomization!r}")
         self._observe_rand = bool(observe_randomization)
+        try:
+            share = float(randomization_share)
+        except (TypeError, ValueError):
+            share = math.nan
+        if isinstance(randomization_share, bool) or not 0.0 <= share <= 1.0:
+            raise ValueError(f"randomization_share must be a number in [0, 1], got {randomization_share!r}")
+        self._rand_share = share
         if render_mode == "human":
             require_display()
 
@@ -660,6 +673,15 @@ class BipedSlopeEnv(MujocoEnv, utils.EzPickle):
         s = sample(cfg, self.np_random, self._model_rand.nominal_friction, steepest, cross)
         self._friction_insufficient = s.friction_insufficient
         if not cfg.active:
+            self._sample, self._perturbed = None, False
+            return
+        if self._rand_share < 1.0 and self.np_random.random() >= self._rand_share:  # a nominal episode
+            nominal = sample(
+                Randomization(), self.np_random, self._model_rand.nominal_friction, steepest, cross
+            )
+            self._model_rand.apply(nominal)  # the model back at its nominal values
+            self._actions.reset(0, self.model.nu)
+            self._friction_insufficient = nominal.friction_insufficient
             self._sample, self._perturbed = None, False
             return
         self._model_rand.apply(s)

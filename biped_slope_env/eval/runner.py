@@ -23,6 +23,7 @@ import gymnasium as gym
 import numpy as np
 
 import biped_slope_env  # noqa: F401  (registers the env ids)
+from biped_slope_env.envs.biped_slope_gait_v0 import BipedSlopeGaitEnv
 from biped_slope_env.envs.biped_slope_v0 import BipedSlopeEnv
 from biped_slope_env.errors import UsageError
 from biped_slope_env.eval.checks import check_backend
@@ -73,6 +74,7 @@ class _Row:
                 options["slope_deg"] = slope
         obs, info = self.env.reset(seed=int(seed), options=options)
         self.drawn, self.insufficient = info.get("randomization"), info.get("friction_insufficient")
+        self.command = info.get("command_speed_mps")
         self.profile = info.get("profile")
         self.meter = EpisodeMeter(self.env)
         self.meter.start()
@@ -127,6 +129,7 @@ class _Row:
             "rms_torque_over_continuous": float(rms.max() * motor.PEAK_FACTOR),
             "friction_insufficient": None if self.insufficient is None else bool(self.insufficient),
             "randomization": jsonable(self.drawn) if self.drawn is not None else None,
+            **({} if self.command is None else {"command_speed_mps": float(self.command)}),
         }
         if self.profile is not None:
             rec["profile"] = self.profile
@@ -235,10 +238,20 @@ def build_policy_envs(spec: str, env_kwargs: dict[str, Any] | None, n: int) -> t
         _MODELS[key] = SavedPolicy(spec)
     policy = _MODELS[key]
     # The world is the job's: what the model was trained on (randomisation, terrain, reward weights,
-    # the training slope ranges) is set back to BipedSlope-v0's defaults unless the job sets it.
+    # the training slope ranges, start temperatures) is set back to the env's defaults unless the job
+    # sets it.
     for name in WORLD_KWARGS:
         if name in policy.env_kwargs:
             env_kwargs.setdefault(name, _ENV_DEFAULTS[name])
+    # A model trained at a commanded speed runs at one command: the job's (``command_speed_mps``), else
+    # the top of its training range, the command its README documents.
+    command = env_kwargs.pop("command_speed_mps", None)
+    trained = policy.env_kwargs.get("command_speed_range")
+    if command is not None and trained is None:
+        raise UsageError(f"{spec!r} was not trained at a commanded speed; drop the command speed")
+    if trained is not None:
+        v = float(trained[1]) if command is None else float(command)
+        env_kwargs["command_speed_range"] = (v, v)
     return [policy.make_env(max_episode_steps=NO_TIME_LIMIT, **env_kwargs) for _ in range(n)], policy
 
 
@@ -255,6 +268,12 @@ WORLD_KWARGS = (
     "truncate_on_overheat",
     "drive",
     "supply_voltage",
+    "randomization_share",
+    # BipedSlopeGait-v0's
+    "tracking_reward_weight",
+    "termination_penalty",
+    "overload_cost_weight",
+    "housing_temp_range_c",
 )
 
 
@@ -264,7 +283,8 @@ controller and rates): an evaluation runs every policy in the same world."""
 
 _ENV_DEFAULTS = {
     name: (None if name == "randomization" else p.default)
-    for name, p in inspect.signature(BipedSlopeEnv.__init__).parameters.items()
+    for cls in (BipedSlopeEnv, BipedSlopeGaitEnv)
+    for name, p in inspect.signature(cls.__init__).parameters.items()
     if name in WORLD_KWARGS
 }
 

@@ -372,6 +372,7 @@ def seed_section(
                 "mean_speed_flat_mps": float(np.mean(flat)) if flat else None,
                 "speed_ratio_min": float(ratio[k].min()),
                 "speed_ratio_mean": float(ratio[k].mean()),
+                "speed_ratio_geomean": float(np.exp(np.mean(np.log(np.maximum(ratio[k], 1e-9))))),
             }
         )
     agg = across_seeds({"success": success, "speed_ratio": ratio}, seed=seed)
@@ -395,14 +396,15 @@ def seed_markdown(section: dict[str, Any]) -> str:
         "above (the first row is the shipped model). Speed ratio: the mean speed in a cell over the analytic "
         f"gait's in the same cell (cop fell {section['cop_falls']} times on the grid).\n",
         "| model | train seed | steps | success | falls | flat speed [cm/s] "
-        "| speed ratio, min / mean over cells |",
+        "| speed ratio, min / mean / geometric mean over cells |",
         "|---|---|---|---|---|---|---|",
     ]
     for r in section["seeds"]:
         flat = "-" if r["mean_speed_flat_mps"] is None else f"{100 * r['mean_speed_flat_mps']:.2f}"
         lines.append(
             f"| `{r['model']}` | {r['train_seed']} | {r['steps']} | {pct(r['success_rate'])} "
-            f"| {r['falls']} | {flat} | {r['speed_ratio_min']:.2f} / {r['speed_ratio_mean']:.2f} |"
+            f"| {r['falls']} | {flat} | {r['speed_ratio_min']:.2f} / {r['speed_ratio_mean']:.2f} / "
+            f"{r['speed_ratio_geomean']:.2f} |"
         )
     lines += [
         "",

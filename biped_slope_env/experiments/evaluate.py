@@ -45,6 +45,7 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
+from biped_slope_env.envs.biped_slope_gait_v0 import MAX_COMMAND_MPS
 from biped_slope_env.errors import UsageError
 from biped_slope_env.eval.checks import (
     check_angles,
@@ -138,12 +139,16 @@ def evaluate(
     ramps: Sequence[float] | None = None,
     drive: str = "voltage",
     supply_voltage: float = 24.0,
+    command_speed: float | None = None,
 ) -> dict[str, Any]:
     """Evaluate ``policy`` on every (slope, cross slope) of the grid; returns (and writes) the results.
 
     ``ramps``: (low, high) [deg]: random ramps of gradients in that range instead of the slopes.
 
     ``drive``, ``supply_voltage``: the env's drive model (``motor.Drive``; checked there).
+
+    ``command_speed``: the commanded speed [m/s] of a model trained at one (BipedSlopeGait-v0 with a
+    ``command_speed_range``); None: the top of its training range.
 
     ``randomization``: None, "default" or term names (:func:`check_randomization`); ``backend``,
     ``address``: where the episodes run (:mod:`biped_slope_env.distributed`).
@@ -166,6 +171,14 @@ def evaluate(
         raise UsageError(str(e)) from None
     if (drive, float(supply_voltage)) != (DEFAULT_DRIVE, SUPPLY_VOLTAGE):
         env_kwargs.update(drive=drive, supply_voltage=float(supply_voltage))
+    if command_speed is not None:
+        if policy in NAMED_POLICIES:
+            raise UsageError(f"command_speed is for models trained at a commanded speed, not {policy!r}")
+        if not (isinstance(command_speed, int | float) and 0.0 <= command_speed <= MAX_COMMAND_MPS):
+            raise UsageError(
+                f"command_speed must be a speed in [0, {MAX_COMMAND_MPS}] m/s, got {command_speed!r}"
+            )
+        env_kwargs["command_speed_mps"] = float(command_speed)
     if ramps is not None:
         lo, hi = check_angles("ramps", ramps) if len(ramps) == 2 else (None, None)
         if lo is None or lo > hi:
@@ -201,6 +214,7 @@ def evaluate(
             "ramps_deg": None if ramps is None else env_kwargs["slope_range_deg"],
             "drive": drive,
             "supply_voltage": float(supply_voltage),
+            "command_speed_mps": command_speed,
             "backend": kind,
             "workers": workers,
             "command": command_line(argv),

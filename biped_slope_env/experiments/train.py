@@ -82,8 +82,10 @@ def build_env(
     env_kwargs: dict[str, Any],
     max_episode_steps: int | None,
     curriculum_ranges: tuple[tuple[float, float], tuple[float, float]] | None,
+    per_env_curriculum: dict[str, Any] | None = None,
 ):
-    """One training env: gym.make(env_id) [+ SlopeCurriculum] + episode statistics (inside a worker).
+    """One training env: gym.make(env_id) [+ SlopeCurriculum or CommandCurriculum] + episode
+    statistics (inside a worker). ``per_env_curriculum``: the CommandCurriculum's arguments.
 
     Gymnasium's RecordEpisodeStatistics writes ``info["episode"] = {"r", "l", "t"}`` as SB3's Monitor
     does (SB3 reads it for ``rollout/ep_rew_mean``), without importing torch into every worker.
@@ -92,12 +94,37 @@ def build_env(
     from gymnasium.wrappers import RecordEpisodeStatistics
 
     import biped_slope_env  # noqa: F401  (registers the env ids)
-    from biped_slope_env.wrappers.curriculum import SlopeCurriculum
+    from biped_slope_env.wrappers.curriculum import CommandCurriculum, SlopeCurriculum
 
     env = gym.make(env_id, max_episode_steps=max_episode_steps, **env_kwargs)
-    if curriculum_ranges is not None:
+    if per_env_curriculum is not None:
+        env = CommandCurriculum(env, **per_env_curriculum)
+    elif curriculum_ranges is not None:
         env = SlopeCurriculum(env, *curriculum_ranges)
     return RecordEpisodeStatistics(env)
+
+
+PER_ENV_CURRICULUM_KEYS = (
+    "levels",
+    "slope_start_deg",
+    "slope_max_deg",
+    "cross_start_deg",
+    "cross_max_deg",
+    "command_min_mps",
+    "command_start_mps",
+    "command_max_mps",
+    "promote_ratio",
+    "demote_ratio",
+    "random_share",
+)
+
+
+def per_env_curriculum(cfg: dict[str, Any]) -> dict[str, Any] | None:
+    """The CommandCurriculum arguments of a config (None unless ``curriculum.mode`` is per_env)."""
+    cur = cfg["curriculum"]
+    if not (cur["enabled"] and cur["mode"] == "per_env"):
+        return None
+    return {k: cur[k] for k in PER_ENV_CURRICULUM_KEYS}
 
 
 def make_vec_env(cfg: dict[str, Any], curriculum_ranges=None):
@@ -106,7 +133,12 @@ def make_vec_env(cfg: dict[str, Any], curriculum_ranges=None):
     from biped_slope_env.vector import ThreadedVecEnv, usable_cores
 
     fn = functools.partial(
-        build_env, cfg["env_id"], cfg["env_kwargs"], cfg["max_episode_steps"], curriculum_ranges
+        build_env,
+        cfg["env_id"],
+        cfg["env_kwargs"],
+        cfg["max_episode_steps"],
+        curriculum_ranges,
+        per_env_curriculum(cfg),
     )
     fns = [fn] * cfg["n_envs"]
     kind = cfg["vec_env"]
@@ -229,8 +261,21 @@ def build_model(cfg: dict[str, Any], run_dir: Path, venv, ckpt=None):
         )
         pk = dict(cfg["policy_kwargs"])
         pk["activation_fn"] = activation(pk["activation_fn"])
+        policy = cfg["policy"]
+        groups = pk.pop("critic_only", [])
+        if groups:  # a privileged critic: the actor does not see these observation groups
+            from biped_slope_env.training.asymmetric import AsymmetricActorCriticPolicy, critic_only_indices
+
+            try:
+                pk["critic_only"] = critic_only_indices(
+                    venv.env_method("observation_groups", indices=0)[0], groups
+                )
+            except ValueError as e:
+                raise ConfigError(f"config key 'policy_kwargs.critic_only': {e}") from None
+            pk.pop("share_features_extractor", None)
+            policy = AsymmetricActorCriticPolicy
         model = PPO(
-            cfg["policy"],
+            policy,
             venv,
             seed=cfg["seed"],
             device=cfg["device"],
@@ -288,7 +333,8 @@ def train(
 
     torch.set_num_threads(cfg["torch_threads"])
     cur_cfg = cfg["curriculum"]
-    schedule = CurriculumSchedule.from_config(cur_cfg) if cur_cfg["enabled"] else None
+    per_env = per_env_curriculum(cfg) is not None
+    schedule = CurriculumSchedule.from_config(cur_cfg) if cur_cfg["enabled"] and not per_env else None
     if schedule is not None and ckpt is not None:
         schedule.load_state(ckpt.state.get("curriculum", {}))
     venv = make_vec_env(cfg, schedule.ranges() if schedule is not None else None)
@@ -297,12 +343,17 @@ def train(
         hp = cfg["hyperparameters"]
         rollout = hp["n_steps"] * cfg["n_envs"]
         interval = math.ceil(cfg["checkpoint_freq"] / rollout) * rollout
-        logger_cb = EpisodeLogger(cfg["success_speed"], curriculum=schedule)
+        logger_cb = EpisodeLogger(cfg["success_speed"], curriculum=schedule, per_env_levels=per_env)
+        if per_env and ckpt is not None:  # each env back at its level
+            for i, k in enumerate(ckpt.state.get("curriculum_levels") or []):
+                if i < cfg["n_envs"]:
+                    venv.env_method("set_curriculum_level", k, indices=i)
 
         def extra_state() -> dict[str, Any]:
             return {
                 "wall_s": prior_wall + time.monotonic() - t0,
                 "curriculum": schedule.state() if schedule is not None else None,
+                "curriculum_levels": [int(k) for k in venv.get_attr("curriculum_level")] if per_env else None,
                 "checkpoint_interval": interval,
                 "episodes": prior_episodes + logger_cb.n_episodes,
             }

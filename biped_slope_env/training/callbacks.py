@@ -88,11 +88,22 @@ class EpisodeLogger(BaseCallback):
     subtracted), ``episode/success_rate`` (no fall, reached the time limit, mean speed >= success_speed),
     ``episode/fall_rate``, ``episode/distance`` [m], ``episode/slope_deg``, ``episode/cross_slope_deg``,
     ``episode/abs_slope_deg``; and ``curriculum/level``, ``curriculum/slope_max_deg``,
-    ``curriculum/cross_max_deg`` when a curriculum runs.
+    ``curriculum/cross_max_deg`` when a curriculum runs. With a commanded speed also
+    ``episode/command_mps`` and ``episode/command_ratio`` (distance over the commanded distance); with
+    per-env levels (``per_env_levels``, wrappers.CommandCurriculum) ``curriculum/level_mean``,
+    ``curriculum/level_min``, ``curriculum/level_max``, ``curriculum/top_share`` (envs at the last level)
+    and ``curriculum/episode_level`` (mean level of the episodes that ended, random ones included).
     """
 
-    def __init__(self, success_speed: float, curriculum: CurriculumSchedule | None = None, verbose: int = 0):
+    def __init__(
+        self,
+        success_speed: float,
+        curriculum: CurriculumSchedule | None = None,
+        verbose: int = 0,
+        per_env_levels: bool = False,
+    ):
         super().__init__(verbose)
+        self.per_env_levels = per_env_levels
         self.success_speed = success_speed
         self.curriculum = curriculum
         self._sums: list[dict[str, float]] = []
@@ -144,6 +155,13 @@ class EpisodeLogger(BaseCallback):
                 "episode/abs_slope_deg": abs(float(info.get("slope_deg", np.nan))),
             }
         )
+        if info.get("command_speed_mps") is not None:
+            v = float(info["command_speed_mps"])
+            row["episode/command_mps"] = v
+            if v > 0:
+                row["episode/command_ratio"] = distance / (v * steps * self._dt)
+        if "curriculum_level" in info:
+            row["curriculum/episode_level"] = float(info["curriculum_level"])
         self._ended.append(row)
         self.n_episodes += 1
         self.recent_success.append(success)
@@ -161,6 +179,13 @@ class EpisodeLogger(BaseCallback):
                     self.logger.record(k, float(np.mean(vals)))
             self.logger.record("episode/count", len(self._ended))
             self._ended = []
+        if self.per_env_levels:
+            levels = np.array(self.training_env.get_attr("curriculum_level"), dtype=float)
+            top = self.training_env.get_attr("levels", indices=0)[0] - 1
+            self.logger.record("curriculum/level_mean", float(levels.mean()))
+            self.logger.record("curriculum/level_min", float(levels.min()))
+            self.logger.record("curriculum/level_max", float(levels.max()))
+            self.logger.record("curriculum/top_share", float(np.mean(levels >= top)))
         if self.curriculum is not None:
             slope, cross = self.curriculum.ranges()
             self.logger.record("curriculum/level", self.curriculum.level)

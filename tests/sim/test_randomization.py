@@ -268,3 +268,28 @@ def test_walking_survives_a_com_offset(seed):
         obs, _, term, trunc, info = env.step(action)
         assert not term, f"fell: {info['termination_reason']}"
     assert info["distance"] > 0.1
+
+
+def test_randomization_share_mixes_nominal_episodes_that_are_the_nominal_env_bit_for_bit():
+    import gymnasium as gym
+
+    env = gym.make("BipedSlope-v0", randomization="default", randomization_share=0.5, reset_noise_scale=0.0)
+    ref = gym.make("BipedSlope-v0", reset_noise_scale=0.0)
+    kinds, compared = [], 0
+    for seed in range(12):
+        _, info = env.reset(seed=seed)
+        nominal = info["randomization"] is None
+        run = [env.step(np.full(6, 0.1))[0] for _ in range(40)]
+        if nominal and kinds and not kinds[-1]:  # a nominal episode right after a randomised one
+            ref.reset(seed=seed, options={"slope_deg": info["slope_deg"]})
+            assert np.array_equal(run, [ref.step(np.full(6, 0.1))[0] for _ in range(40)])
+            compared += 1
+        kinds.append(nominal)
+    assert compared >= 1 and 3 <= sum(kinds) <= 9  # both kinds, about half each
+    # share 1 draws exactly what the plain randomised env draws; bad shares fail clearly
+    full = gym.make("BipedSlope-v0", randomization="default", randomization_share=1.0)
+    plain = gym.make("BipedSlope-v0", randomization="default")
+    assert np.array_equal(full.reset(seed=3)[0], plain.reset(seed=3)[0])
+    for bad in (-0.1, 1.5, "half", True):
+        with pytest.raises(ValueError, match="randomization_share"):
+            gym.make("BipedSlope-v0", randomization_share=bad)

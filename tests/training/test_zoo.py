@@ -18,6 +18,7 @@ from stable_baselines3 import PPO
 
 import biped_slope_env  # noqa: F401
 from biped_slope_env.config import load_config
+from biped_slope_env.training.callbacks import CurriculumSchedule
 
 ROOT = Path(__file__).resolve().parents[2]
 ZOO_FILE = ROOT / "configs" / "rl_zoo3" / "ppo.yml"
@@ -65,7 +66,9 @@ def test_zoo_file_carries_our_config(env_id):
     kwargs = callback["biped_slope_env.training.zoo.CurriculumCallback"]
     assert kwargs.pop("success_speed") == ours["success_speed"]
     cur = dict(ours["curriculum"])
-    assert cur.pop("enabled") is True and kwargs == cur
+    assert cur.pop("enabled") is True and cur.pop("mode") == "global"  # the zoo runs the global schedule
+    cur = {k: v for k, v in cur.items() if k in inspect.signature(CurriculumSchedule).parameters}
+    assert kwargs == cur
     (wrapper,) = zoo["env_wrapper"]
     ranges = wrapper["biped_slope_env.wrappers.curriculum.SlopeCurriculum"]
     s, c = cur["slope_start_deg"], cur["cross_start_deg"]
