@@ -22,6 +22,7 @@ def test_fast_is_a_default_policy_with_its_seeds():
 
 @pytest.mark.skipif(not (FAST / "model.zip").is_file(), reason="models/fast is not shipped in this tree")
 def test_shipped_fast_model_loads_and_walks_faster_than_the_gait_on_flat_ground():
+    """At its top command (the evaluation's default), on flat ground."""
     saved = SavedPolicy(FAST)
     assert saved.env_id == "BipedSlopeGait-v0"
     env = saved.make_env()
@@ -31,8 +32,8 @@ def test_shipped_fast_model_loads_and_walks_faster_than_the_gait_on_flat_ground(
     action, _ = saved.predict(obs)
     assert action.shape == (11,) and np.all(np.abs(action) <= 1.0) and np.any(action != 0.0)
     records = run_tasks(
-        [(str(FAST), 0.0, 0.0, 3), ("cop", 0.0, 0.0, 3)], seconds=6.0, success_distance=0.0, workers=1
-    )
+        [(str(FAST), 0.0, 0.0, 3), ("cop", 0.0, 0.0, 3)], seconds=20.0, success_distance=0.0, workers=1
+    )  # 20 s, the benchmark's episode: the learned gait's low-passed modulations take a few steps to act
     fast, cop = records
     assert not fast["fell"] and not cop["fell"]
     assert fast["distance_m"] > cop["distance_m"] > 0.05
