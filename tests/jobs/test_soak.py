@@ -9,12 +9,16 @@ from biped_slope_env.experiments.soak import _within, rss_bytes, soak, speed_tre
 
 
 def test_rss_reads_this_process():
+    import mmap
+
     rss = rss_bytes()
-    block = bytearray(64 * 2**20)
+    # A fresh anonymous mapping: new pages (a bytearray may reuse memory the process freed earlier, which
+    # is already resident and would not grow the RSS).
+    block = mmap.mmap(-1, 64 * 2**20)
     for i in range(0, len(block), 4096):  # touch every page, so it is resident
         block[i] = 1
     assert rss > 10 * 2**20 and rss_bytes() - rss > 48 * 2**20
-    del block
+    block.close()
 
 
 def test_within_tolerance_and_trend():
