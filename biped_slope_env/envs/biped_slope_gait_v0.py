@@ -275,12 +275,6 @@ class BipedSlopeGaitEnv(BipedSlopeEnv):
     def command_speed_range(self) -> tuple[float, float] | None:
         return self._command_range
 
-    def set_command_range(self, command_speed_range: Any) -> None:
-        """A new ``command_speed_range`` for the next resets (the env must have been built with one)."""
-        if self._command_range is None:
-            raise ValueError("this env has no commanded speed: build it with command_speed_range=(lo, hi)")
-        self._command_range = _pair("command_speed_range", command_speed_range, 0.0, MAX_COMMAND_MPS)
-
     def observation_groups(self) -> dict[str, tuple[int, int]]:
         """Index range ``[start, stop)`` of each part of the observation, by name: "sensors", "slope",
         "randomization", "phase", "modulation", "command", "temperature" (those present)."""

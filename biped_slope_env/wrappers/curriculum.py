@@ -7,6 +7,7 @@ from typing import Any
 import gymnasium as gym
 import numpy as np
 
+from biped_slope_env.envs.biped_slope_gait_v0 import MAX_COMMAND_MPS
 from biped_slope_env.envs.biped_slope_v0 import check_range
 
 
@@ -114,9 +115,10 @@ class CommandCurriculum(gym.Wrapper):
             raise ValueError(f"levels must be an integer >= 1, got {levels!r}")
         if not (0 <= slope_start_deg <= slope_max_deg <= 30 and 0 <= cross_start_deg <= cross_max_deg <= 30):
             raise ValueError("curriculum angles need 0 <= start <= max <= 30 degrees")
-        if not 0 <= command_min_mps <= command_start_mps <= command_max_mps <= 0.5:
+        if not 0 <= command_min_mps <= command_start_mps <= command_max_mps <= MAX_COMMAND_MPS:
             raise ValueError(
-                "curriculum commands need 0 <= command_min <= command_start <= command_max <= 0.5 m/s"
+                "curriculum commands need 0 <= command_min <= command_start <= command_max <= "
+                f"{MAX_COMMAND_MPS} m/s"
             )
         if not 0 <= demote_ratio <= promote_ratio:
             raise ValueError(f"need 0 <= demote_ratio <= promote_ratio, got {demote_ratio}, {promote_ratio}")
