@@ -1,10 +1,13 @@
 """Training configuration: rl-baselines3-zoo style YAML, loaded once, validated, overridden, resolved.
 
 A config names the env (``env_id``, ``env_kwargs``), the PPO policy and hyperparameters, the budget and
-seeds, the checkpointing and an optional slope curriculum. :func:`load_config` reads the YAML, merges it
-over :data:`DEFAULTS`, applies ``dotted.key=value`` overrides and validates every key and type: an
-unknown key or a wrong type raises ``ConfigError`` (a ``ValueError``) whose message names the key. The
-resolved config (every key, defaults filled in) is what the training run writes into its folder.
+seeds, the checkpointing and an optional curriculum. Its schema and defaults are one typed dataclass,
+:class:`TrainConfig` (sections :class:`PolicyKwargs`, :class:`Hyperparameters`, :class:`Normalize`,
+:class:`Curriculum`): each field's annotation and bounds are its check. :meth:`TrainConfig.load` (and
+:func:`load_config`, its resolved dict) reads the YAML, merges it over the defaults, applies
+``dotted.key=value`` overrides and validates every key and type: an unknown key or a wrong type raises
+``ConfigError`` (a ``UsageError``) whose message names the key. The resolved config (every key,
+defaults filled in) is what the training run writes into its folder.
 
 YAML note: PyYAML reads ``1e6`` (no dot) as a string; write ``!!float 1e6`` or ``1000000`` (numbers in
 overrides on the command line, such as ``n_timesteps=2e5``, are parsed as numbers).
@@ -16,20 +19,16 @@ import copy
 import inspect
 import math
 import re
+import typing
 from collections.abc import Callable, Iterable, Mapping
+from dataclasses import dataclass, field, fields, is_dataclass
 from pathlib import Path
-from typing import Any
+from typing import Any, Literal
 
 import yaml
 
 from biped_slope_env.errors import UsageError
 
-ENV_IDS = ("BipedSlope-v0", "BipedSlopeResidual-v0", "BipedSlopeGait-v0")
-ACTIVATIONS = ("tanh", "relu", "elu", "leaky_relu")
-# How the training envs run (biped_slope_env.experiments.train.make_vec_env): "threaded" (one process,
-# physics in threads: biped_slope_env.vector), "subproc" (SB3 SubprocVecEnv), "dummy" (one thread);
-# "batched" (the retired BatchedSubprocVecEnv) still loads, as "threaded", for one release.
-VEC_ENVS = ("threaded", "subproc", "dummy", "batched")
 RESIDUAL_ONLY_KWARGS = ("residual_scale", "base_policy")
 GAIT_ONLY_KWARGS = (
     "residual_scale",
@@ -48,7 +47,6 @@ GAIT_ONLY_KWARGS = (
 # Observation groups a privileged critic may see alone (policy_kwargs.critic_only; BipedSlopeGait-v0's
 # observation_groups()).
 CRITIC_ONLY_GROUPS = ("slope", "randomization", "temperature")
-CURRICULUM_MODES = ("global", "per_env")
 # Env kwargs that make no sense in a training config (rendering of the workers).
 FORBIDDEN_ENV_KWARGS = ("render_mode", "width", "height", "camera_name", "camera_id", "default_camera_config")
 
@@ -57,66 +55,175 @@ class ConfigError(UsageError):
     """A config key is unknown, missing or has a wrong type or value; the message names the key."""
 
 
-# --- defaults ---------------------------------------------------------------------------------------
-DEFAULTS: dict[str, Any] = {
-    "env_id": "BipedSlopeResidual-v0",
-    "env_kwargs": {},
-    "max_episode_steps": None,  # None: the registration's (2000 steps = 20 s)
-    "policy": "MlpPolicy",
-    "policy_kwargs": {
-        "net_arch": {"pi": [64, 64], "vf": [64, 64]},
-        "activation_fn": "tanh",
-        "log_std_init": 0.0,
-        "ortho_init": True,
-        # optional "critic_only": observation groups only the critic sees (training.asymmetric)
-    },
-    "zero_init_actor": False,  # zero the actor's last layer, so the initial mean action is 0
-    "hyperparameters": {
-        "learning_rate": 3.0e-4,
-        "n_steps": 2048,
-        "batch_size": 256,
-        "n_epochs": 10,
-        "gamma": 0.99,
-        "gae_lambda": 0.95,
-        "clip_range": 0.2,
-        "normalize_advantage": True,
-        "ent_coef": 0.0,
-        "vf_coef": 0.5,
-        "max_grad_norm": 0.5,
-        "target_kl": None,
-    },
-    "normalize": {"norm_obs": True, "norm_reward": True, "clip_obs": 10.0, "clip_reward": 10.0},
-    "n_envs": 2,
-    "vec_env": "threaded",
-    "n_timesteps": 1_000_000,
-    "seed": 0,
-    "checkpoint_freq": 100_000,
-    "keep_checkpoints": 3,
-    "device": "cpu",
-    "torch_threads": 1,
-    "progress_bar": True,
-    "success_speed": 0.01,  # [m/s]: a training episode succeeds with no fall and >= this mean speed
-    "curriculum": {
-        "enabled": False,
-        # "global": one level for all envs, up on the training success rate (CurriculumSchedule);
-        # "per_env": each env its own level over slope, cross slope and command, up or down on its own
-        # episodes (wrappers.CommandCurriculum; needs BipedSlopeGait-v0 with a command_speed_range).
-        "mode": "global",
-        "slope_start_deg": 5.0,
-        "slope_max_deg": 15.0,
-        "cross_start_deg": 0.0,
-        "cross_max_deg": 10.0,
-        "levels": 4,
-        "success_threshold": 0.8,
-        "window": 40,
-        "command_min_mps": 0.02,
-        "command_start_mps": 0.035,
-        "command_max_mps": 0.08,
-        "promote_ratio": 0.8,
-        "demote_ratio": 0.5,
-        "random_share": 0.2,
-    },
-}
+# --- the config, typed ------------------------------------------------------------------------------
+# Each field's annotation is its check (int, float, bool, Literal choices, ``X | None``, a nested
+# section); ``lo``/``hi`` bound a number; ``check`` names the check of a value with a shape of its own
+# (``_SPECIAL``). A field with ``omit=True`` is left out of the resolved config while it is None (SB3
+# then uses its own default), so the resolved files keep the keys they always had.
+def _field(default: Any = None, *, lo=None, hi=None, lo_open=False, check=None, omit=False, factory=None):
+    meta = {"bounds": (lo, hi, lo_open), "check": check, "omit": omit}
+    if factory is not None:
+        return field(default_factory=factory, metadata=meta)
+    return field(default=default, metadata=meta)
+
+
+@dataclass
+class PolicyKwargs:
+    """SB3 ``policy_kwargs`` of the MlpPolicy."""
+
+    net_arch: Any = _field(factory=lambda: {"pi": [64, 64], "vf": [64, 64]}, check="net_arch")
+    activation_fn: Literal["tanh", "relu", "elu", "leaky_relu"] = "tanh"
+    log_std_init: float = _field(0.0, lo=-20.0, hi=5.0)
+    ortho_init: bool = True
+    share_features_extractor: bool | None = _field(None, omit=True)
+    # observation groups only the critic sees (training.asymmetric; BipedSlopeGait-v0's groups)
+    critic_only: Any = _field(None, check="critic_only", omit=True)
+
+
+@dataclass
+class Hyperparameters:
+    """PPO's arguments (rl-baselines3-zoo names); ``learning_rate`` may be ``lin_<number>``."""
+
+    learning_rate: Any = _field(3.0e-4, check="learning_rate")
+    n_steps: int = _field(2048, lo=2)
+    batch_size: int = _field(256, lo=2)
+    n_epochs: int = _field(10, lo=1)
+    gamma: float = _field(0.99, lo=0.0, hi=1.0, lo_open=True)
+    gae_lambda: float = _field(0.95, lo=0.0, hi=1.0)
+    clip_range: float = _field(0.2, lo=0.0, lo_open=True)
+    clip_range_vf: float | None = _field(None, lo=0.0, lo_open=True, omit=True)
+    normalize_advantage: bool = True
+    ent_coef: float = _field(0.0, lo=0.0)
+    vf_coef: float = _field(0.5, lo=0.0)
+    max_grad_norm: float = _field(0.5, lo=0.0, lo_open=True)
+    target_kl: float | None = _field(None, lo=0.0, lo_open=True)
+    use_sde: bool | None = _field(None, omit=True)
+    sde_sample_freq: int | None = _field(None, lo=-1, omit=True)
+
+
+@dataclass
+class Normalize:
+    """VecNormalize's arguments."""
+
+    norm_obs: bool = True
+    norm_reward: bool = True
+    clip_obs: float = _field(10.0, lo=0.0, lo_open=True)
+    clip_reward: float = _field(10.0, lo=0.0, lo_open=True)
+
+
+@dataclass
+class Curriculum:
+    """The curriculum. ``global``: one level for all envs, up on the training success rate
+    (CurriculumSchedule); ``per_env``: each env its own level over slope, cross slope and command, up
+    or down on its own episodes (wrappers.CommandCurriculum; needs BipedSlopeGait-v0 with a
+    command_speed_range)."""
+
+    enabled: bool = False
+    mode: Literal["global", "per_env"] = "global"
+    slope_start_deg: float = _field(5.0, lo=0.0, hi=30.0)
+    slope_max_deg: float = _field(15.0, lo=0.0, hi=30.0)
+    cross_start_deg: float = _field(0.0, lo=0.0, hi=30.0)
+    cross_max_deg: float = _field(10.0, lo=0.0, hi=30.0)
+    levels: int = _field(4, lo=1)
+    success_threshold: float = _field(0.8, lo=0.0, hi=1.0, lo_open=True)
+    window: int = _field(40, lo=1)
+    command_min_mps: float = _field(0.02, lo=0.0, hi=0.5)
+    command_start_mps: float = _field(0.035, lo=0.0, hi=0.5)
+    command_max_mps: float = _field(0.08, lo=0.0, hi=0.5)
+    promote_ratio: float = _field(0.8, lo=0.0)
+    demote_ratio: float = _field(0.5, lo=0.0)
+    random_share: float = _field(0.2, lo=0.0, hi=1.0)
+
+
+@dataclass
+class TrainConfig:
+    """A training run: the env, the PPO policy and hyperparameters, the budget and seeds, the
+    checkpointing and the curriculum. ``TrainConfig.load(path, overrides)`` reads it from YAML."""
+
+    env_id: Literal["BipedSlope-v0", "BipedSlopeResidual-v0", "BipedSlopeGait-v0"] = "BipedSlopeResidual-v0"
+    env_kwargs: dict = _field(factory=dict, check="env_kwargs")  # checked by building the env
+    max_episode_steps: int | None = _field(None, lo=1)  # None: the registration's (2000 steps = 20 s)
+    policy: Literal["MlpPolicy"] = "MlpPolicy"
+    policy_kwargs: PolicyKwargs = field(default_factory=PolicyKwargs)
+    zero_init_actor: bool = False  # zero the actor's last layer, so the initial mean action is 0
+    hyperparameters: Hyperparameters = field(default_factory=Hyperparameters)
+    normalize: Normalize = field(default_factory=Normalize)
+    n_envs: int = _field(2, lo=1)
+    # how the training envs run: "threaded" (one process, physics in threads: biped_slope_env.vector),
+    # "subproc" (SB3 SubprocVecEnv), "dummy" (one thread); "batched" (retired) loads as "threaded"
+    vec_env: Literal["threaded", "subproc", "dummy", "batched"] = "threaded"
+    n_timesteps: int = _field(1_000_000, lo=1)
+    seed: int = _field(0, lo=0)
+    checkpoint_freq: int = _field(100_000, lo=1)
+    keep_checkpoints: int = _field(3, lo=1)
+    device: Literal["cpu", "cuda", "auto"] = "cpu"
+    torch_threads: int = _field(1, lo=1)
+    progress_bar: bool = True
+    success_speed: float = _field(0.01, lo=0.0, lo_open=True)  # [m/s]: no fall and at least this speed
+    curriculum: Curriculum = field(default_factory=Curriculum)
+
+    @classmethod
+    def from_dict(cls, data: Mapping[str, Any]) -> TrainConfig:
+        """The config of a mapping of (possibly partial) sections: every key and type checked, the
+        rest the defaults, the cross-key rules applied."""
+        return _build(cls, validate(merge(DEFAULTS, data)))
+
+    @classmethod
+    def load(cls, path: str | Path | None = None, overrides: Iterable[str] = ()) -> TrainConfig:
+        """Read ``path`` (YAML) once, over the defaults, with ``dotted.key=value`` overrides."""
+        return _build(cls, load_config(path, overrides))
+
+    def to_dict(self) -> dict[str, Any]:
+        """The resolved config: what a run writes to its folder (unset optional fields left out)."""
+        return _resolved(self)
+
+
+def _resolved(obj: Any) -> dict[str, Any]:
+    out = {}
+    for f in fields(obj):
+        v = getattr(obj, f.name)
+        if not (v is None and f.metadata.get("omit")):
+            out[f.name] = _resolved(v) if is_dataclass(v) else copy.deepcopy(v)
+    return out
+
+
+def _build(cls: type, data: Mapping[str, Any]) -> Any:
+    hints = typing.get_type_hints(cls)
+    kw = {}
+    for f in fields(cls):
+        if f.name in data:
+            v = data[f.name]
+            kw[f.name] = _build(hints[f.name], v) if is_dataclass(hints[f.name]) else copy.deepcopy(v)
+    return cls(**kw)
+
+
+def _checker(annotation: Any, meta: Mapping[str, Any]) -> Any:
+    """The check of a field, from its annotation and bounds."""
+    if meta.get("check"):
+        return _SPECIAL[meta["check"]]
+    args = typing.get_args(annotation)
+    if type(None) in args:  # X | None
+        (inner,) = [a for a in args if a is not type(None)]
+        return _optional(_checker(inner, meta))
+    lo, hi, lo_open = meta.get("bounds", (None, None, False))
+    if typing.get_origin(annotation) is Literal:
+        return _choice(*args)
+    if annotation is bool:
+        return _bool
+    if annotation is int:
+        return _int(lo)
+    if annotation is float:
+        return _float(lo, hi, lo_open)
+    raise TypeError(f"no check for a field of type {annotation!r}")  # a new type needs its check here
+
+
+def _schema(cls: type) -> dict[str, Any]:
+    """{key: check, or the nested schema of a section} of a config dataclass."""
+    hints = typing.get_type_hints(cls)
+    return {
+        f.name: _schema(hints[f.name]) if is_dataclass(hints[f.name]) else _checker(hints[f.name], f.metadata)
+        for f in fields(cls)
+    }
 
 
 # --- field checks -----------------------------------------------------------------------------------
@@ -221,83 +328,20 @@ def _net_arch(key: str, v: Any) -> list[int] | dict[str, list[int]]:
     return _layers(key, v)
 
 
-def _str(key: str, v: Any) -> str:
-    if not isinstance(v, str) or not v:
-        raise _fail(key, "a non-empty string", v)
-    return v
-
-
-SCHEMA: dict[str, Any] = {
-    "env_id": _choice(*ENV_IDS),
-    "env_kwargs": "env_kwargs",  # checked against the env's signature, see _check_env_kwargs
-    "max_episode_steps": _optional(_int(1)),
-    "policy": _choice("MlpPolicy"),
-    "policy_kwargs": {
-        "net_arch": _net_arch,
-        "activation_fn": _choice(*ACTIVATIONS),
-        "log_std_init": _float(-20.0, 5.0),
-        "ortho_init": _bool,
-        "share_features_extractor": _bool,
-        "critic_only": "critic_only",  # group names, see _critic_only
-    },
-    "zero_init_actor": _bool,
-    "hyperparameters": {
-        "learning_rate": _learning_rate,
-        "n_steps": _int(2),
-        "batch_size": _int(2),
-        "n_epochs": _int(1),
-        "gamma": _float(0.0, 1.0, lo_open=True),
-        "gae_lambda": _float(0.0, 1.0),
-        "clip_range": _float(0.0, lo_open=True),
-        "clip_range_vf": _optional(_float(0.0, lo_open=True)),
-        "normalize_advantage": _bool,
-        "ent_coef": _float(0.0),
-        "vf_coef": _float(0.0),
-        "max_grad_norm": _float(0.0, lo_open=True),
-        "target_kl": _optional(_float(0.0, lo_open=True)),
-        "use_sde": _bool,
-        "sde_sample_freq": _int(-1),
-    },
-    "normalize": {
-        "norm_obs": _bool,
-        "norm_reward": _bool,
-        "clip_obs": _float(0.0, lo_open=True),
-        "clip_reward": _float(0.0, lo_open=True),
-    },
-    "n_envs": _int(1),
-    "vec_env": _choice(*VEC_ENVS),
-    "n_timesteps": _int(1),
-    "seed": _int(0),
-    "checkpoint_freq": _int(1),
-    "keep_checkpoints": _int(1),
-    "device": _choice("cpu", "cuda", "auto"),
-    "torch_threads": _int(1),
-    "progress_bar": _bool,
-    "success_speed": _float(0.0, lo_open=True),
-    "curriculum": {
-        "enabled": _bool,
-        "slope_start_deg": _float(0.0, 30.0),
-        "slope_max_deg": _float(0.0, 30.0),
-        "cross_start_deg": _float(0.0, 30.0),
-        "cross_max_deg": _float(0.0, 30.0),
-        "levels": _int(1),
-        "success_threshold": _float(0.0, 1.0, lo_open=True),
-        "window": _int(1),
-        "mode": _choice(*CURRICULUM_MODES),
-        "command_min_mps": _float(0.0, 0.5),
-        "command_start_mps": _float(0.0, 0.5),
-        "command_max_mps": _float(0.0, 0.5),
-        "promote_ratio": _float(0.0),
-        "demote_ratio": _float(0.0),
-        "random_share": _float(0.0, 1.0),
-    },
-}
-
-
 def _critic_only(key: str, v: Any) -> list[str]:
     if not isinstance(v, list) or any(x not in CRITIC_ONLY_GROUPS for x in v):
         raise _fail(key, f"a list of observation groups out of {list(CRITIC_ONLY_GROUPS)}", v)
     return list(v)
+
+
+_SPECIAL = {
+    "net_arch": _net_arch,
+    "critic_only": _critic_only,
+    "learning_rate": _learning_rate,
+    "env_kwargs": "env_kwargs",  # checked once env_id is known, see _check_env_kwargs
+}
+SCHEMA: dict[str, Any] = _schema(TrainConfig)  # {key: check or nested schema}, from the dataclass
+DEFAULTS: dict[str, Any] = TrainConfig().to_dict()
 
 
 # --- env kwargs -------------------------------------------------------------------------------------

@@ -170,3 +170,16 @@ def test_learning_rate_schedule_string():
     assert cfg["hyperparameters"]["learning_rate"] == "lin_3e-4"
     with pytest.raises(ConfigError, match="learning_rate"):
         load_config(CONFIGS / "smoke.yaml", ["hyperparameters.learning_rate=lin_x"])
+
+
+def test_typed_config_is_the_schema():
+    from biped_slope_env.config import TrainConfig
+
+    cfg = TrainConfig.load(CONFIGS / "ppo_gait.yaml", ["hyperparameters.n_epochs=3"])
+    assert cfg.env_id == "BipedSlopeGait-v0" and cfg.hyperparameters.n_epochs == 3
+    assert cfg.policy_kwargs.critic_only == ["slope", "randomization", "temperature"]
+    assert cfg.to_dict() == load_config(CONFIGS / "ppo_gait.yaml", ["hyperparameters.n_epochs=3"])
+    assert TrainConfig().to_dict() == DEFAULTS
+    assert TrainConfig.from_dict(cfg.to_dict()) == cfg
+    with pytest.raises(ConfigError, match="config key 'curriculum.levels'"):
+        TrainConfig.from_dict({"env_id": "BipedSlope-v0", "curriculum": {"levels": 0}})
