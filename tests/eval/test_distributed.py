@@ -12,7 +12,7 @@ from pathlib import Path
 import pytest
 import yaml
 
-from biped_slope_env import distributed as D
+from biped_slope_env.eval import distributed as D
 from biped_slope_env.experiments.evaluate import UsageError, evaluate, run_tasks
 
 ROOT = Path(__file__).resolve().parents[2]
