@@ -10,9 +10,12 @@ from __future__ import annotations
 
 import json
 import time
+from typing import Annotated
 
+import gymnasium as gym
 import mujoco
 import numpy as np
+import tyro
 
 from biped_slope_env.model import constants as C
 from biped_slope_env.policies import HoldPolicy
@@ -30,11 +33,12 @@ def _contact_cop(model, data, idx) -> np.ndarray:
     return num / den
 
 
-def model_report(json_path: str | None = None) -> dict:
-    import gymnasium as gym
+def model_report(json_path: Annotated[str | None, tyro.conf.arg(name="json")] = None) -> dict:
+    """Measure the model's figures, print them and return them.
 
-    import biped_slope_env  # noqa: F401
-
+    Args:
+        json_path: also write them to this JSON file.
+    """
     model = mujoco.MjModel.from_xml_path(C.SCENE_XML)
     data = mujoco.MjData(model)
     idx = BipedIndex(model)
