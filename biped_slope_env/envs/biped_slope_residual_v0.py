@@ -11,12 +11,12 @@ from gymnasium import spaces, utils
 from biped_slope_env.envs.biped_slope_v0 import BipedSlopeEnv
 from biped_slope_env.model import constants as C
 from biped_slope_env.policies.residual import (
-    BASE_POLICIES,
     DEFAULT_RESIDUAL_SCALE,
     PHASE_HIGH,
     PHASE_LOW,
     BasePolicy,
     ResidualCore,
+    check_base_policy,
     check_residual_scale,
     resolve_base_policy,
 )
@@ -79,8 +79,7 @@ class BipedSlopeResidualEnv(BipedSlopeEnv):
         **env_kwargs: Any,
     ):
         residual_scale = check_residual_scale(residual_scale)
-        if isinstance(base_policy, str) and base_policy not in BASE_POLICIES:
-            raise ValueError(f"base_policy must be one of {BASE_POLICIES}, got {base_policy!r}")
+        check_base_policy(base_policy)  # before the MuJoCo model is built
         super().__init__(**env_kwargs)
         utils.EzPickle.__init__(self, residual_scale=residual_scale, base_policy=base_policy, **env_kwargs)
         # The base controller is built on the plain env's spaces (it reads the sensor observation).

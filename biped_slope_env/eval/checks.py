@@ -4,12 +4,12 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
-from pathlib import Path
 from typing import Any
 
 from biped_slope_env.errors import UsageError
 from biped_slope_env.eval.report import jsonable
 from biped_slope_env.policies.registry import NAMED_POLICIES
+from biped_slope_env.training.policies import make_policy
 
 
 def check_randomization(value: Any) -> Any:
@@ -58,26 +58,19 @@ def check_angles(name: str, values: Sequence[float]) -> list[float]:
 
 
 def check_model_path(path: str) -> None:
-    """UsageError unless ``path`` is a model folder whose files load (a corrupt zip names itself)."""
-    from biped_slope_env.training.saved_policy import SavedPolicy
-
-    if not Path(path).exists():
-        raise UsageError(
-            f"policy must be one of {list(NAMED_POLICIES)} or the path of a trained model, got {path!r}"
-        )
+    """UsageError unless ``path`` is a saved model (a shipped model's name, or a folder) whose files load
+    (a corrupt zip names itself) and fit its env; the model stays loaded for the job (``make_policy``)."""
+    if path in NAMED_POLICIES:
+        raise UsageError(f"{path!r} is an analytic controller, not the path of a trained model")
+    saved = make_policy(path)
     try:
-        saved = SavedPolicy(path)
         env = saved.make_env()
     except ValueError as e:
         raise UsageError(str(e)) from None
-    for what in ("observation_space", "action_space"):
-        want, got = getattr(env, what).shape, getattr(saved.model, what).shape
-        if want != got:
-            raise UsageError(
-                f"{str(saved.model_path)!r} is incompatible with its env {saved.env_id}: {what} of shape "
-                f"{got}, the env has {want}"
-            )
-    env.close()
+    try:
+        make_policy(path, env)  # UsageError if the model's spaces are not its env's
+    finally:
+        env.close()
 
 
 def check_run_args(

@@ -16,7 +16,6 @@ import math
 import sys
 from collections import OrderedDict
 from collections.abc import Sequence
-from pathlib import Path
 from typing import Any
 
 import gymnasium as gym
@@ -31,7 +30,7 @@ from biped_slope_env.eval.metrics import MIN_COT_DISTANCE, EpisodeMeter
 from biped_slope_env.eval.report import jsonable
 from biped_slope_env.model import motor
 from biped_slope_env.policies.registry import NAMED_POLICIES
-from biped_slope_env.policies.zero import ZeroPolicy
+from biped_slope_env.training.policies import make_policy, policy_key
 
 
 def run_episode(
@@ -210,33 +209,16 @@ def build_policy(spec: str, env_kwargs: dict[str, Any] | None = None) -> tuple[g
 
 
 def build_policy_envs(spec: str, env_kwargs: dict[str, Any] | None, n: int) -> tuple[list[gym.Env], Any]:
-    """``n`` envs (as :func:`build_policy` makes them) and one policy for the batch of their observations."""
+    """``n`` envs (as :func:`build_policy` makes them) and one policy for the batch of their observations
+    (:func:`~biped_slope_env.training.policies.make_policy`: a saved model is loaded once per process)."""
     env_kwargs = dict(env_kwargs or {})
     if spec in NAMED_POLICIES:
         envs = [gym.make("BipedSlope-v0", max_episode_steps=NO_TIME_LIMIT, **env_kwargs) for _ in range(n)]
-        if spec in ("cop", "cop_fast"):
-            from biped_slope_env.control.gait import GAITS
-            from biped_slope_env.policies.cop_walking import CoPWalkingPolicy
-
-            return envs, CoPWalkingPolicy(envs[0], gait=GAITS["paper" if spec == "cop" else "fast"])
-        if spec == "hold":
-            from biped_slope_env.policies.hold import HoldPolicy
-
-            return envs, HoldPolicy(envs[0])
-        return envs, ZeroPolicy()
-    if not Path(spec).exists():
-        raise UsageError(
-            f"policy must be one of {list(NAMED_POLICIES)} or the path of a trained model, got {spec!r}"
-        )
+        return envs, make_policy(spec, envs[0])
     import torch
 
-    from biped_slope_env.training.saved_policy import SavedPolicy
-
     torch.set_num_threads(1)
-    key = _model_key(spec)
-    if key not in _MODELS:  # the model is loaded once per process; predict() keeps no state
-        _MODELS[key] = SavedPolicy(spec)
-    policy = _MODELS[key]
+    policy = make_policy(spec)  # a SavedPolicy: the env it was trained on comes with it
     # The world is the job's: what the model was trained on (randomisation, terrain, reward weights,
     # the training slope ranges, start temperatures) is set back to the env's defaults unless the job
     # sets it.
@@ -289,17 +271,6 @@ _ENV_DEFAULTS = {
 }
 
 
-_MODELS: dict[tuple[str, int], Any] = {}  # SavedPolicy by model file, shared by the envs of variants
-
-
-def _model_key(spec: str) -> tuple[str, int]:
-    """A model's path and its file's modification time: a model written anew is loaded anew."""
-    from biped_slope_env.training.saved_policy import resolve_model_files
-
-    model, _, _ = resolve_model_files(spec)
-    return str(Path(model).resolve()), model.stat().st_mtime_ns
-
-
 # (envs, policy) of this process, by (spec, env kwargs, number of envs); the few most recent are kept,
 # since a job's tasks come grouped by policy and variant.
 _CACHE: OrderedDict[tuple, tuple[list[gym.Env], Any]] = OrderedDict()
@@ -319,9 +290,7 @@ def cached_policy(spec: str, env_kwargs: dict[str, Any] | None = None) -> tuple[
 
 def cached_policy_envs(spec: str, env_kwargs: dict[str, Any] | None, n: int) -> tuple[list[gym.Env], Any]:
     """:func:`build_policy_envs`, built once per process for each (spec, env kwargs, n)."""
-    key = (spec, json.dumps(env_kwargs or {}, sort_keys=True), n)
-    if spec not in NAMED_POLICIES:
-        key += _model_key(spec)
+    key = (spec, json.dumps(env_kwargs or {}, sort_keys=True), n, *policy_key(spec))
     if key in _CACHE:
         _CACHE.move_to_end(key)
         return _CACHE[key]

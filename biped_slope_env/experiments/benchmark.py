@@ -64,7 +64,7 @@ from biped_slope_env.eval.report import command_line, markdown_table, versions
 from biped_slope_env.eval.runner import run_tasks
 from biped_slope_env.eval.stats import across_seeds, summarize, wilson_interval
 from biped_slope_env.outputs import output_folder
-from biped_slope_env.policies.registry import (  # noqa: F401  (KNOWN, resolve_policies: names of old)
+from biped_slope_env.training.policies import (  # noqa: F401  (KNOWN, resolve_policies: names of old)
     DEFAULT_POLICIES,
     KNOWN,
     SEED_MODELS,

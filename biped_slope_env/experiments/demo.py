@@ -13,7 +13,7 @@ import numpy as np
 
 import biped_slope_env  # noqa: F401  (registers the env ids)
 from biped_slope_env.model import constants as C
-from biped_slope_env.policies import HoldPolicy
+from biped_slope_env.training.policies import make_policy
 
 
 def run_demo(policy: str = "cop", episodes: int = 3, seconds: float = 5.0, seed: int = 0) -> list[dict]:
@@ -23,12 +23,7 @@ def run_demo(policy: str = "cop", episodes: int = 3, seconds: float = 5.0, seed:
     steps = int(round(seconds / env.unwrapped.dt))
     if policy not in ("cop", "hold", "zero"):
         raise ValueError(f"policy must be cop, hold or zero, got {policy!r}")
-    if policy == "cop":
-        from biped_slope_env.policies.cop_walking import CoPWalkingPolicy
-
-        pi = CoPWalkingPolicy(env)
-    else:
-        pi = HoldPolicy(env) if policy == "hold" else None
+    pi = make_policy(policy, env)
     rows = []
     print(
         f"{'ep':>3} {'seed':>5} {'slope':>7} {'steps':>6} {'return':>8} {'distance':>9} "
@@ -39,7 +34,7 @@ def run_demo(policy: str = "cop", episodes: int = 3, seconds: float = 5.0, seed:
         ret, t, end, ratio = 0.0, 0, "time limit", np.nan
         weight = C.TOTAL_MASS * C.GRAVITY
         for t in range(1, steps + 1):
-            action = np.zeros(6, np.float32) if pi is None else pi.predict(obs, episode_start=[t == 1])[0]
+            action = pi.predict(obs, episode_start=[t == 1])[0]
             obs, r, term, trunc, info = env.step(action)
             ret += r
             if term or trunc:

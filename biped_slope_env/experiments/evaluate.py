@@ -33,8 +33,8 @@ by default, Ray tasks with ``--backend ray`` or an ``--address`` / ``RAY_ADDRESS
 are the same on every backend and bit for bit those of one episode at a time (a saved network runs on
 fixed blocks of rows, ``SavedPolicy.predict``, so its rounding does not depend on the batch).
 
-The layers below: :mod:`biped_slope_env.eval` (runner, metrics, statistics, checks, reports). The names
-that lived here before are re-exported for one release.
+The layers below: :mod:`biped_slope_env.eval` (runner, metrics, statistics, checks, reports); the policy
+comes from :func:`biped_slope_env.training.policies.make_policy` (a saved model is loaded once per process).
 """
 
 from __future__ import annotations
@@ -43,7 +43,7 @@ import json
 import math
 from collections.abc import Sequence
 from pathlib import Path
-from typing import Any
+from typing import Any, Literal
 
 from biped_slope_env.envs.biped_slope_gait_v0 import MAX_COMMAND_MPS
 from biped_slope_env.errors import UsageError
@@ -54,76 +54,19 @@ from biped_slope_env.eval.checks import (
     check_randomization,
     check_run_args,
 )
-from biped_slope_env.eval.metrics import (
-    DEFINITIONS,
-    LOADED_FOOT_FRACTION,
-    MIN_COT_DISTANCE,
-    SUCCESS_SPEED,
-    EpisodeMeter,
-    actuator_coordinate_matrix,
-    default_success_distance,
-    support_margin,
-)
-from biped_slope_env.eval.report import command_line, jsonable, markdown_table, versions
-from biped_slope_env.eval.runner import (
-    EPISODE_BATCH,
-    NO_TIME_LIMIT,
-    WORLD_KWARGS,
-    build_policy,
-    build_policy_envs,
-    cached_policy,
-    cached_policy_envs,
-    run_episode,
-    run_episodes,
-    run_tasks,
-)
-from biped_slope_env.eval.stats import SUMMARY_METRICS, mean_interval, summarize, wilson_interval
+from biped_slope_env.eval.metrics import DEFINITIONS, default_success_distance
+from biped_slope_env.eval.report import command_line, markdown_table, versions
+from biped_slope_env.eval.runner import run_tasks
+from biped_slope_env.eval.stats import summarize
 from biped_slope_env.model.motor import DEFAULT_DRIVE, SUPPLY_VOLTAGE, Drive
 from biped_slope_env.policies.registry import NAMED_POLICIES
-from biped_slope_env.policies.zero import ZeroPolicy
 
-__all__ = [  # the job, and the names of the layers below that lived here (aliases for one release)
-    "DEFINITIONS",
-    "EPISODE_BATCH",
-    "LOADED_FOOT_FRACTION",
-    "MIN_COT_DISTANCE",
-    "NAMED_POLICIES",
-    "NO_TIME_LIMIT",
-    "SUCCESS_SPEED",
-    "SUMMARY_METRICS",
-    "WORLD_KWARGS",
-    "EpisodeMeter",
-    "UsageError",
-    "ZeroPolicy",
-    "actuator_coordinate_matrix",
-    "build_policy",
-    "build_policy_envs",
-    "cached_policy",
-    "cached_policy_envs",
-    "check_angles",
-    "check_backend",
-    "check_model_path",
-    "check_randomization",
-    "check_run_args",
-    "command_line",
-    "default_success_distance",
-    "evaluate",
-    "jsonable",
-    "markdown_table",
-    "mean_interval",
-    "run_episode",
-    "run_episodes",
-    "run_tasks",
-    "summarize",
-    "support_margin",
-    "versions",
-    "wilson_interval",
-]
+__all__ = ["evaluate"]
 
 
 def evaluate(
     policy: str,
-    slopes: Sequence[float],
+    slopes: Sequence[float] = (0.0,),
     cross_slopes: Sequence[float] = (0.0,),
     episodes: int = 10,
     seconds: float = 60.0,
@@ -133,25 +76,53 @@ def evaluate(
     success_distance: float | None = None,
     workers: int = 1,
     argv: Sequence[str] | None = None,
-    randomization: Any = None,
-    backend: str = "auto",
+    randomization: str | Sequence[str] | None = None,
+    backend: Literal["auto", "serial", "process", "ray"] = "auto",
     address: str | None = None,
     ramps: Sequence[float] | None = None,
-    drive: str = "voltage",
+    drive: Literal["voltage", "current"] = "voltage",
     supply_voltage: float = 24.0,
     command_speed: float | None = None,
 ) -> dict[str, Any]:
     """Evaluate ``policy`` on every (slope, cross slope) of the grid; returns (and writes) the results.
 
-    ``ramps``: (low, high) [deg]: random ramps of gradients in that range instead of the slopes.
+    The signature is the command line's (``biped-slope evaluate``): its options and defaults are the
+    parameters below, their help the ``Args:`` lines.
 
-    ``drive``, ``supply_voltage``: the env's drive model (``motor.Drive``; checked there).
+    Args:
+        policy: cop (the CoP-feedback walking gait), cop_fast (it with the fastest hand-tuned
+            GaitConfig), hold, zero, or the folder of a model saved by train (or a shipped model's
+            name: residual, residual_rand, scratch, fast).
+        slopes: slopes along the walk [deg]
+        cross_slopes: slopes across it [deg]
+        episodes: episodes (seeds) per (slope, cross slope)
+        seconds: episode length [s]
+        seed: seed of the first episode of each cell
+        json_path: write episodes and summary to this JSON file
+        md_path: write the summary table to this markdown file
+        success_distance: distance [m] a successful episode covers (default 0.6 m per 60 s, scaled with
+            --seconds)
+        workers: parallel workers (episodes are independent)
+        argv: the command line, for the record (default: this process's)
+        randomization: domain randomisation: default (every term) or term names, each at its default
+            range
+        backend: where the episodes run: auto = local processes, or Ray when an address is given
+        address: Ray cluster address (default: RAY_ADDRESS; none: this machine)
+        ramps: random ramps (segments 0.3-1.0 m) of gradients in [LOW, HIGH] deg instead of the slopes
+        drive: the drive model (model/motor.py): voltage-mode drivers with a current limit (default), or
+            current-mode drivers (the paper's wording)
+        supply_voltage: the drivers' supply [V] (24 V is the winding's)
+        command_speed: commanded speed [m/s] of a model trained at one (default: the top of its training
+            range)
 
-    ``command_speed``: the commanded speed [m/s] of a model trained at one (BipedSlopeGait-v0 with a
-    ``command_speed_range``); None: the top of its training range.
+    Returns:
+        ``{"meta", "summary", "episodes"}``: the run's settings and versions, the per-cell summary
+        (:func:`~biped_slope_env.eval.stats.summarize`) and every episode's record
+        (:data:`~biped_slope_env.eval.metrics.DEFINITIONS`).
 
-    ``randomization``: None, "default" or term names (:func:`check_randomization`); ``backend``,
-    ``address``: where the episodes run (:mod:`biped_slope_env.distributed`).
+    Raises:
+        UsageError: A bad argument (the message names it), a policy that is none of the above, or a
+            saved model whose files are missing, corrupt or do not fit its env.
     """
     slopes = check_angles("slopes", slopes)
     cross_slopes = check_angles("cross_slopes", cross_slopes)

@@ -41,7 +41,7 @@ from biped_slope_env.eval.runner import run_tasks
 from biped_slope_env.eval.stats import wilson_ci
 from biped_slope_env.experiments.envelope import AXES, tasks_at
 from biped_slope_env.outputs import output_folder
-from biped_slope_env.policies.registry import available_policies
+from biped_slope_env.training.policies import available_policies
 
 
 @dataclass(frozen=True)

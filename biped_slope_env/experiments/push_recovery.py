@@ -59,7 +59,7 @@ from biped_slope_env.errors import UsageError
 from biped_slope_env.eval.checks import check_angles
 from biped_slope_env.eval.runner import cached_policy
 from biped_slope_env.outputs import output_folder
-from biped_slope_env.policies.registry import available_policies
+from biped_slope_env.training.policies import available_policies
 
 WARMUP_S = 2.0
 STANCE = "left"  # the stance foot at the push (in double support: the foot the CoP moves to)

@@ -20,7 +20,7 @@ def render_still(
     import imageio.v3 as iio
 
     import biped_slope_env  # noqa: F401
-    from biped_slope_env.policies import HoldPolicy
+    from biped_slope_env.training.policies import make_policy
 
     env = gym.make(
         "BipedSlope-v0",
@@ -36,7 +36,7 @@ def render_still(
         },
     )
     obs, _ = env.reset(seed=0, options={"slope_deg": slope_deg, "cross_slope_deg": cross_slope_deg})
-    pi = HoldPolicy(env)
+    pi = make_policy("hold", env)
     for k in range(int(seconds / env.unwrapped.dt)):
         obs, *_ = env.step(pi.predict(obs, episode_start=[k == 0])[0])
     frame = env.render()

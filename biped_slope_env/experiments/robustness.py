@@ -42,8 +42,8 @@ from biped_slope_env.eval.report import jsonable
 from biped_slope_env.eval.runner import run_tasks
 from biped_slope_env.eval.stats import wilson_interval
 from biped_slope_env.outputs import output_folder
-from biped_slope_env.policies.registry import available_policies
 from biped_slope_env.randomization import DEFAULT_RANGES, Randomization
+from biped_slope_env.training.policies import available_policies
 
 QUICK: dict[str, Any] = {"slopes": [-5.0, 0.0, 5.0], "seeds": 2, "seconds": 12.0}
 FULL: dict[str, Any] = {"slopes": [-5.0, -2.5, 0.0, 2.5, 5.0], "seeds": 8, "seconds": 20.0}

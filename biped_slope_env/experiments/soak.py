@@ -99,6 +99,7 @@ def soak(
     from biped_slope_env.errors import UsageError
     from biped_slope_env.eval.checks import check_randomization
     from biped_slope_env.eval.report import command_line, versions
+    from biped_slope_env.training.policies import make_policy
 
     if isinstance(steps, bool) or not isinstance(steps, int) or steps < 1:
         raise UsageError(f"steps must be an integer >= 1, got {steps!r}")
@@ -113,11 +114,7 @@ def soak(
     rng = np.random.default_rng(seed)
     rss0 = rss_bytes()
     env = _make(randomization)
-    pol = None
-    if policy == "cop":
-        from biped_slope_env.policies.cop_walking import CoPWalkingPolicy
-
-        pol = CoPWalkingPolicy(env)
+    pol = make_policy(policy, env) if policy != "random" else None
     errors: list[dict[str, Any]] = []
     blocks: list[dict[str, Any]] = []
     episodes = falls = pushes = insufficient = 0

@@ -24,6 +24,7 @@ from biped_slope_env.eval.checks import check_angles, check_model_path, check_ru
 from biped_slope_env.eval.report import command_line, versions
 from biped_slope_env.eval.runner import run_tasks
 from biped_slope_env.outputs import output_folder
+from biped_slope_env.training.policies import make_policy
 
 DEFAULT_SLOPES = (-10.0, -5.0, 0.0, 5.0, 10.0)
 DEFAULT_MULTIPLES = (1.0, 2.0)
@@ -43,8 +44,6 @@ def tracking(
     argv: Sequence[str] | None = None,
 ) -> dict[str, Any]:
     """The report (module docstring); returns it and writes ``tracking.json`` and ``tracking.md``."""
-    from biped_slope_env.training.saved_policy import SavedPolicy
-
     check_model_path(policy)
     slopes = check_angles("slopes", slopes)
     check_run_args(episodes, seconds, seed, workers)
@@ -52,7 +51,7 @@ def tracking(
         raise UsageError(f"multiples must be numbers in (0, 10], got {list(multiples)!r}")
     if not (isinstance(tolerance, int | float) and 0 < tolerance < 1):
         raise UsageError(f"tolerance must lie in (0, 1), got {tolerance!r}")
-    trained = SavedPolicy(policy).env_kwargs.get("command_speed_range")
+    trained = make_policy(policy).env_kwargs.get("command_speed_range")  # loaded by the check
     if trained is None:
         raise UsageError(f"{policy!r} was not trained at a commanded speed (no command_speed_range)")
     folder = output_folder(out, "tracking")

@@ -18,8 +18,6 @@ from typing import Any
 
 import numpy as np
 
-POLICIES = ("cop", "hold", "zero")
-
 # Side view from the robot's right side (the walk goes to the right), nearly level so that the tilted
 # floor shows the gradient; a tracking camera that follows the hip structure's subtree CoM.
 SIDE_CAMERA = {"distance": 0.75, "azimuth": 90.0, "elevation": -6.0}
@@ -36,15 +34,12 @@ def _check(name: str, value: Any, low: float, high: float) -> float:
 
 
 def _make(policy: str, env_kwargs: dict[str, Any] | None = None):
-    """(env, policy): a named policy or the folder of a saved model (and the env it was trained on, in
-    the world of ``env_kwargs``: the evaluation's rule, every policy meets the same floor)."""
+    """(env, policy): a policy spec of ``make_policy`` (a name or the folder of a saved model, and the env
+    it was trained on, in the world of ``env_kwargs``: the evaluation's rule, every policy meets the same
+    floor); UsageError naming the allowed specs otherwise."""
     import biped_slope_env  # noqa: F401  (registers the env ids)
     from biped_slope_env.eval.runner import build_policy
 
-    if policy not in POLICIES and not Path(policy).is_dir():
-        raise ValueError(
-            f"policy must be one of {list(POLICIES)} or the folder of a saved model, got {policy!r}"
-        )
     return build_policy(policy, env_kwargs)
 
 

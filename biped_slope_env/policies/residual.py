@@ -19,6 +19,7 @@ import numpy as np
 
 from biped_slope_env.control.gait import N_PHASE_FEATURES
 from biped_slope_env.model import constants as C
+from biped_slope_env.policies.registry import ANALYTIC_POLICIES
 
 PHASE_ID_MAX = 16.0  # phase ids are small non-negative integers (the walking gait has 5)
 BASE_POLICIES = ("cop", "hold")
@@ -35,17 +36,12 @@ class BasePolicy(Protocol):
     def phase_features(self) -> np.ndarray: ...
 
 
-def make_base_policy(name: str, env: gym.Env) -> BasePolicy:
-    """Build the named base controller for ``env``: ``"cop"`` (CoPWalkingPolicy) or ``"hold"``."""
-    if name == "cop":
-        from biped_slope_env.policies.cop_walking import CoPWalkingPolicy
-
-        return CoPWalkingPolicy(env)
-    if name == "hold":
-        from biped_slope_env.policies.hold import HoldPolicy
-
-        return HoldPolicy(env)
-    raise ValueError(f"base_policy must be one of {BASE_POLICIES} (or a policy object), got {name!r}")
+def check_base_policy(base_policy: Any) -> None:
+    """ValueError naming :data:`BASE_POLICIES` if ``base_policy`` is a string that is not one of them."""
+    if isinstance(base_policy, str) and base_policy not in BASE_POLICIES:
+        raise ValueError(
+            f"base_policy must be one of {BASE_POLICIES} or a policy object, got {base_policy!r}"
+        )
 
 
 def check_residual_scale(value: Any) -> float:
@@ -66,7 +62,8 @@ def resolve_base_policy(
 ) -> tuple[BasePolicy, str]:
     """``(policy, name)`` from a name in BASE_POLICIES, a policy object or a callable env -> policy."""
     if isinstance(base_policy, str):
-        base, name = make_base_policy(base_policy, env), base_policy
+        check_base_policy(base_policy)
+        base, name = ANALYTIC_POLICIES[base_policy](env), base_policy  # the analytic policies' table
     elif isinstance(base_policy, type) or (callable(base_policy) and not hasattr(base_policy, "predict")):
         base = base_policy(env)  # a class or factory: env -> policy
         name = getattr(base_policy, "__name__", type(base).__name__)

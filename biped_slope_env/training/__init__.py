@@ -1,1 +1,5 @@
-"""Training machinery: checkpoints, callbacks, and loading trained policies."""
+"""Training machinery: checkpoints, callbacks, loading trained policies, and the one policy factory."""
+
+from biped_slope_env.training.policies import make_policy
+
+__all__ = ["make_policy"]

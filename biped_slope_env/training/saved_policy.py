@@ -72,6 +72,13 @@ def resolve_model_files(path: str | Path) -> tuple[Path, Path | None, dict[str, 
     return model, (vn if vn.is_file() else None), meta
 
 
+def model_key(path: str | Path) -> tuple[str, int]:
+    """The resolved model file of a model folder, run folder or ``.zip`` and its modification time
+    [ns]: what a loaded model is cached by (a model written anew is loaded anew)."""
+    model, _, _ = resolve_model_files(path)
+    return str(model.resolve()), model.stat().st_mtime_ns
+
+
 class SavedPolicy:
     """A trained PPO model with the SB3 ``predict`` interface, on raw (unnormalised) observations.
 
@@ -135,3 +142,17 @@ class SavedPolicy:
             ]
         )[:n]
         return (actions[0] if obs.ndim == 1 else actions), state
+
+
+# SavedPolicy by (model file, modification time [ns], device): a model loads once per process, shared by
+# every env and job that runs it (``predict`` keeps no state).
+_LOADED: dict[tuple[str, int, str], SavedPolicy] = {}
+
+
+def load_saved_policy(path: str | Path, device: str = "cpu") -> SavedPolicy:
+    """The :class:`SavedPolicy` of ``path``, loaded once per process (:func:`model_key`: a model
+    rewritten on disk is loaded anew); ModelFileError (a UsageError) for missing or corrupt files."""
+    key = (*model_key(path), device)
+    if key not in _LOADED:
+        _LOADED[key] = SavedPolicy(path, device=device)
+    return _LOADED[key]

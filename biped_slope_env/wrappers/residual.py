@@ -29,8 +29,8 @@ from biped_slope_env.policies.residual import (
     PHASE_LOW,
     BasePolicy,
     ResidualCore,
+    check_base_policy,
     check_residual_scale,
-    make_base_policy,
     resolve_base_policy,
 )
 
@@ -41,8 +41,8 @@ __all__ = [
     "PHASE_ID_MAX",
     "BasePolicy",
     "ResidualAction",
+    "check_base_policy",
     "check_residual_scale",
-    "make_base_policy",
     "make_residual_env",
 ]
 
@@ -144,6 +144,5 @@ def make_residual_env(
     from biped_slope_env.envs import BipedSlopeEnv
 
     residual_scale = check_residual_scale(residual_scale)
-    if isinstance(base_policy, str) and base_policy not in BASE_POLICIES:
-        raise ValueError(f"base_policy must be one of {BASE_POLICIES}, got {base_policy!r}")
+    check_base_policy(base_policy)
     return ResidualAction(BipedSlopeEnv(**env_kwargs), base_policy=base_policy, residual_scale=residual_scale)

@@ -6,13 +6,8 @@ import gymnasium as gym
 import pytest
 
 import biped_slope_env  # noqa: F401
-from biped_slope_env.experiments.evaluate import (
-    NO_TIME_LIMIT,
-    run_episode,
-    run_episodes,
-    run_tasks,
-    summarize,
-)
+from biped_slope_env.eval.runner import NO_TIME_LIMIT, run_episode, run_episodes, run_tasks
+from biped_slope_env.eval.stats import summarize
 from biped_slope_env.policies.cop_walking import CoPWalkingPolicy
 
 MODEL = Path(__file__).resolve().parents[2] / "models" / "residual"

@@ -13,7 +13,9 @@ import pytest
 import yaml
 
 from biped_slope_env import distributed as D
-from biped_slope_env.experiments.evaluate import UsageError, evaluate, run_tasks
+from biped_slope_env.errors import UsageError
+from biped_slope_env.eval.runner import run_tasks
+from biped_slope_env.experiments.evaluate import evaluate
 
 ROOT = Path(__file__).resolve().parents[2]
 

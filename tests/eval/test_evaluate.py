@@ -11,21 +11,18 @@ import numpy as np
 import pytest
 
 import biped_slope_env  # noqa: F401
-from biped_slope_env.experiments.evaluate import (
+from biped_slope_env.eval.metrics import (
     DEFINITIONS,
     EpisodeMeter,
-    ZeroPolicy,
     actuator_coordinate_matrix,
     default_success_distance,
-    evaluate,
-    mean_interval,
-    run_episode,
-    run_tasks,
-    summarize,
     support_margin,
-    wilson_interval,
 )
+from biped_slope_env.eval.runner import run_episode, run_tasks
+from biped_slope_env.eval.stats import mean_interval, summarize, wilson_interval
+from biped_slope_env.experiments.evaluate import evaluate
 from biped_slope_env.policies import HoldPolicy
+from biped_slope_env.policies.zero import ZeroPolicy
 
 RECT = np.array([[0.1, 0.05], [-0.1, 0.05], [-0.1, -0.05], [0.1, -0.05]])
 

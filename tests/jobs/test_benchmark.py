@@ -9,8 +9,8 @@ import numpy as np
 import pytest
 
 from biped_slope_env.cli import build_parser
+from biped_slope_env.errors import UsageError
 from biped_slope_env.experiments.benchmark import FULL, QUICK, benchmark, grid_cells, resolve_policies
-from biped_slope_env.experiments.evaluate import UsageError
 
 
 def test_grid_cells():

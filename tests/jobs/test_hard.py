@@ -6,9 +6,9 @@ import sys
 
 import pytest
 
+from biped_slope_env.errors import UsageError
 from biped_slope_env.experiments import hard as hd
 from biped_slope_env.experiments.envelope import AXES
-from biped_slope_env.experiments.evaluate import UsageError
 
 
 def test_cells_lie_past_the_gaits_50_percent_points_on_three_axes():

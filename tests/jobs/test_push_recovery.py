@@ -9,7 +9,7 @@ import sys
 import pytest
 
 from biped_slope_env.control.gait import LAND, LIFT, SHIFT, START, SWING
-from biped_slope_env.experiments.evaluate import UsageError
+from biped_slope_env.errors import UsageError
 from biped_slope_env.experiments.push_recovery import (
     PHASES,
     PhaseSpec,

@@ -4,7 +4,7 @@ import json
 
 import pytest
 
-from biped_slope_env.experiments.evaluate import UsageError
+from biped_slope_env.errors import UsageError
 from biped_slope_env.experiments.soak import _within, rss_bytes, soak, speed_trend
 
 
