@@ -43,10 +43,11 @@ import json
 import math
 from collections.abc import Sequence
 from pathlib import Path
-from typing import Any, Literal
+from typing import Any
 
 from biped_slope_env.envs.biped_slope_gait_v0 import MAX_COMMAND_MPS
 from biped_slope_env.errors import UsageError
+from biped_slope_env.eval import options as opt
 from biped_slope_env.eval.checks import (
     check_angles,
     check_backend,
@@ -71,16 +72,16 @@ def evaluate(
     episodes: int = 10,
     seconds: float = 60.0,
     seed: int = 0,
-    json_path: str | Path | None = None,
-    md_path: str | Path | None = None,
+    json_path: opt.JsonPath = None,
+    md_path: opt.MdPath = None,
     success_distance: float | None = None,
     workers: int = 1,
-    argv: Sequence[str] | None = None,
-    randomization: str | Sequence[str] | None = None,
-    backend: Literal["auto", "serial", "process", "ray"] = "auto",
+    argv: opt.Argv = None,
+    randomization: tuple[str, ...] | None = None,
+    backend: opt.Backend = "auto",
     address: str | None = None,
-    ramps: Sequence[float] | None = None,
-    drive: Literal["voltage", "current"] = "voltage",
+    ramps: tuple[float, float] | None = None,
+    drive: opt.Drive = "voltage",
     supply_voltage: float = 24.0,
     command_speed: float | None = None,
 ) -> dict[str, Any]:
