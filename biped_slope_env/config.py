@@ -26,7 +26,7 @@ from biped_slope_env.errors import UsageError
 
 ENV_IDS = ("BipedSlope-v0", "BipedSlopeResidual-v0", "BipedSlopeGait-v0")
 ACTIVATIONS = ("tanh", "relu", "elu", "leaky_relu")
-# How the training envs run (biped_slope_env.experiments.train.make_vec_env): "threaded" (one process,
+# How the training envs run (biped_slope_env.training.ppo.make_vec_env): "threaded" (one process,
 # physics in threads: biped_slope_env.vector), "subproc" (SB3 SubprocVecEnv), "dummy" (one thread);
 # "batched" (the retired BatchedSubprocVecEnv) still loads, as "threaded", for one release.
 VEC_ENVS = ("threaded", "subproc", "dummy", "batched")

@@ -3,7 +3,7 @@
     biped-slope sweep --config configs/sweep_residual.yaml [--address ADDR] [--workers N]
 
 Each trial is ``biped-slope train`` on the base config with the trial's overrides (the same code path:
-:func:`biped_slope_env.experiments.train.train`), in its own run folder under the sweep's ``out`` folder
+:func:`biped_slope_env.training.run.train_ppo`), in its own run folder under the sweep's ``out`` folder
 (checkpoints, TensorBoard logs, the resolved config), then an evaluation of the trained policy on the
 sweep's slope grid (:func:`biped_slope_env.experiments.evaluate.run_tasks`, in the trial's process).
 Trials run as Ray tasks (:func:`biped_slope_env.distributed.parallel_map`): on an embedded local Ray,
@@ -214,10 +214,11 @@ def _as_stored(value: Any) -> Any:
 def run_trial(sweep: dict[str, Any], trial: dict[str, Any]) -> dict[str, Any]:
     """Train (or resume) and evaluate one trial; returns and stores its result (``result.json``)."""
     from biped_slope_env.eval.metrics import default_success_distance
+    from biped_slope_env.eval.report import command_line
     from biped_slope_env.eval.runner import run_tasks
     from biped_slope_env.eval.stats import summarize
-    from biped_slope_env.experiments.train import train
     from biped_slope_env.training.checkpoint import atomic_write_json, latest_checkpoint
+    from biped_slope_env.training.run import train_ppo
 
     out = Path(sweep["out"])
     run_dir = out / trial["name"]
@@ -238,12 +239,13 @@ def run_trial(sweep: dict[str, Any], trial: dict[str, Any]) -> dict[str, Any]:
     t0 = time.monotonic()
     if not (run_dir / "model.zip").is_file():
         if run_dir.exists() and latest_checkpoint(run_dir) is not None:
-            train(resume=run_dir, runs_dir=out, argv=["biped-slope", "train", "--resume", str(run_dir)])
+            command = command_line(["biped-slope", "train", "--resume", str(run_dir)])
+            train_ppo(resume=run_dir, runs_dir=out, command=command)
         else:
             if run_dir.exists():
                 shutil.rmtree(run_dir)  # started but never checkpointed: nothing to keep
-            argv = ["biped-slope", "train", "--config", sweep["base_config"], *overrides]
-            train(sweep["base_config"], overrides, runs_dir=out, run_name=trial["name"], argv=argv)
+            command = command_line(["biped-slope", "train", "--config", sweep["base_config"], *overrides])
+            train_ppo(sweep["base_config"], overrides, runs_dir=out, run_name=trial["name"], command=command)
     seconds = float(ev["seconds"])
     dist = ev["success_distance"] if ev["success_distance"] is not None else default_success_distance(seconds)
     tasks = [

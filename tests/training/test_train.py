@@ -109,7 +109,7 @@ def test_evaluate_runs_a_trained_model(smoke_run, tmp_path):
 
 def test_zero_initialised_actor_starts_at_the_base_controller(tmp_path):
     """With zero_init_actor, the deterministic residual is exactly 0: the run starts at the base."""
-    from biped_slope_env.experiments.train import build_model, make_vec_env
+    from biped_slope_env.training.ppo import build_model, make_vec_env
 
     cfg = load_config(SMOKE, ["vec_env=dummy", "n_envs=1", "hyperparameters.batch_size=32"])
     saved = rng_state()
@@ -166,7 +166,7 @@ def test_resume_refuses_to_change_the_run_definition(smoke_run, tmp_path):
 
 
 def test_resume_restores_rng_states_and_statistics(smoke_run):
-    from biped_slope_env.experiments.train import build_model, make_vec_env
+    from biped_slope_env.training.ppo import build_model, make_vec_env
 
     ckpt = latest_checkpoint(smoke_run)
     cfg = load_config(SMOKE, ["vec_env=dummy"])
@@ -314,7 +314,7 @@ def test_curriculum_widens_with_success_and_keeps_its_state():
 
 
 def test_export_writes_a_model_folder_with_its_readme(smoke_run, tmp_path):
-    from biped_slope_env.experiments.train import export_model
+    from biped_slope_env.training.run import export_model
     from biped_slope_env.training.saved_policy import SavedPolicy
 
     out = export_model(smoke_run, tmp_path / "models" / "residual")

@@ -1,0 +1,178 @@
+"""The PPO building blocks of a run: the training env, the vector env, the model and its VecNormalize.
+
+:func:`build_env` runs inside every env worker, so this module imports SB3 and torch only in the
+functions that need them (a worker builds its env without loading torch).
+"""
+
+from __future__ import annotations
+
+import functools
+import warnings
+from pathlib import Path
+from typing import Any
+
+from biped_slope_env.config import ConfigError
+from biped_slope_env.training.checkpoint import set_rng_state
+
+PER_ENV_CURRICULUM_KEYS = (
+    "levels",
+    "slope_start_deg",
+    "slope_max_deg",
+    "cross_start_deg",
+    "cross_max_deg",
+    "command_min_mps",
+    "command_start_mps",
+    "command_max_mps",
+    "promote_ratio",
+    "demote_ratio",
+    "random_share",
+)
+
+
+def activation(name: str):
+    """The torch activation class of a config's ``policy_kwargs.activation_fn`` name."""
+    import torch.nn as nn
+
+    return {"tanh": nn.Tanh, "relu": nn.ReLU, "elu": nn.ELU, "leaky_relu": nn.LeakyReLU}[name]
+
+
+def learning_rate(value: float | str):
+    """A config's learning rate: a number, or ``"lin_<lr0>"`` for a linear decay to 0 over the run
+    (the rl-zoo convention), as SB3's schedule of the remaining progress."""
+    if isinstance(value, str):
+        lr0 = float(value.removeprefix("lin_"))
+        return lambda progress_remaining: lr0 * progress_remaining
+    return value
+
+
+def build_env(
+    env_id: str,
+    env_kwargs: dict[str, Any],
+    max_episode_steps: int | None,
+    curriculum_ranges: tuple[tuple[float, float], tuple[float, float]] | None,
+    per_env_curriculum: dict[str, Any] | None = None,
+):
+    """One training env: gym.make(env_id) [+ SlopeCurriculum or CommandCurriculum] + episode
+    statistics (inside a worker). ``per_env_curriculum``: the CommandCurriculum's arguments.
+
+    Gymnasium's RecordEpisodeStatistics writes ``info["episode"] = {"r", "l", "t"}`` as SB3's Monitor
+    does (SB3 reads it for ``rollout/ep_rew_mean``), without importing torch into every worker.
+    """
+    import gymnasium as gym
+    from gymnasium.wrappers import RecordEpisodeStatistics
+
+    import biped_slope_env  # noqa: F401  (registers the env ids)
+    from biped_slope_env.wrappers.curriculum import CommandCurriculum, SlopeCurriculum
+
+    env = gym.make(env_id, max_episode_steps=max_episode_steps, **env_kwargs)
+    if per_env_curriculum is not None:
+        env = CommandCurriculum(env, **per_env_curriculum)
+    elif curriculum_ranges is not None:
+        env = SlopeCurriculum(env, *curriculum_ranges)
+    return RecordEpisodeStatistics(env)
+
+
+def per_env_curriculum(cfg: dict[str, Any]) -> dict[str, Any] | None:
+    """The CommandCurriculum arguments of a config (None unless ``curriculum.mode`` is per_env)."""
+    cur = cfg["curriculum"]
+    if not (cur["enabled"] and cur["mode"] == "per_env"):
+        return None
+    return {k: cur[k] for k in PER_ENV_CURRICULUM_KEYS}
+
+
+def make_vec_env(cfg: dict[str, Any], curriculum_ranges=None):
+    """The ``n_envs`` training envs of a config on its ``vec_env`` (threaded, subproc or dummy)."""
+    from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv
+
+    from biped_slope_env.vector import ThreadedVecEnv, usable_cores
+
+    fn = functools.partial(
+        build_env,
+        cfg["env_id"],
+        cfg["env_kwargs"],
+        cfg["max_episode_steps"],
+        curriculum_ranges,
+        per_env_curriculum(cfg),
+    )
+    fns = [fn] * cfg["n_envs"]
+    kind = cfg["vec_env"]
+    if kind == "batched":
+        warnings.warn(
+            "vec_env: batched (BatchedSubprocVecEnv) is retired; running vec_env: threaded, the same run",
+            DeprecationWarning,
+            stacklevel=2,
+        )
+        kind = "threaded"
+    if kind == "subproc" and cfg["n_envs"] > 1:
+        return SubprocVecEnv(fns, start_method="forkserver")
+    if kind == "threaded" and cfg["n_envs"] > 1:
+        # One process, the physics of the envs in one thread per core (the same run as subproc).
+        return ThreadedVecEnv(fns, n_threads=min(cfg["n_envs"], usable_cores()))
+    return DummyVecEnv(fns)
+
+
+def zero_init_actor(model) -> None:
+    """Zero the actor's output layer: the initial mean action is 0 (the residual starts at the base)."""
+    import torch
+
+    with torch.no_grad():
+        model.policy.action_net.weight.zero_()
+        model.policy.action_net.bias.zero_()
+
+
+def build_model(cfg: dict[str, Any], run_dir: Path, venv, ckpt=None):
+    """PPO and VecNormalize for a run: new ones, or the checkpoint's with its RNG states restored."""
+    from stable_baselines3 import PPO
+    from stable_baselines3.common.vec_env import VecNormalize
+
+    hp = dict(cfg["hyperparameters"])
+    hp["learning_rate"] = learning_rate(hp["learning_rate"])
+    tb = str(Path(run_dir) / "tb")
+    if ckpt is None:
+        norm = cfg["normalize"]
+        venv = VecNormalize(
+            venv,
+            norm_obs=norm["norm_obs"],
+            norm_reward=norm["norm_reward"],
+            clip_obs=norm["clip_obs"],
+            clip_reward=norm["clip_reward"],
+            gamma=hp["gamma"],
+        )
+        pk = dict(cfg["policy_kwargs"])
+        pk["activation_fn"] = activation(pk["activation_fn"])
+        policy = cfg["policy"]
+        groups = pk.pop("critic_only", [])
+        if groups:  # a privileged critic: the actor does not see these observation groups
+            from biped_slope_env.training.asymmetric import AsymmetricActorCriticPolicy, critic_only_indices
+
+            try:
+                pk["critic_only"] = critic_only_indices(
+                    venv.env_method("observation_groups", indices=0)[0], groups
+                )
+            except ValueError as e:
+                raise ConfigError(f"config key 'policy_kwargs.critic_only': {e}") from None
+            pk.pop("share_features_extractor", None)
+            policy = AsymmetricActorCriticPolicy
+        model = PPO(
+            policy,
+            venv,
+            seed=cfg["seed"],
+            device=cfg["device"],
+            policy_kwargs=pk,
+            tensorboard_log=tb,
+            verbose=0,
+            **hp,
+        )
+        if cfg["zero_init_actor"]:
+            zero_init_actor(model)
+        return model, venv
+    venv = VecNormalize.load(str(ckpt.vecnormalize_path), venv)
+    venv.training = True
+    model = PPO.load(ckpt.model_path, env=venv, device=cfg["device"], tensorboard_log=tb)
+    if model.num_timesteps != ckpt.step:
+        raise RuntimeError(f"checkpoint says step {ckpt.step}, its model {model.num_timesteps}")
+    # Fresh episodes from here, on seeds that differ from the ones already used. PPO.load reseeded
+    # the global RNGs with the run's seed; the checkpoint's states replace that.
+    venv.seed(cfg["seed"] + ckpt.step)
+    set_rng_state(ckpt.state["rng"])
+    return model, venv
