@@ -2,6 +2,7 @@
 
 import json
 import math
+import re
 import subprocess
 import sys
 from pathlib import Path
@@ -92,7 +93,7 @@ def test_bench_speed_smoke(tmp_path):
         "vector_cop_gait_fraction_of_limit",
         "ppo_residual_over_walker2d",
     }
-    text = md.read_text()
+    text = re.sub(r" +", " ", md.read_text())  # the tables' cells without their padding
     assert "| zero_action | 100 |" in text and "walker2d_v5" in text and "| subproc |" in text
     assert "| zero_action | BipedSlope-v0 | zero |" in text and "| Walker2d-v5 | 8 envs DummyVecEnv |" in text
     assert "| cop_walking_ramps |" in text and "Terrain cost" in text
