@@ -39,14 +39,16 @@ import functools
 import json
 import math
 from pathlib import Path
-from typing import Any, Literal
+from typing import Annotated, Any, Literal
 
 import numpy as np
 import torch
+import tyro
 
 from biped_slope_env.config import load_config
+from biped_slope_env.eval import options as opt
 from biped_slope_env.eval import speed
-from biped_slope_env.eval.report import versions
+from biped_slope_env.eval.report import command_line, versions
 from biped_slope_env.eval.speed_report import to_markdown
 from biped_slope_env.policies import CoPWalkingPolicy, HoldPolicy
 
@@ -169,15 +171,21 @@ def _targets(res: dict[str, Any]) -> dict[str, Any]:
     }
 
 
+# --ppo-override KEY=VALUE, once per override
+PpoOverrides = Annotated[tyro.conf.UseAppendAction[tuple[str, ...]], tyro.conf.arg(name="ppo-override")]
+
+
 def bench_speed(
-    json_path: str | Path | None = None,
-    md_path: str | Path | None = None,
+    json_path: opt.JsonPath = None,
+    md_path: opt.MdPath = None,
     seconds: float = 3.0,
-    config: str | Path = "configs/ppo_residual.yaml",
-    ppo_overrides: list[str] | tuple[str, ...] = (),
+    config: str = "configs/ppo_residual.yaml",
+    ppo_overrides: Annotated[
+        tyro.conf.UseAppendAction[tuple[str, ...]], tyro.conf.arg(name="ppo-override")
+    ] = (),
     ppo_rollouts: int = 2,
     start_method: Literal["fork", "forkserver", "spawn"] | None = None,
-    argv: list[str] | None = None,
+    argv: opt.Argv = None,
 ) -> dict[str, Any]:
     """Run every measurement; print the markdown, write the JSON and markdown; return the result.
 
@@ -189,7 +197,7 @@ def bench_speed(
         ppo_overrides: overrides of the PPO config, ``KEY=VALUE``.
         ppo_rollouts: PPO rollouts to time.
         start_method: start method of the worker processes (default: each vec env's own).
-        argv: the command line to record (the CLI passes it).
+        argv: the command line to record (default: ``sys.argv``).
     """
     if not (isinstance(seconds, int | float) and math.isfinite(seconds) and seconds > 0):
         raise ValueError(f"seconds must be a finite number > 0, got {seconds!r}")
@@ -199,7 +207,7 @@ def bench_speed(
         raise ValueError(f"start_method must be one of {START_METHODS} or None, got {start_method!r}")
     torch.set_num_threads(1)
     res: dict[str, Any] = {
-        "command": " ".join(argv) if argv else "bench_speed()",
+        "command": command_line(argv),
         "machine": speed.machine(),
         "load_average_at_start": speed.load_average(),
         "versions": versions(),

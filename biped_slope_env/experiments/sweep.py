@@ -50,6 +50,8 @@ import numpy as np
 import yaml
 
 from biped_slope_env.config import ConfigError
+from biped_slope_env.errors import UsageError
+from biped_slope_env.eval import options as opt
 
 SWEEP_KEYS = {
     "base_config",
@@ -326,9 +328,16 @@ def table(sweep: dict[str, Any], results: list[dict[str, Any]]) -> str:
 
 
 def sweep(
-    config: str | Path, address: str | None = None, workers: int | None = None, argv: list[str] | None = None
+    config: str, address: str | None = None, workers: int | None = None, argv: opt.Argv = None
 ) -> list[dict[str, Any]]:
-    """Run (or resume) a sweep; returns the trial results in trial order."""
+    """Run (or resume) a sweep; returns the trial results in trial order.
+
+    Args:
+        config: sweep config, e.g. configs/sweep_residual.yaml.
+        address: Ray cluster address (default: RAY_ADDRESS; none: a local Ray).
+        workers: trials at once on a local Ray (default: the config's).
+        argv: the command line to record (default: ``sys.argv``).
+    """
     from biped_slope_env.eval.distributed import parallel_map, ray_address, wants_ray
     from biped_slope_env.eval.report import command_line
     from biped_slope_env.training.checkpoint import atomic_write_bytes, atomic_write_json
@@ -360,13 +369,16 @@ def sweep(
         how = f"{cfg['workers']} at a time on a local Ray"
     print(f"sweep {out}: {len(ts)} trials ({done} done), {how}", file=sys.stderr, flush=True)
     t0 = time.monotonic()
-    results = parallel_map(
-        run_trial,
-        [(cfg, t) for t in ts],
-        workers=cfg["workers"],
-        address=address,
-        num_cpus_per_task=cfg["cpus_per_trial"],
-    )
+    try:
+        results = parallel_map(
+            run_trial,
+            [(cfg, t) for t in ts],
+            workers=cfg["workers"],
+            address=address,
+            num_cpus_per_task=cfg["cpus_per_trial"],
+        )
+    except ImportError as e:  # Ray asked for but not installed: the message says how to install it
+        raise UsageError(str(e)) from None
     md = table(cfg, results)
     command = command_line(argv)
     summary = [{k: v for k, v in r.items() if k not in ("summary", "episodes")} for r in results]

@@ -10,18 +10,21 @@ from __future__ import annotations
 
 from pathlib import Path
 
+import tyro
+
+from biped_slope_env.eval import options as opt
 from biped_slope_env.eval.report import command_line
 from biped_slope_env.training.run import export_model, train_ppo
 
 
 def train(
-    config: str | Path | None = None,
-    overrides: list[str] | tuple[str, ...] = (),
-    resume: str | Path | None = None,
-    runs_dir: str | Path = "runs",
+    config: str | None = None,
+    overrides: tyro.conf.Positional[tuple[str, ...]] = (),
+    resume: str | None = None,
+    runs_dir: str = "runs",
     run_name: str | None = None,
-    export: str | Path | None = None,
-    argv: list[str] | None = None,
+    export: str | None = None,
+    argv: opt.Argv = None,
 ) -> Path:
     """Train (or resume) one PPO run; returns the run folder.
 
