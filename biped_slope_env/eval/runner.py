@@ -15,7 +15,7 @@ import json
 import math
 import sys
 from collections import OrderedDict
-from collections.abc import Sequence
+from collections.abc import Iterable, Sequence
 from pathlib import Path
 from typing import Any
 
@@ -43,6 +43,7 @@ def run_episode(
     steps: int,
     success_distance: float,
     reset_options: dict[str, Any] | None = None,
+    hooks: EpisodeHooks | None = None,
 ) -> dict[str, Any]:
     """Run one episode of at most ``steps`` control steps on the given slope and measure it.
 
@@ -51,21 +52,76 @@ def run_episode(
     The env is reset with ``reset_options`` if given (e.g. a ramps ``profile``; ``slope_deg`` and
     ``cross_slope_deg`` then only label the record), else with the slope and cross slope; a
     ``slope_deg`` of None leaves the slope to the env (on ramps: a profile drawn from its kwargs).
-    On ramps the record also holds the episode's ``profile``. (:func:`run_episodes` with one env.)
+    On ramps the record also holds the episode's ``profile``. ``hooks`` as for :func:`run_episodes`.
+    (:func:`run_episodes` with one env.)
     """
     job = (slope_deg, cross_slope_deg, seed, reset_options)
-    return run_episodes([env], policy, [job], steps, success_distance)[0]
+    return run_episodes([env], policy, [job], steps, success_distance, hooks=hooks)[0]
 
 
-class _Row:
-    """One env of :func:`run_episodes` and the episode it is running."""
+class EpisodeHooks:
+    """What a job adds to the loop of :func:`run_episodes`, as SB3's callbacks add to its training loop.
 
-    def __init__(self, env: gym.Env):
-        self.env = env
+    Override the methods a job needs; each is a no-op here. Every method runs in the calling thread,
+    row after row, and gets the :class:`Episode` of its env (``ep.env``, ``ep.row``, ``ep.job``,
+    ``ep.seed``, ``ep.t`` the control steps taken, ``ep.info`` the last ``info``). A method returning
+    ``False`` ends its episode (``end_reason`` "stopped", unless a fall, a truncation or ``steps`` ended
+    it at the same step); anything else lets it go on. The arrays passed are the runner's buffers:
+    copy what is kept.
+    """
+
+    def on_reset(self, ep: Episode, obs: np.ndarray, info: dict[str, Any]) -> np.ndarray | None:
+        """After the env's reset, before the first ``predict`` and before the meter starts: may change
+        the start on the simulator (a pose) and return the observation that replaces ``obs``."""
+        return None
+
+    def before_step(self, ep: Episode, obs: np.ndarray, action: np.ndarray) -> bool | None:
+        """After the batched ``predict`` of step ``ep.t`` (from 0), before the env steps: may act on the
+        simulator for the step (a push) or read the policy's state for it; ``False`` ends the episode
+        without the step."""
+        return None
+
+    def on_step(
+        self,
+        ep: Episode,
+        obs: np.ndarray,
+        action: np.ndarray,
+        reward: float,
+        terminated: bool,
+        truncated: bool,
+        info: dict[str, Any],
+    ) -> bool | None:
+        """After the env's step (``ep.t`` steps taken), with what ``env.step`` returned; ``False`` ends
+        the episode after it."""
+        return None
+
+    def on_end(self, ep: Episode, record: dict[str, Any]) -> None:
+        """When the episode has ended, before the env takes the next job: its record (in the env's last
+        state, e.g. to render it)."""
+
+
+class Episode:
+    """One env of :func:`run_episodes` and the episode it is running (what :class:`EpisodeHooks` get).
+
+    ``row``: the env's index in ``envs`` (its row of the batched observations and actions); ``job``:
+    the index of the episode running (None when idle); ``slope``, ``cross``, ``seed``: its job; ``t``:
+    control steps taken; ``info``: the last ``info`` (the reset's, then each step's); ``meter``: its
+    :class:`~biped_slope_env.eval.metrics.EpisodeMeter`.
+    """
+
+    def __init__(self, env: gym.Env, row: int = 0):
+        self.env, self.row = env, row
         self.job: int | None = None  # index of the episode running, None when idle
+        self.last: tuple | None = None  # what the step just taken returned, for EpisodeHooks.on_step
 
     def start(
-        self, job: int, slope: float | None, cross: float, seed: int, options: dict[str, Any] | None = None
+        self,
+        job: int,
+        slope: float | None,
+        cross: float,
+        seed: int,
+        options: dict[str, Any] | None = None,
+        hooks: EpisodeHooks | None = None,
     ) -> np.ndarray:
         self.job, self.slope, self.cross, self.seed = job, slope, cross, seed
         if options is None:
@@ -77,12 +133,18 @@ class _Row:
         self.command = info.get("command_speed_mps")
         self.profile = info.get("profile")
         self.meter = EpisodeMeter(self.env)
+        self.ret, self.info, self.end_reason, self.done, self.t = 0.0, info, "time_limit", False, 0
+        if hooks is not None:
+            changed = hooks.on_reset(self, obs, info)
+            if changed is not None:
+                obs = changed
         self.meter.start()
-        self.ret, self.info, self.end_reason, self.done = 0.0, info, "time_limit", False
         return obs
 
     def step(self, action: np.ndarray, steps: int) -> np.ndarray:
         obs, reward, terminated, truncated, info = self.env.step(action)
+        self.last = (obs, reward, terminated, truncated, info)
+        self.t += 1
         self.ret += float(reward)
         self.meter.step(info)
         self.info = info
@@ -93,6 +155,11 @@ class _Row:
         elif self.meter.steps >= steps:
             self.done = True
         return obs
+
+    def stop(self) -> None:
+        """End the episode here (a hook's ``False``), unless it has ended already."""
+        if not self.done:
+            self.end_reason, self.done = "stopped", True
 
     def record(self, steps: int, success_distance: float) -> dict[str, Any]:
         meter, end_reason = self.meter, self.end_reason
@@ -139,10 +206,11 @@ class _Row:
 def run_episodes(
     envs: Sequence[gym.Env],
     policy,
-    jobs: Sequence[tuple],
+    jobs: Iterable[tuple],
     steps: int,
     success_distance: float,
     n_threads: int = 1,
+    hooks: EpisodeHooks | None = None,
 ) -> list[dict[str, Any]]:
     """Run the episodes ``jobs`` (slope [deg] or None, cross slope [deg], seed[, reset options]) side
     by side on ``envs``.
@@ -154,11 +222,14 @@ def run_episodes(
     :func:`run_episode` alone gives for its job (the env reset with the job's seed, the policy's row
     restarted): bit for bit for a policy whose rows are independent (the analytic controllers, and a
     saved network, whose forward pass runs on fixed blocks of rows). Returns the records in job order.
+
+    ``hooks`` (:class:`EpisodeHooks`) see every reset, step and end, may act before a step and may end
+    an episode; ``jobs`` may be an iterator (drawn one job at a time, when an env is free).
     """
     from biped_slope_env.vector import EnvThreads
 
-    rows = [_Row(env) for env in envs]
-    records: list[dict[str, Any] | None] = [None] * len(jobs)
+    rows = [Episode(env, i) for i, env in enumerate(envs)]
+    records: dict[int, dict[str, Any]] = {}
     pending = iter(enumerate(jobs))
     obs = np.zeros((len(rows), *envs[0].observation_space.shape))
     starts = np.zeros(len(rows), dtype=bool)
@@ -167,7 +238,7 @@ def run_episodes(
         job = next(pending, None)
         rows[i].job = None
         if job is not None:
-            obs[i] = rows[i].start(job[0], *job[1])
+            obs[i] = rows[i].start(job[0], *job[1], hooks=hooks)
             starts[i] = True
 
     for i in range(len(rows)):
@@ -176,21 +247,34 @@ def run_episodes(
     actions = np.zeros((len(rows), *envs[0].action_space.shape))
 
     def step(i: int) -> None:
-        if rows[i].job is not None:
+        if rows[i].job is not None and not rows[i].done:
             obs[i] = rows[i].step(actions[i], steps)
 
     try:
         while any(r.job is not None for r in rows):
             actions[:] = policy.predict(obs, state=None, episode_start=starts.copy(), deterministic=True)[0]
             starts[:] = False
+            if hooks is not None:
+                for i, r in enumerate(rows):
+                    if r.job is not None and hooks.before_step(r, obs[i], actions[i]) is False:
+                        r.stop()
             threads.run(step)
             for i, r in enumerate(rows):
-                if r.job is not None and r.done:
-                    records[r.job] = r.record(steps, success_distance)
+                if r.job is None:
+                    continue
+                if hooks is not None and r.last is not None:
+                    if hooks.on_step(r, obs[i], actions[i], *r.last[1:]) is False:
+                        r.stop()
+                    r.last = None
+                if r.done:
+                    rec = r.record(steps, success_distance)
+                    if hooks is not None:
+                        hooks.on_end(r, rec)
+                    records[r.job] = rec
                     next_job(i)
     finally:
         threads.close()
-    return records  # type: ignore[return-value]
+    return [records[k] for k in range(len(records))]
 
 
 # The episode length is set by run_episode's loop; the env's own time limit is moved out of the way.

@@ -17,20 +17,20 @@ same seeds for every policy (the seed draws the small initial root velocity):
     default (= --quick)  slopes -15, -10, -5, 0, 5, 10, 15, cross slopes -10, 10; 7 seeds; 20 s episodes
     --full               slopes -15..15 in 2.5 deg steps, cross slopes -10, -5, 5, 10; 5 seeds; 60 s
 
-Every episode runs through :func:`biped_slope_env.experiments.evaluate.run_episodes`; the summaries and
+Every episode runs through :func:`biped_slope_env.eval.runner.run_episodes`; the summaries and
 their 95 % intervals are those of ``biped-slope evaluate``. Success: no fall and at least 0.6 m per 60 s
 along the slope (``--success-distance`` to change).
 
 Three more sections, each at the same size switch (``--full``) and each left out with its flag:
 
 - push recovery (``--no-push``): the largest lateral and fore-aft impulse each policy survives at three
-  gait phases, by bisection (:mod:`biped_slope_env.experiments.push_recovery`; default: flat ground, 5
+  gait phases, by bisection (:mod:`biped_slope_env.eval.push`; default: flat ground, 5
   halvings; full: -5, 0, 5 deg, 8 halvings);
 - robustness (``--no-robustness``): success with each randomisation term alone and all together
-  (:mod:`biped_slope_env.experiments.robustness`; default: -5, 0, 5 deg x 2 seeds x 12 s; full:
+  (:mod:`biped_slope_env.eval.robustness`; default: -5, 0, 5 deg x 2 seeds x 12 s; full:
   -5..5 deg in 2.5 deg steps x 8 seeds x 20 s);
 - hard cells (``--no-hard``): cells just past the analytic gait's envelope, where it succeeds in fewer
-  than half of the episodes (:mod:`biped_slope_env.experiments.hard`; default 10 episodes x 20 s per
+  than half of the episodes (:mod:`biped_slope_env.eval.hard`; default 10 episodes x 20 s per
   cell, full 30 x 60 s).
 
 Statistics that separate the policies (``bands``): success pooled by band, ``gentle`` (|slope| <= 5,
@@ -38,7 +38,7 @@ cross 0), ``steep`` (the other grid cells), ``hard`` (the hard cells) and ``rand
 robustness row with a randomisation term on), with Wilson intervals; each policy against ``cop`` on
 the same episodes (the same cell and seed): the exact McNemar test on success (binomial test of the
 discordant pairs) and the ratio of mean speeds over the pairs where neither fell, with a paired
-bootstrap 95 % interval (:mod:`biped_slope_env.experiments.stats`). The quick run has at least 20
+bootstrap 95 % interval (:mod:`biped_slope_env.eval.stats`). The quick run has at least 20
 episodes per band and policy.
 
 Episodes and bisection chains are sharded over ``--workers`` local processes, or Ray tasks with
@@ -51,14 +51,18 @@ from __future__ import annotations
 
 import json
 import math
+import time
 from collections.abc import Sequence
 from pathlib import Path
-from typing import Any
+from typing import Any, Literal
 
 import numpy as np
 
 from biped_slope_env.errors import UsageError
-from biped_slope_env.eval.checks import check_backend, check_run_args
+from biped_slope_env.eval import hard as hd
+from biped_slope_env.eval import push as pr
+from biped_slope_env.eval import robustness as rb
+from biped_slope_env.eval.checks import check_angles, check_backend, check_run_args
 from biped_slope_env.eval.metrics import DEFINITIONS, default_success_distance
 from biped_slope_env.eval.report import command_line, markdown_table, versions
 from biped_slope_env.eval.runner import run_tasks
@@ -441,7 +445,7 @@ def benchmark(
     robustness: bool = True,
     push_options: dict[str, Any] | None = None,
     robustness_options: dict[str, Any] | None = None,
-    backend: str = "auto",
+    backend: Literal["auto", "serial", "process", "ray"] = "auto",
     hard: bool = True,
     hard_options: dict[str, Any] | None = None,
     address: str | None = None,
@@ -449,17 +453,44 @@ def benchmark(
     """Run the benchmark; writes benchmark.json, benchmark.md and success_vs_slope.png into ``out``.
 
     The quick sizes are the default (``quick=True`` says so explicitly); ``full=True`` runs the full
-    grid and sections. ``push_options`` / ``robustness_options`` override the sections' sizes (see
-    :func:`biped_slope_env.experiments.push_recovery.run_protocol` and
-    :func:`biped_slope_env.experiments.robustness.run_table`).
+    grid and sections. ``push_options`` / ``robustness_options`` / ``hard_options`` override the
+    sections' sizes (see :func:`biped_slope_env.eval.push.run_protocol`,
+    :func:`biped_slope_env.eval.robustness.run_table` and :func:`biped_slope_env.eval.hard.run_section`).
+    Prints the tables and the files written.
+
+    Args:
+        quick: the small grid and sections (the default)
+        out: folder for JSON, markdown and PNG (default: a fresh runs/benchmark/<time>)
+        policies: comma-separated: cop, residual, residual_rand, scratch, fast, hold, zero, or model
+            folders (default: cop,residual,residual_rand,scratch,fast; a model that is not there is left
+            out)
+        residual: folder of the shipped residual model
+        scratch: folder of the shipped from-scratch model
+        slopes: override the slope sweep [deg]
+        cross_slopes: override the cross-slope sweep [deg]
+        seeds: seeds per cell (default 7, full 5)
+        seconds: episode length [s] (default 20, full 60)
+        seed: first seed
+        success_distance: distance [m] a successful episode covers (default 0.6 m per 60 s, scaled with
+            the episode length)
+        workers: parallel workers (default 2; episodes are independent)
+        argv: the command line, for the record (default: this process's)
+        full: the full grid and sections (many times longer)
+        push: run the push-recovery section (False: leave it out)
+        robustness: run the randomisation section (False: leave it out)
+        push_options: sizes of the push-recovery section
+        robustness_options: sizes of the randomisation section
+        backend: where the episodes run: auto = local processes, or Ray when an address is given
+        hard: run the hard cells past the gait's envelope (False: leave them out)
+        hard_options: sizes of the hard cells
+        address: Ray cluster address (default: RAY_ADDRESS; none: this machine)
+
+    Returns:
+        The JSON written.
+
+    Raises:
+        UsageError: a bad option (the message names what is allowed).
     """
-    import time
-
-    from biped_slope_env.eval.checks import check_angles
-    from biped_slope_env.experiments import hard as hd
-    from biped_slope_env.experiments import push_recovery as pr
-    from biped_slope_env.experiments import robustness as rb
-
     if quick and full:
         raise UsageError("quick and full exclude each other (quick is the default)")
     grid = dict(FULL if full else QUICK)

@@ -7,7 +7,7 @@ import pytest
 from scipy import stats as st
 
 from biped_slope_env import BipedSlopeEnv
-from biped_slope_env.experiments import envelope as ev
+from biped_slope_env.eval import envelope as ev
 from biped_slope_env.experiments.evaluate import UsageError, wilson_interval
 from biped_slope_env.experiments.stats import paired_speed_ratio, paired_success_test, wilson_ci
 

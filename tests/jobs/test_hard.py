@@ -6,9 +6,10 @@ import sys
 
 import pytest
 
-from biped_slope_env.experiments import hard as hd
-from biped_slope_env.experiments.envelope import AXES
+from biped_slope_env.eval import hard as hd
+from biped_slope_env.eval.envelope import AXES
 from biped_slope_env.experiments.evaluate import UsageError
+from biped_slope_env.experiments.hard import plot
 
 
 def test_cells_lie_past_the_gaits_50_percent_points_on_three_axes():
@@ -41,7 +42,7 @@ def test_section_json_shape_and_same_seeds(tmp_path):
     late = [e for e in section["episodes"] if e["cell"] == "latency"]
     assert all(e["randomization"]["action_latency"] == 3 for e in late)
     assert "`hold`" in hd.markdown(section)
-    hd.plot(section, tmp_path / "hard.png")
+    plot(section, tmp_path / "hard.png")
     assert (tmp_path / "hard.png").read_bytes()[:4] == b"\x89PNG"
 
 

@@ -9,8 +9,7 @@ import sys
 import pytest
 
 from biped_slope_env.control.gait import LAND, LIFT, SHIFT, START, SWING
-from biped_slope_env.experiments.evaluate import UsageError
-from biped_slope_env.experiments.push_recovery import (
+from biped_slope_env.eval.push import (
     PHASES,
     PhaseSpec,
     PhaseTrigger,
@@ -22,6 +21,7 @@ from biped_slope_env.experiments.push_recovery import (
     stance_of,
     stride_fraction,
 )
+from biped_slope_env.experiments.evaluate import UsageError
 
 pytest.importorskip("biped_slope_env.policies.cop_walking")
 

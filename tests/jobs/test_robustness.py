@@ -7,8 +7,8 @@ import sys
 
 import pytest
 
+from biped_slope_env.eval.robustness import env_kwargs_of, markdown, rows, run_table
 from biped_slope_env.experiments.evaluate import UsageError, wilson_interval
-from biped_slope_env.experiments.robustness import env_kwargs_of, markdown, rows, run_table
 from biped_slope_env.randomization import DEFAULT_RANGES, Randomization
 
 
