@@ -1,66 +1,106 @@
 """``biped-slope demo``: a few episodes on random slopes, one line of figures per episode.
 
 The default policy is the paper's CoP-feedback walking gait; ``hold`` (a joint hold) and ``zero`` (no
-torque) show the robot's passive behaviour.
+torque) show the robot's passive behaviour. The episodes run on the one episode runner
+(:func:`~biped_slope_env.eval.runner.run_episodes`); :class:`DemoLines` prints them.
 """
 
 from __future__ import annotations
 
 import math
+from typing import Any, Literal
 
 import gymnasium as gym
 import numpy as np
 
 import biped_slope_env  # noqa: F401  (registers the env ids)
+from biped_slope_env.errors import UsageError
+from biped_slope_env.eval.runner import Episode, EpisodeHooks, run_episodes
 from biped_slope_env.model import constants as C
 from biped_slope_env.policies import HoldPolicy
+from biped_slope_env.policies.zero import ZeroPolicy
+
+POLICIES = ("cop", "hold", "zero")
 
 
-def run_demo(policy: str = "cop", episodes: int = 3, seconds: float = 5.0, seed: int = 0) -> list[dict]:
-    if episodes < 1 or not math.isfinite(seconds) or seconds <= 0:
-        raise ValueError(f"episodes must be >= 1 and seconds > 0, got {episodes}, {seconds}")
-    env = gym.make("BipedSlope-v0", max_episode_steps=None)
-    steps = int(round(seconds / env.unwrapped.dt))
-    if policy not in ("cop", "hold", "zero"):
-        raise ValueError(f"policy must be cop, hold or zero, got {policy!r}")
-    if policy == "cop":
-        from biped_slope_env.policies.cop_walking import CoPWalkingPolicy
+class DemoLines(EpisodeHooks):
+    """One row (and one printed line) per episode: seed, slope, steps, return, distance, the load cells'
+    total over the robot's weight, the CoP's lateral position, the end."""
 
-        pi = CoPWalkingPolicy(env)
-    else:
-        pi = HoldPolicy(env) if policy == "hold" else None
-    rows = []
-    print(
+    HEADER = (
         f"{'ep':>3} {'seed':>5} {'slope':>7} {'steps':>6} {'return':>8} {'distance':>9} "
         f"{'load/weight':>11} {'cop_y':>7} end"
     )
-    for ep in range(episodes):
-        obs, info = env.reset(seed=seed + ep)
-        ret, t, end, ratio = 0.0, 0, "time limit", np.nan
-        weight = C.TOTAL_MASS * C.GRAVITY
-        for t in range(1, steps + 1):
-            action = np.zeros(6, np.float32) if pi is None else pi.predict(obs, episode_start=[t == 1])[0]
-            obs, r, term, trunc, info = env.step(action)
-            ret += r
-            if term or trunc:
-                end = info["termination_reason"] or info["truncation_reason"]
-                break
-        ratio = obs[C.OBS_LOAD_CELLS].sum() / weight
+
+    def __init__(self, steps: int):
+        self.steps = steps
+        self.rows: list[dict[str, Any]] = []
+        self.weight = C.TOTAL_MASS * C.GRAVITY
+
+    def on_reset(self, ep: Episode, obs: np.ndarray, info: dict[str, Any]) -> None:
+        self.obs, self.end = obs.copy(), "time limit"
+
+    def before_step(self, ep: Episode, obs: np.ndarray, action: np.ndarray) -> bool:
+        return ep.t < self.steps  # (the runner takes one step at least; a demo of 0 steps takes none)
+
+    def on_step(self, ep: Episode, obs, action, reward, terminated, truncated, info) -> None:
+        self.obs = obs.copy()
+        if terminated or truncated:
+            self.end = info["termination_reason"] or info["truncation_reason"]
+
+    def on_end(self, ep: Episode, record: dict[str, Any]) -> None:
+        info, t, ret = ep.info, record["steps"], record["return"]
+        ratio = self.obs[C.OBS_LOAD_CELLS].sum() / self.weight
         row = dict(
-            episode=ep,
-            seed=seed + ep,
+            episode=ep.job,
+            seed=ep.seed,
             slope_deg=info["slope_deg"],
             steps=t,
             ret=ret,
             distance=info["distance"],
             load_ratio=ratio,
             cop_y=float(info["cop"][1]),
-            end=end,
+            end=self.end,
         )
-        rows.append(row)
+        self.rows.append(row)
         print(
-            f"{ep:>3} {seed + ep:>5} {row['slope_deg']:>6.2f}° {t:>6} {ret:>8.2f} {row['distance']:>8.4f}m "
-            f"{ratio:>11.3f} {row['cop_y'] * 1000:>5.1f}mm {end}"
+            f"{ep.job:>3} {ep.seed:>5} {row['slope_deg']:>6.2f}° {t:>6} {ret:>8.2f} {row['distance']:>8.4f}m "
+            f"{ratio:>11.3f} {row['cop_y'] * 1000:>5.1f}mm {self.end}"
         )
+
+
+def run_demo(
+    policy: Literal["cop", "hold", "zero"] = "cop", episodes: int = 3, seconds: float = 5.0, seed: int = 0
+) -> list[dict[str, Any]]:
+    """The ``demo`` job: ``episodes`` episodes on slopes the env draws; prints one line per episode.
+
+    Args:
+        policy: cop walks (the paper's CoP feedback)
+        episodes: number of episodes
+        seconds: episode length [s]
+        seed: seed of the first episode
+
+    Returns:
+        One row per episode (the printed figures).
+
+    Raises:
+        UsageError: a bad argument (the message names what is allowed).
+    """
+    if episodes < 1 or not math.isfinite(seconds) or seconds <= 0:
+        raise UsageError(f"episodes must be >= 1 and seconds > 0, got {episodes}, {seconds}")
+    env = gym.make("BipedSlope-v0", max_episode_steps=None)
+    steps = int(round(seconds / env.unwrapped.dt))
+    if policy not in POLICIES:
+        raise UsageError(f"policy must be cop, hold or zero, got {policy!r}")
+    if policy == "cop":
+        from biped_slope_env.policies.cop_walking import CoPWalkingPolicy
+
+        pi = CoPWalkingPolicy(env)
+    else:
+        pi = HoldPolicy(env) if policy == "hold" else ZeroPolicy()
+    lines = DemoLines(steps)
+    print(DemoLines.HEADER)
+    jobs = [(None, 0.0, seed + ep, {}) for ep in range(episodes)]
+    run_episodes([env], pi, jobs, max(steps, 1), 0.0, hooks=lines)
     env.close()
-    return rows
+    return lines.rows

@@ -36,6 +36,7 @@ import math
 from collections.abc import Callable, Sequence
 from dataclasses import asdict, dataclass, replace
 from pathlib import Path
+from typing import Any, Literal
 
 import numpy as np
 
@@ -49,6 +50,8 @@ from biped_slope_env.control.stability import (
     lqr_gains,
     stationary_state,
 )
+from biped_slope_env.errors import UsageError
+from biped_slope_env.eval.runner import EpisodeHooks, run_episode
 from biped_slope_env.model import constants as C
 from biped_slope_env.outputs import output_folder
 
@@ -100,13 +103,19 @@ def reset_with_foot_offset(env, slope_deg: float, cross_slope_deg: float, offset
     the ankle pitches undoing it and the ankle rolls the sway, so both soles lie in one plane parallel
     to the hip structure; then that plane is put on the floor. Returns the observation.
     """
+    env.reset(seed=seed, options={"slope_deg": slope_deg, "cross_slope_deg": cross_slope_deg})
+    return place_feet(env, offset)
+
+
+def place_feet(env, offset: float) -> np.ndarray:
+    """Pose the robot just reset on its floor with the right foot ``offset`` [m] ahead of the left, both
+    flat (:func:`reset_with_foot_offset`); returns the observation."""
     import mujoco
 
-    env.reset(seed=seed, options={"slope_deg": slope_deg, "cross_slope_deg": cross_slope_deg})
     model, data, ix = env.model, env.data, env.index.qpos
     L = -float(model.body(C.FOOT_L).pos[2])
     if not (math.isfinite(offset) and abs(offset) < 2 * L):
-        raise ValueError(f"offset must be a finite distance below 2 L = {2 * L} m, got {offset!r}")
+        raise UsageError(f"offset must be a finite distance below 2 L = {2 * L} m, got {offset!r}")
     delta = -math.asin(offset / (2.0 * L))  # tendon hip_differential = -hip_pitch_L = hip_pitch_R
     qpos = data.qpos.copy()
     sway = float(qpos[ix[C.HIP_ROLL_L]])
@@ -145,44 +154,79 @@ class Trial:
         return self.t >= t0
 
 
+class BalancePolicy:
+    """A :class:`CoPBalanceController` as a policy of the episode runner (one env): ``predict`` acts on
+    the reference ``P_d`` at the time of the step, ``k dt`` for the ``k``-th step of the episode."""
+
+    def __init__(self, controller: CoPBalanceController, reference: Callable[[float], float], dt: float):
+        self.controller, self.reference, self.dt, self.k = controller, reference, dt, 0
+
+    def predict(self, observation, state=None, episode_start=None, deterministic: bool = True):
+        if episode_start is not None and episode_start[0]:
+            self.controller.reset()
+            self.k = 0
+        action = self.controller.act(observation[0].copy(), self.reference(self.k * self.dt))
+        self.k += 1
+        return action[None], state
+
+
+class TrialHooks(EpisodeHooks):
+    """Fig. 5's and Fig. 6's traces of an episode, sampled after each control step: the lateral CoP and
+    its reference, the sway (eq. (B.5)), the law's torque, the frontal actuators' saturation; the feet
+    placed ``foot_offset`` apart at the reset (:func:`place_feet`), if given."""
+
+    def __init__(self, env, controller, reference: Callable[[float], float], n: int, foot_offset=None):
+        self.env, self.controller, self.reference, self.foot_offset = env, controller, reference, foot_offset
+        self.t, self.P, self.P_d, self.phi, self.tau_phi = (np.full(n, np.nan) for _ in range(5))
+        self.sat, self.fell = 0, None
+        self.frontal = [1, 3, 5]
+        self.limit = env.model.actuator_forcerange[self.frontal, 1] * (
+            1.0 - 1e-9
+        )  # the drives' current limit
+
+    def on_reset(self, ep, obs, info):
+        return None if self.foot_offset is None else place_feet(self.env, self.foot_offset)
+
+    def on_step(self, ep, obs, action, reward, terminated, truncated, info):
+        env, k = self.env, ep.t - 1
+        self.sat += bool(np.any(np.abs(env.data.actuator_force[self.frontal]) >= self.limit))
+        tk = (k + 1) * env.dt
+        q = obs[C.OBS_ENCODER_POS]
+        self.t[k], self.P[k], self.P_d[k] = tk, -float(info["cop"][1]), self.reference(tk)
+        self.phi[k] = -0.5 * (q[3] + q[5])  # eq. (B.5) with theta_LA = -roll_L, theta_RA = roll_R
+        self.tau_phi[k] = self.controller.law.state.tau_phi
+        if terminated or truncated:
+            self.fell = info["termination_reason"] or info["truncation_reason"]
+
+
 def run_trial(
     env,
     controller: CoPBalanceController,
     reference: Callable[[float], float],
     seconds: float,
-    obs: np.ndarray,
+    slope_deg: float,
+    cross_slope_deg: float,
+    seed: int,
     label: str,
+    foot_offset: float | None = None,
 ) -> Trial:
-    """Run ``controller`` from ``obs`` for ``seconds``; the env must have been reset to the trial's start."""
-    controller.reset()
+    """Run ``controller`` for ``seconds`` from a reset on the given floor (with the feet ``foot_offset``
+    apart if given): one episode of the runner (:func:`~biped_slope_env.eval.runner.run_episode`)."""
     n = int(round(seconds / env.dt))
-    t, P, P_d, phi, tau_phi = (np.full(n, np.nan) for _ in range(5))
-    sat, fell = 0, None
-    frontal = [1, 3, 5]
-    limit = env.model.actuator_forcerange[frontal, 1] * (1.0 - 1e-9)  # the drives' current limit
-    for k in range(n):
-        a = controller.act(obs, reference(k * env.dt))
-        obs, _, term, trunc, info = env.step(a)
-        sat += bool(np.any(np.abs(env.data.actuator_force[frontal]) >= limit))
-        tk = (k + 1) * env.dt
-        q = obs[C.OBS_ENCODER_POS]
-        t[k], P[k], P_d[k] = tk, -float(info["cop"][1]), reference(tk)
-        phi[k] = -0.5 * (q[3] + q[5])  # eq. (B.5) with theta_LA = -roll_L, theta_RA = roll_R
-        tau_phi[k] = controller.law.state.tau_phi
-        if term or trunc:
-            fell = info["termination_reason"] or info["truncation_reason"]
-            break
+    hooks = TrialHooks(env, controller, reference, n, foot_offset)
+    policy = BalancePolicy(controller, reference, env.dt)
+    run_episode(env, policy, slope_deg, cross_slope_deg, seed, n, 0.0, hooks=hooks)
     return Trial(
         label=label,
         slope_deg=env.slope_deg,
         cross_slope_deg=env.cross_slope_deg,
-        t=t,
-        P=P,
-        P_d=P_d,
-        phi=phi,
-        tau_phi=tau_phi,
-        saturated=sat / max(n, 1),
-        fell=fell,
+        t=hooks.t,
+        P=hooks.P,
+        P_d=hooks.P_d,
+        phi=hooks.phi,
+        tau_phi=hooks.tau_phi,
+        saturated=hooks.sat / max(n, 1),
+        fell=hooks.fell,
     )
 
 
@@ -196,13 +240,13 @@ def _grounds(slopes: Sequence[float], cross_slopes: Sequence[float]) -> list[tup
     for name, vals in (("slopes", slopes), ("cross_slopes", cross_slopes)):
         for v in vals:
             if not (isinstance(v, int | float) and math.isfinite(v) and abs(v) <= 30.0):
-                raise ValueError(f"{name} must be finite angles within +-30 degrees, got {v!r}")
+                raise UsageError(f"{name} must be finite angles within +-30 degrees, got {v!r}")
     out: list[tuple[float, float]] = []
     for g in [(float(s), 0.0) for s in slopes] + [(0.0, float(c)) for c in cross_slopes]:
         if g not in out:
             out.append(g)
     if not out:
-        raise ValueError("give at least one slope or cross slope")
+        raise UsageError("give at least one slope or cross slope")
     return out
 
 
@@ -233,9 +277,9 @@ def reproduce_fig5(
 
     ``drive``: the env's drive model (``motor.Drive``), "voltage" (the default) or "current"."""
     if gains not in GAIN_SETS:
-        raise ValueError(f"gains must be one of {GAIN_SETS}, got {gains!r}")
+        raise UsageError(f"gains must be one of {GAIN_SETS}, got {gains!r}")
     if not (math.isfinite(rest_seconds) and rest_seconds >= 1.0):
-        raise ValueError(
+        raise UsageError(
             f"rest_seconds must be >= 1 s (phi at rest is the mean of the last second), got {rest_seconds}"
         )
     grounds = _grounds(slopes, cross_slopes)
@@ -250,11 +294,11 @@ def reproduce_fig5(
     seconds = T_START + 14.0 + rest_seconds
     trials = []
     for slope, cross in grounds:
-        obs = reset_with_foot_offset(env, slope, cross, foot_offset, seed)
         ctrl = CoPBalanceController(
             env.dt, gains=g, t_start=T_START, bumpless=bumpless, action_scale=env.drive.action_scale
         )
-        trials.append(run_trial(env, ctrl, sway_reference, seconds, obs, _ground_label(slope, cross)))
+        label = _ground_label(slope, cross)
+        trials.append(run_trial(env, ctrl, sway_reference, seconds, slope, cross, seed, label, foot_offset))
     env.close()
 
     model = FiveLinkModel()
@@ -463,11 +507,11 @@ def reproduce_fig6(
 ) -> dict:
     """Fig. 6: the CoP's response to a 2 cm shift to the left, with and without gravity compensation."""
     if not K_p or not all(isinstance(k, int | float) and math.isfinite(k) and k >= 0 for k in K_p):
-        raise ValueError(f"K_p must be a non-empty list of finite gains >= 0, got {K_p!r}")
+        raise UsageError(f"K_p must be a non-empty list of finite gains >= 0, got {K_p!r}")
     if not (math.isfinite(ramp_seconds) and ramp_seconds >= 0):
-        raise ValueError(f"ramp_seconds must be >= 0, got {ramp_seconds}")
+        raise UsageError(f"ramp_seconds must be >= 0, got {ramp_seconds}")
     if not (math.isfinite(seconds) and seconds >= T_START + ramp_seconds + 3.0):
-        raise ValueError(
+        raise UsageError(
             f"seconds must be >= {T_START + ramp_seconds + 3.0} (2 s + ramp + 3 s), got {seconds}"
         )
     grounds = _grounds(slopes, cross_slopes)
@@ -482,11 +526,10 @@ def reproduce_fig6(
         for comp in (True, False):
             for kp in K_p:
                 g = replace(FIG6_GAINS, K_p=float(kp), gravity_compensation=comp)
-                obs, _ = env.reset(seed=seed, options={"slope_deg": slope, "cross_slope_deg": cross})
                 ctrl = CoPBalanceController(
                     env.dt, gains=g, t_start=T_START, action_scale=env.drive.action_scale
                 )
-                tr = run_trial(env, ctrl, ref, seconds, obs, f"K_p {kp:g}")
+                tr = run_trial(env, ctrl, ref, seconds, slope, cross, seed, f"K_p {kp:g}")
                 trials[(slope, cross, comp, kp)] = tr
                 stable, ev = is_stabilising(g, dt=env.dt, P_d=target, slope_deg=slope, cross_slope_deg=cross)
                 _, ev_c = is_stabilising(g, P_d=target, slope_deg=slope, cross_slope_deg=cross)
@@ -686,12 +729,44 @@ def _plot_fig6(trials: dict, grounds, K_p, path: Path) -> None:
     plt.close(fig)
 
 
-def reproduce(figure: str, out: str | Path | None = None, gains: str = "paper", **kwargs) -> dict:
-    """Dispatch for the CLI: ``figure`` is ``fig5`` or ``fig6``."""
+def reproduce(
+    figure: Literal["fig5", "fig6"],
+    out: str | Path | None = None,
+    slopes: Sequence[float] | None = None,
+    cross_slopes: Sequence[float] | None = None,
+    gains: Literal["paper", "lqr"] = "paper",
+    drive: Literal["voltage", "current"] = "voltage",
+) -> dict:
+    """The ``reproduce`` job: :func:`reproduce_fig5` or :func:`reproduce_fig6`; prints each finding.
+
+    Args:
+        figure: which figure
+        out: output folder (default: a fresh runs/<figure>/<time>)
+        slopes: slopes along the walk [deg] (default fig5: 0 2 -2, fig6: 0)
+        cross_slopes: slopes across it [deg] (default fig5: 0 2 -2, fig6: 0)
+        gains: fig5: the paper's gains, or LQR-designed gains with the sway feedforward
+        drive: the drive model (model/motor.py): voltage-mode drivers with a current limit (default), or
+            current-mode drivers (the paper's wording)
+
+    Returns:
+        The figure's result (the JSON written): rows, findings, set-up.
+
+    Raises:
+        UsageError: a bad argument (the message names what is allowed).
+    """
+    kwargs: dict[str, Any] = {"drive": drive}
+    if slopes is not None:
+        kwargs["slopes"] = slopes
+    if cross_slopes is not None:
+        kwargs["cross_slopes"] = cross_slopes
     if figure == "fig5":
-        return reproduce_fig5(out, gains=gains, **kwargs)
-    if figure == "fig6":
+        res = reproduce_fig5(out, gains=gains, **kwargs)
+    elif figure == "fig6":
         if gains != "paper":
-            raise ValueError("fig6 reproduces the paper's K_p sweep; --gains lqr applies to fig5 only")
-        return reproduce_fig6(out, **kwargs)
-    raise ValueError(f"figure must be 'fig5' or 'fig6', got {figure!r}")
+            raise UsageError("fig6 reproduces the paper's K_p sweep; --gains lqr applies to fig5 only")
+        res = reproduce_fig6(out, **kwargs)
+    else:
+        raise UsageError(f"figure must be 'fig5' or 'fig6', got {figure!r}")
+    for f in res["findings"]:
+        print(f"[{'shown' if f['shown'] else 'not shown'}] {f['finding']}: {f['measure']}")
+    return res
