@@ -1,20 +1,56 @@
-"""``biped-slope render``: a still frame of the robot standing on a slope (the README's picture)."""
+"""``biped-slope render``: a still frame of the robot standing on a slope (the README's picture).
+
+The robot holds its joints (``HoldPolicy``) for ``seconds`` on the episode runner
+(:func:`~biped_slope_env.eval.runner.run_episode`); :class:`Still` renders the last state.
+"""
 
 from __future__ import annotations
 
 import os
+from pathlib import Path
+from typing import Any
 
 import numpy as np
 
+from biped_slope_env.eval.runner import Episode, EpisodeHooks, run_episode
+from biped_slope_env.outputs import output_folder
+
+
+class Still(EpisodeHooks):
+    """Stops the episode after ``steps`` control steps (none for 0) and renders its last state."""
+
+    def __init__(self, steps: int):
+        self.steps = steps
+        self.frame: np.ndarray | None = None
+
+    def before_step(self, ep: Episode, obs: np.ndarray, action: np.ndarray) -> bool:
+        return ep.t < self.steps
+
+    def on_end(self, ep: Episode, record: dict[str, Any]) -> None:
+        self.frame = ep.env.render()
+
 
 def render_still(
-    out: str,
+    out: str | Path | None = None,
     slope_deg: float = 10.0,
     cross_slope_deg: float = 0.0,
     width: int = 640,
     height: int = 400,
     seconds: float = 0.5,
 ) -> str:
+    """The ``render`` job: a PNG of the robot after holding ``seconds`` on the slope; prints its path.
+
+    Args:
+        out: output PNG (default: a fresh runs/render/<time>/standing_on_slope.png)
+        slope_deg: slope along the walking direction [deg]
+        cross_slope_deg: slope across it [deg]
+        width: image width [px]
+        height: image height [px]
+        seconds: time the robot holds before the picture [s]
+
+    Returns:
+        The path written.
+    """
     os.environ.setdefault("MUJOCO_GL", "egl")
     import gymnasium as gym
     import imageio.v3 as iio
@@ -22,6 +58,8 @@ def render_still(
     import biped_slope_env  # noqa: F401
     from biped_slope_env.policies import HoldPolicy
 
+    if out is None:
+        out = output_folder(None, "render") / "standing_on_slope.png"
     env = gym.make(
         "BipedSlope-v0",
         render_mode="rgb_array",
@@ -35,11 +73,11 @@ def render_still(
             "lookat": np.array([0.0, 0.0, 0.1]),
         },
     )
-    obs, _ = env.reset(seed=0, options={"slope_deg": slope_deg, "cross_slope_deg": cross_slope_deg})
     pi = HoldPolicy(env)
-    for k in range(int(seconds / env.unwrapped.dt)):
-        obs, *_ = env.step(pi.predict(obs, episode_start=[k == 0])[0])
-    frame = env.render()
+    steps = int(seconds / env.unwrapped.dt)
+    still = Still(steps)
+    run_episode(env, pi, slope_deg, cross_slope_deg, 0, max(steps, 1), 0.0, hooks=still)
     env.close()
-    iio.imwrite(out, frame)
-    return out
+    iio.imwrite(out, still.frame)
+    print(f"wrote {out}")
+    return str(out)

@@ -13,10 +13,16 @@ from __future__ import annotations
 
 import math
 import os
+from collections.abc import Callable
 from pathlib import Path
-from typing import Any
+from typing import Any, Literal
 
 import numpy as np
+
+import biped_slope_env  # noqa: F401  (registers the env ids)
+from biped_slope_env.errors import UsageError
+from biped_slope_env.eval.runner import Episode, EpisodeHooks, build_policy, run_episode
+from biped_slope_env.outputs import output_folder
 
 POLICIES = ("cop", "hold", "zero")
 
@@ -29,55 +35,78 @@ def _check(name: str, value: Any, low: float, high: float) -> float:
     try:
         v = float(value)
     except (TypeError, ValueError):
-        raise ValueError(f"{name} must be a number, got {value!r}") from None
+        raise UsageError(f"{name} must be a number, got {value!r}") from None
     if not (math.isfinite(v) and low <= v <= high):
-        raise ValueError(f"{name} must lie in [{low}, {high}], got {value!r}")
+        raise UsageError(f"{name} must lie in [{low}, {high}], got {value!r}")
     return v
 
 
 def _make(policy: str, env_kwargs: dict[str, Any] | None = None):
     """(env, policy): a named policy or the folder of a saved model (and the env it was trained on, in
     the world of ``env_kwargs``: the evaluation's rule, every policy meets the same floor)."""
-    import biped_slope_env  # noqa: F401  (registers the env ids)
-    from biped_slope_env.eval.runner import build_policy
-
     if policy not in POLICIES and not Path(policy).is_dir():
-        raise ValueError(
+        raise UsageError(
             f"policy must be one of {list(POLICIES)} or the folder of a saved model, got {policy!r}"
         )
     return build_policy(policy, env_kwargs)
 
 
 def record_video(
-    out: str | Path,
+    out: str | Path | None = None,
     policy: str = "cop",
     slope_deg: float = 5.0,
     cross_slope_deg: float = 0.0,
     seconds: float = 20.0,
-    gif: bool | None = None,
+    gif: bool = False,
     fps: float = 20.0,
     speed: float = 1.0,
     width: int = 480,
     height: int = 300,
     seed: int = 0,
-    terrain: str = "plane",
+    terrain: Literal["plane", "ramps"] = "plane",
     versus: str | None = None,
 ) -> dict[str, Any]:
-    """Run one episode and write it to ``out``; returns what was recorded (distance, end, frames, size).
+    """The ``video`` job: run one episode and write it to ``out``; prints and returns what was recorded
+    (distance, end, frames, size).
 
-    ``gif`` defaults to the file's suffix (``.gif``). A frame is rendered every ``speed / fps`` seconds
-    of simulated time and the clip plays at ``fps``, so it lasts ``seconds / speed``. The episode stops
-    early on a fall (the clip then ends there). ``terrain="ramps"`` films a ramps profile drawn from
-    ``seed`` with its gradients within +-|slope|; ``versus`` (a second policy) films the same episode
-    seed with it and puts the two clips side by side, the first on the left.
+    A GIF is written with ``gif`` or for an ``out`` ending in ``.gif``. A frame is rendered every
+    ``speed / fps`` seconds of simulated time and the clip plays at ``fps``, so it lasts
+    ``seconds / speed``. The episode stops early on a fall (the clip then ends there). ``terrain="ramps"``
+    films a ramps profile drawn from ``seed`` with its gradients within +-|slope|; ``versus`` (a second
+    policy) films the same episode seed with it and puts the two clips side by side, the first on the
+    left.
+
+    Args:
+        out: output file, .mp4 or .gif (default: a fresh runs/video/<time>/walk.mp4)
+        policy: cop (the CoP-feedback gait), cop_fast, hold, zero, or a saved model folder
+        slope_deg: slope along the walk [deg] (positive uphill)
+        cross_slope_deg: slope across it [deg] (positive: left higher)
+        seconds: simulated time [s]
+        gif: write a GIF (the suffix becomes .gif)
+        fps: frames per second of the clip
+        speed: playback speed relative to real time
+        width: frame width [px]
+        height: frame height [px]
+        seed: episode seed
+        terrain: plane (the slope), or ramps: a profile drawn from the seed, gradients within +-|slope|
+        versus: a second policy, filmed on the same episode beside the first
+
+    Returns:
+        ``out``, ``policy``, ``versus``, ``terrain``, the slopes, ``simulated_s``, ``distance_m``,
+        ``end_reason`` (and the second policy's), ``frames``, ``bytes``.
+
+    Raises:
+        UsageError: a bad argument (the message names what is allowed).
     """
+    if out is None:
+        out = output_folder(None, "video") / ("walk.gif" if gif else "walk.mp4")
     os.environ.setdefault("MUJOCO_GL", "egl")
     out = Path(out)
-    gif = out.suffix.lower() == ".gif" if gif is None else bool(gif)
+    gif = bool(gif) or out.suffix.lower() == ".gif"
     if gif and out.suffix.lower() != ".gif":
         out = out.with_suffix(".gif")
     if not gif and out.suffix.lower() not in (".mp4", ".m4v", ".mov"):
-        raise ValueError(f"out must end in .mp4 (or .gif with --gif), got {str(out)!r}")
+        raise UsageError(f"out must end in .mp4 (or .gif with --gif), got {str(out)!r}")
     slope_deg = _check("slope", slope_deg, -30.0, 30.0)
     cross_slope_deg = _check("cross slope", cross_slope_deg, -30.0, 30.0)
     seconds = _check("seconds", seconds, 0.1, 600.0)
@@ -85,14 +114,14 @@ def record_video(
     speed = _check("speed", speed, 0.1, 20.0)
     for name, v in (("width", width), ("height", height)):
         if isinstance(v, bool) or not isinstance(v, int) or not 64 <= v <= 1280:
-            raise ValueError(f"{name} must be an integer in [64, 1280] pixels, got {v!r}")
+            raise UsageError(f"{name} must be an integer in [64, 1280] pixels, got {v!r}")
     if not gif and (width % 2 or height % 2):
-        raise ValueError(f"MP4 needs an even width and height, got {width} x {height}")
+        raise UsageError(f"MP4 needs an even width and height, got {width} x {height}")
 
     import imageio.v3 as iio
 
     if terrain not in ("plane", "ramps"):
-        raise ValueError(f"terrain must be 'plane' or 'ramps', got {terrain!r}")
+        raise UsageError(f"terrain must be 'plane' or 'ramps', got {terrain!r}")
     if terrain == "ramps":  # a profile drawn from the seed, its gradients within +-|slope|
         env_kwargs = {"terrain": "ramps", "slope_range_deg": (-abs(slope_deg), abs(slope_deg))}
         options = {"cross_slope_deg": cross_slope_deg}
@@ -139,7 +168,36 @@ def record_video(
     if versus is not None:
         result["versus_distance_m"] = clips[1]["distance_m"]
         result["versus_end_reason"] = clips[1]["end_reason"]
+    r = result
+    print(
+        f"{r['out']}: {r['frames']} frames, {r['bytes'] / 1e6:.2f} MB; {r['policy']} on "
+        f"{r['terrain']} {r['slope_deg']:+g} deg (cross {r['cross_slope_deg']:+g}): "
+        f"{r['distance_m']:.3f} m in {r['simulated_s']:.1f} s, {r['end_reason']}"
+        + (
+            f"; {r['versus']}: {r['versus_distance_m']:.3f} m, {r['versus_end_reason']}"
+            if r["versus"]
+            else ""
+        )
+    )
     return result
+
+
+class Film(EpisodeHooks):
+    """The frames of an episode: ``frame()`` after the reset, after every ``every``-th step, and after
+    the step that ends it in a fall or a truncation."""
+
+    def __init__(self, frame: Callable[[], np.ndarray], every: int):
+        self.frame, self.every = frame, every
+        self.frames: list[np.ndarray] = []
+
+    def on_reset(self, ep: Episode, obs: np.ndarray, info: dict[str, Any]) -> None:
+        self.frames.append(self.frame())
+
+    def on_step(self, ep: Episode, obs, action, reward, terminated, truncated, info) -> None:
+        if ep.t % self.every == 0:
+            self.frames.append(self.frame())
+        if terminated or truncated:
+            self.frames.append(self.frame())
 
 
 def _episode(policy, env_kwargs, options, where, seconds, fps, speed, width, height, seed) -> dict[str, Any]:
@@ -156,6 +214,7 @@ def _episode(policy, env_kwargs, options, where, seconds, fps, speed, width, hei
     cam.trackbodyid = base.index.torso
     cam.distance, cam.azimuth, cam.elevation = (SIDE_CAMERA[k] for k in ("distance", "azimuth", "elevation"))
     label = f"{Path(policy).name}, {where}"
+    cross = options.get("cross_slope_deg", 0.0)
 
     def frame() -> np.ndarray:
         img = Image.fromarray(viewer.render("rgb_array"))
@@ -165,25 +224,14 @@ def _episode(policy, env_kwargs, options, where, seconds, fps, speed, width, hei
     try:
         dt = base.dt
         steps = int(round(seconds / dt))
-        every = max(1, int(round(speed / (fps * dt))))
-        obs, info = env.reset(seed=seed, options=options)
-        frames = [frame()]
-        end = "time_limit"
-        for t in range(steps):
-            action, _ = pi.predict(obs, episode_start=np.array([t == 0]), deterministic=True)
-            obs, _, terminated, truncated, info = env.step(action)
-            if (t + 1) % every == 0:
-                frames.append(frame())
-            if terminated or truncated:
-                end = info.get("termination_reason") or info.get("truncation_reason") or "time_limit"
-                frames.append(frame())
-                break
+        film = Film(frame, max(1, int(round(speed / (fps * dt)))))
+        rec = run_episode(env, pi, options.get("slope_deg"), cross, seed, steps, 0.0, options, hooks=film)
     finally:
         viewer.free()
         env.close()
     return {
-        "frames": frames,
-        "simulated_s": (t + 1) * dt,
-        "distance_m": float(info["distance"]),
-        "end_reason": str(end),
+        "frames": film.frames,
+        "simulated_s": rec["steps"] * dt,
+        "distance_m": rec["distance_m"],
+        "end_reason": rec["end_reason"],
     }
