@@ -122,6 +122,7 @@ class Episode:
         seed: int,
         options: dict[str, Any] | None = None,
         hooks: EpisodeHooks | None = None,
+        measure: bool = True,
     ) -> np.ndarray:
         self.job, self.slope, self.cross, self.seed = job, slope, cross, seed
         if options is None:
@@ -132,13 +133,14 @@ class Episode:
         self.drawn, self.insufficient = info.get("randomization"), info.get("friction_insufficient")
         self.command = info.get("command_speed_mps")
         self.profile = info.get("profile")
-        self.meter = EpisodeMeter(self.env)
+        self.meter = EpisodeMeter(self.env) if measure else None
         self.ret, self.info, self.end_reason, self.done, self.t = 0.0, info, "time_limit", False, 0
         if hooks is not None:
             changed = hooks.on_reset(self, obs, info)
             if changed is not None:
                 obs = changed
-        self.meter.start()
+        if self.meter is not None:
+            self.meter.start()
         return obs
 
     def step(self, action: np.ndarray, steps: int) -> np.ndarray:
@@ -146,13 +148,14 @@ class Episode:
         self.last = (obs, reward, terminated, truncated, info)
         self.t += 1
         self.ret += float(reward)
-        self.meter.step(info)
+        if self.meter is not None:
+            self.meter.step(info)
         self.info = info
         if terminated:
             self.end_reason, self.done = str(info["termination_reason"]), True
         elif truncated:
             self.end_reason, self.done = str(info.get("truncation_reason") or "time_limit"), True
-        elif self.meter.steps >= steps:
+        elif self.t >= steps:
             self.done = True
         return obs
 
@@ -162,6 +165,15 @@ class Episode:
             self.end_reason, self.done = "stopped", True
 
     def record(self, steps: int, success_distance: float) -> dict[str, Any]:
+        if self.meter is None:  # not measured: what the episode was and how it ended
+            return {
+                "slope_deg": None if self.slope is None else float(self.slope),
+                "cross_slope_deg": float(self.cross),
+                "seed": int(self.seed),
+                "steps": self.t,
+                "end_reason": self.end_reason,
+                "return": self.ret,
+            }
         meter, end_reason = self.meter, self.end_reason
         duration = meter.steps * meter.dt
         distance = float(self.info["distance"])
@@ -211,6 +223,7 @@ def run_episodes(
     success_distance: float,
     n_threads: int = 1,
     hooks: EpisodeHooks | None = None,
+    measure: bool = True,
 ) -> list[dict[str, Any]]:
     """Run the episodes ``jobs`` (slope [deg] or None, cross slope [deg], seed[, reset options]) side
     by side on ``envs``.
@@ -225,6 +238,8 @@ def run_episodes(
 
     ``hooks`` (:class:`EpisodeHooks`) see every reset, step and end, may act before a step and may end
     an episode; ``jobs`` may be an iterator (drawn one job at a time, when an env is free).
+    ``measure=False`` leaves the meter out (a job that times the env itself): the records then hold
+    only the job, ``steps``, ``end_reason`` and ``return``.
     """
     from biped_slope_env.vector import EnvThreads
 
@@ -238,7 +253,7 @@ def run_episodes(
         job = next(pending, None)
         rows[i].job = None
         if job is not None:
-            obs[i] = rows[i].start(job[0], *job[1], hooks=hooks)
+            obs[i] = rows[i].start(job[0], *job[1], hooks=hooks, measure=measure)
             starts[i] = True
 
     for i in range(len(rows)):

@@ -35,10 +35,16 @@ import platform
 import sys
 import time
 import traceback
+from collections.abc import Sequence
 from pathlib import Path
-from typing import Any
+from typing import Any, Literal
 
 import numpy as np
+
+from biped_slope_env.errors import UsageError
+from biped_slope_env.eval.checks import check_randomization
+from biped_slope_env.eval.report import command_line, versions
+from biped_slope_env.eval.runner import Episode, EpisodeHooks, run_episodes
 
 POLICIES = ("random", "cop")
 MAX_EPISODE_STEPS = 2000
@@ -86,20 +92,128 @@ def speed_trend(rates: list[float]) -> float:
     return float((intercept + slope * x[-1]) / intercept - 1.0)
 
 
+class RandomPolicy:
+    """Actions uniform in [-1, 1] from the soak's generator (a row of 6 per observation)."""
+
+    def __init__(self, rng: np.random.Generator):
+        self.rng = rng
+
+    def predict(self, observation, state=None, episode_start=None, deterministic: bool = True):
+        return self.rng.uniform(-1.0, 1.0, (len(observation), 6)), state
+
+
+class SoakHooks(EpisodeHooks):
+    """The soak's part of the runner's loop: random episode lengths, the step budget, the counts
+    (episodes, falls, push onsets, friction-insufficient resets) and a measurement block every
+    ``report_every`` steps (steps per second of wall clock and process CPU time, the RSS)."""
+
+    def __init__(self, rng: np.random.Generator, steps: int, report_every: int, errors: list):
+        self.rng, self.steps, self.report_every, self.errors = rng, steps, report_every, errors
+        self.done = self.episodes = self.falls = self.pushes = self.insufficient = 0
+        self.blocks: list[dict[str, Any]] = []
+        self.length, self.was_active = MAX_EPISODE_STEPS, False
+        self.out_of_budget = False  # the budget ended an episode: no episode after it
+        self.between = False  # an episode has ended, the next reset is under way
+        self.due: int | None = None  # steps of a block ended, measured when the loop goes on
+        self.w0, self.c0 = time.perf_counter(), time.process_time()
+        self.t_start, self.block_start = self.w0, 0
+
+    def jobs(self):
+        """The episodes: each with a new seed from the run's generator, the slopes drawn by the env."""
+        while not self.out_of_budget:
+            self.episodes += 1
+            yield (None, 0.0, int(self.rng.integers(2**31)), {})
+
+    def on_reset(self, ep: Episode, obs: np.ndarray, info: dict[str, Any]) -> None:
+        self.between = False
+        self.insufficient += bool(info.get("friction_insufficient"))
+        self.length, self.was_active = int(self.rng.integers(1, MAX_EPISODE_STEPS + 1)), False
+
+    def before_step(self, ep: Episode, obs: np.ndarray, action: np.ndarray) -> bool:
+        self.close_block()
+        if self.done >= self.steps:
+            self.out_of_budget = True
+            return False
+        return True
+
+    def on_step(self, ep: Episode, obs, action, reward, terminated, truncated, info) -> bool:
+        active = bool(info.get("push_active"))
+        self.pushes += active and not self.was_active  # onsets: a push lasts several steps
+        self.was_active = active
+        self.count_step()
+        if terminated or truncated or ep.t >= self.length:
+            self.falls += bool(terminated)
+            return False
+        if self.done >= self.steps:
+            self.out_of_budget = True
+            return False
+        return True
+
+    def on_end(self, ep: Episode, record: dict[str, Any]) -> None:
+        self.between = True
+
+    def count_step(self) -> None:
+        """One more step of the budget (also a step whose ``env.step`` raised); a block ends every
+        ``report_every`` steps and at the end."""
+        self.done += 1
+        if self.done % self.report_every == 0 or self.done == self.steps:
+            self.due = self.done - self.block_start
+
+    def close_block(self) -> None:
+        """Measure the block that ended, if one did."""
+        if self.due is None:
+            return
+        n, self.due, self.block_start = self.due, None, self.done
+        w1, c1 = time.perf_counter(), time.process_time()
+        self.blocks.append(
+            {
+                "steps": self.done,
+                "wall_s": round(w1 - self.t_start, 3),
+                "steps_per_s_wall": n / max(w1 - self.w0, 1e-9),
+                "steps_per_s_cpu": n / max(c1 - self.c0, 1e-9),
+                "rss_mb": rss_bytes() / 2**20,
+                "episodes": self.episodes,
+                "errors": len(self.errors),
+            }
+        )
+        b = self.blocks[-1]
+        print(
+            f"soak: {self.done:>9,} steps  {b['steps_per_s_wall']:7.0f} steps/s "
+            f"(cpu {b['steps_per_s_cpu']:7.0f})  RSS {b['rss_mb']:7.1f} MB  {self.episodes} episodes  "
+            f"{len(self.errors)} errors",
+            file=sys.stderr,
+            flush=True,
+        )
+        self.w0, self.c0 = w1, c1
+
+
 def soak(
     steps: int = 1_000_000,
-    policy: str = "random",
+    policy: Literal["random", "cop"] = "random",
     report_every: int = 50_000,
     seed: int = 0,
-    randomization: Any = "default",
+    randomization: str | Sequence[str] | None = ("default",),
     json_path: str | Path | None = None,
     argv: list[str] | None = None,
-) -> dict[str, Any]:
-    """Run the soak; returns (and writes to ``json_path``) the blocks and the verdict."""
-    from biped_slope_env.errors import UsageError
-    from biped_slope_env.eval.checks import check_randomization
-    from biped_slope_env.eval.report import command_line, versions
+) -> int:
+    """The ``soak`` job: run the soak on the episode runner (:class:`SoakHooks`); print the blocks and the
+    verdict, write them to ``json_path``.
 
+    Args:
+        steps: env steps in all
+        policy: random actions or the gait
+        report_every: steps per measurement block
+        seed: seed of the run's generator (resets, actions)
+        randomization: default (every term), none, or term names
+        json_path: write the blocks and the verdict to this JSON file
+        argv: the command line, for the record (default: this process's)
+
+    Returns:
+        The exit status: 0 if memory and speed stayed flat and nothing raised, else 1.
+
+    Raises:
+        UsageError: a bad argument (the message names what is allowed).
+    """
     if isinstance(steps, bool) or not isinstance(steps, int) or steps < 1:
         raise UsageError(f"steps must be an integer >= 1, got {steps!r}")
     if isinstance(report_every, bool) or not isinstance(report_every, int) or not 1 <= report_every <= steps:
@@ -113,82 +227,37 @@ def soak(
     rng = np.random.default_rng(seed)
     rss0 = rss_bytes()
     env = _make(randomization)
-    pol = None
+    pol = RandomPolicy(rng)
     if policy == "cop":
         from biped_slope_env.policies.cop_walking import CoPWalkingPolicy
 
         pol = CoPWalkingPolicy(env)
     errors: list[dict[str, Any]] = []
-    blocks: list[dict[str, Any]] = []
-    episodes = falls = pushes = insufficient = 0
-
-    def new_episode():
-        nonlocal episodes, insufficient
-        episodes += 1
-        obs, info = env.reset(seed=int(rng.integers(2**31)))
-        insufficient += bool(info.get("friction_insufficient"))
-        return obs, int(rng.integers(1, MAX_EPISODE_STEPS + 1)), True
-
-    obs, length, start = new_episode()
-    t_ep, was_active = 0, False
-    w0, c0, done = time.perf_counter(), time.process_time(), 0
-    t_start = w0
-    while done < steps:
-        n = min(report_every, steps - done)
-        for _ in range(n):
-            try:
-                if pol is None:
-                    action = rng.uniform(-1.0, 1.0, 6)
-                else:
-                    action, _ = pol.predict(obs, episode_start=np.array([start]))
-                start = False
-                obs, _, terminated, truncated, info = env.step(action)
-                t_ep += 1
-                active = bool(info.get("push_active"))
-                pushes += active and not was_active  # onsets: a push lasts several steps
-                was_active = active
-                if terminated or truncated or t_ep >= length:
-                    falls += bool(terminated)
-                    obs, length, start = new_episode()
-                    t_ep, was_active = 0, False
-            except Exception as e:  # a soak records what breaks and goes on
-                errors.append(
-                    {
-                        "step": done,
-                        "type": type(e).__name__,
-                        "message": str(e)[:500],
-                        "traceback": traceback.format_exc(limit=5)[-2000:],
-                    }
-                )
-                env.close()
-                env = _make(randomization)
-                if pol is not None:
-                    pol = type(pol)(env)
-                obs, length, start = new_episode()
-                t_ep, was_active = 0, False
-            done += 1
-        w1, c1 = time.perf_counter(), time.process_time()
-        blocks.append(
-            {
-                "steps": done,
-                "wall_s": round(w1 - t_start, 3),
-                "steps_per_s_wall": n / max(w1 - w0, 1e-9),
-                "steps_per_s_cpu": n / max(c1 - c0, 1e-9),
-                "rss_mb": rss_bytes() / 2**20,
-                "episodes": episodes,
-                "errors": len(errors),
-            }
-        )
-        b = blocks[-1]
-        print(
-            f"soak: {done:>9,} steps  {b['steps_per_s_wall']:7.0f} steps/s "
-            f"(cpu {b['steps_per_s_cpu']:7.0f})  RSS {b['rss_mb']:7.1f} MB  {episodes} episodes  "
-            f"{len(errors)} errors",
-            file=sys.stderr,
-            flush=True,
-        )
-        w0, c0 = w1, c1
+    hooks = SoakHooks(rng, steps, report_every, errors)
+    jobs = hooks.jobs()
+    while True:
+        try:
+            run_episodes([env], pol, jobs, MAX_EPISODE_STEPS, 0.0, hooks=hooks, measure=False)
+            break
+        except Exception as e:  # a soak records what breaks and goes on with a new env
+            errors.append(
+                {
+                    "step": hooks.done - int(hooks.between),
+                    "type": type(e).__name__,
+                    "message": str(e)[:500],
+                    "traceback": traceback.format_exc(limit=5)[-2000:],
+                }
+            )
+            if not hooks.between:  # the step that raised counts (an exception in a reset: no step)
+                hooks.count_step()
+            hooks.between = False
+            env.close()
+            env = _make(randomization)
+            if policy == "cop":
+                pol = type(pol)(env)
+    hooks.close_block()
     env.close()
+    blocks, episodes, falls = hooks.blocks, hooks.episodes, hooks.falls
     first, last = blocks[0], blocks[-1]
     rss_ok = _within(last["rss_mb"], first["rss_mb"], TOLERANCE)
     trend = speed_trend([b["steps_per_s_cpu"] for b in blocks])
@@ -222,8 +291,8 @@ def soak(
         "steps_per_s_wall_mean": steps / max(last["wall_s"], 1e-9),
         "episodes": episodes,
         "falls": falls,
-        "pushes": pushes,
-        "friction_insufficient_episodes": insufficient,
+        "pushes": hooks.pushes,
+        "friction_insufficient_episodes": hooks.insufficient,
         "errors": errors,
         "ok": rss_ok and speed_ok and not errors,
         "blocks": blocks,
@@ -238,4 +307,4 @@ def soak(
     if json_path is not None:
         Path(json_path).parent.mkdir(parents=True, exist_ok=True)
         Path(json_path).write_text(json.dumps(result, indent=1) + "\n")
-    return result
+    return 0 if result["ok"] else 1

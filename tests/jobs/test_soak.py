@@ -38,8 +38,9 @@ def test_within_tolerance_and_trend():
 def test_soak_blocks_and_verdict(tmp_path, policy):
     pytest.importorskip("biped_slope_env.policies.cop_walking")
     out = tmp_path / "soak.json"
-    res = soak(steps=1500, policy=policy, report_every=500, seed=3, json_path=out)
-    assert json.loads(out.read_text()) == json.loads(json.dumps(res))
+    status = soak(steps=1500, policy=policy, report_every=500, seed=3, json_path=out)
+    res = json.loads(out.read_text())
+    assert status == (0 if res["ok"] else 1)
     assert [b["steps"] for b in res["blocks"]] == [500, 1000, 1500]
     assert res["errors"] == [] and res["episodes"] >= 1
     assert all(b["steps_per_s_cpu"] > 0 and b["rss_mb"] > 0 for b in res["blocks"])
@@ -52,7 +53,8 @@ def test_soak_blocks_and_verdict(tmp_path, policy):
     if policy == "random":  # random torques topple the robot: many short episodes
         assert res["falls"] >= 1 and res["episodes"] > 3
     # Seeded: the same run again has the same episodes.
-    again = soak(steps=1500, policy=policy, report_every=1500, seed=3)
+    soak(steps=1500, policy=policy, report_every=1500, seed=3, json_path=tmp_path / "again.json")
+    again = json.loads((tmp_path / "again.json").read_text())
     keys = ("episodes", "falls", "pushes")
     assert [again[k] for k in keys] == [res[k] for k in keys]
 
