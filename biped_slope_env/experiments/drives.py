@@ -88,7 +88,13 @@ def walk(mode: str, gait: str, slope: float, seconds: float) -> dict[str, Any]:
 
 
 def drives(out: str | Path | None = None, seconds: float = 20.0, argv: Sequence[str] | None = None) -> dict:
-    """The report (module docstring); returns it and writes ``drives.json`` and ``drives.md`` to ``out``."""
+    """The report (module docstring); returns it and writes ``drives.json`` and ``drives.md`` to ``out``.
+
+    Args:
+        out: folder (default: a fresh runs/drives/<time>)
+        seconds: length of each walk [s]
+        argv: the command line, for the record (default: this process's)
+    """
     if not (isinstance(seconds, int | float) and 1.0 <= seconds <= 600.0):
         raise UsageError(f"seconds must lie in [1, 600], got {seconds!r}")
     folder = output_folder(out, "drives")

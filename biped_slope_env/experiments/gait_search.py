@@ -117,7 +117,17 @@ def gait_search(
     out: str | Path | None = None,
     argv: Sequence[str] | None = None,
 ) -> dict[str, Any]:
-    """The search (module docstring); returns the result and writes it to ``out``."""
+    """The search (module docstring); returns the result and writes it to ``out``.
+
+    Args:
+        candidates_n: random GaitConfigs
+        seeds: screening episodes per grid cell
+        finalists: the best screened, checked in order
+        seed: seed of the candidates' draw
+        workers: local worker processes
+        out: folder (default: a fresh runs/gait_search/<time>)
+        argv: the command line, for the record (default: this process's)
+    """
     for name, v, lo in (("candidates", candidates_n, 1), ("seeds", seeds, 1), ("finalists", finalists, 1)):
         if isinstance(v, bool) or not isinstance(v, int) or v < lo:
             raise UsageError(f"{name} must be an integer >= {lo}, got {v!r}")

@@ -42,7 +42,20 @@ def tracking(
     out: str | Path | None = None,
     argv: Sequence[str] | None = None,
 ) -> dict[str, Any]:
-    """The report (module docstring); returns it and writes ``tracking.json`` and ``tracking.md``."""
+    """The report (module docstring); returns it and writes ``tracking.json`` and ``tracking.md``.
+
+    Args:
+        policy: folder of a model trained with a command_speed_range
+        slopes: slopes along the walk [deg]
+        multiples: commands as multiples of cop's speed
+        episodes: episodes per command and slope
+        seconds: length of each episode [s]
+        seed: first seed
+        workers: local worker processes
+        tolerance: largest relative error of the tracked speed that counts as tracking
+        out: folder (default: a fresh runs/tracking/<time>)
+        argv: the command line, for the record (default: this process's)
+    """
     from biped_slope_env.training.saved_policy import SavedPolicy
 
     check_model_path(policy)
