@@ -61,8 +61,10 @@ def test_readme_command_parses_to_its_job(line):
     params = inspect.signature(fn).parameters
     for flag in (a for a in args if a.startswith("--")):
         key = flag[2:].split("=")[0].replace("-", "_")
-        assert key in params or key.removeprefix("no_") in params or any(
-            key in str(p.annotation) for p in params.values()
+        assert (
+            key in params
+            or key.removeprefix("no_") in params
+            or any(key in str(p.annotation) for p in params.values())
         ), flag
 
 

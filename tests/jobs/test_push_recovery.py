@@ -10,7 +10,7 @@ import pytest
 
 from biped_slope_env.control.gait import LAND, LIFT, SHIFT, START, SWING
 from biped_slope_env.errors import UsageError
-from biped_slope_env.experiments.push_recovery import (
+from biped_slope_env.eval.push import (
     PHASES,
     PhaseSpec,
     PhaseTrigger,
