@@ -20,7 +20,7 @@ from biped_slope_env.eval.checks import check_backend
 from biped_slope_env.eval.report import command_line, versions
 from biped_slope_env.eval.robustness import FULL, QUICK, markdown, run_table
 from biped_slope_env.outputs import output_folder
-from biped_slope_env.policies.registry import available_policies
+from biped_slope_env.training.policies import available_policies
 
 
 def robustness(
