@@ -11,6 +11,8 @@ from gymnasium import spaces, utils
 
 from biped_slope_env.control.gait import GaitConfig
 from biped_slope_env.envs.biped_slope_v0 import BipedSlopeEnv
+from biped_slope_env.envs.reward import RewardTerm
+from biped_slope_env.envs.world import GaitWorld, World, check_flag, check_number, check_pair, init_signature
 from biped_slope_env.model import constants as C
 from biped_slope_env.model import motor
 from biped_slope_env.policies.cop_walking import CoPWalkingPolicy
@@ -120,7 +122,9 @@ class BipedSlopeGaitEnv(BipedSlopeEnv):
     `reward = forward + healthy + tracking - ctrl - termination - overload`; tau_c the continuous
     torque rating of each drive (`TORQUE_CONTINUOUS`, T_c N eta), so the overload term charges torque
     that the windings cannot carry for long (the 612-s thermal time constant is far beyond an episode).
-    Every new weight is 0 by default: the env is then `BipedSlope-v0`'s reward exactly.
+    Every new weight is 0 by default: the env is then `BipedSlope-v0`'s reward exactly. The three are the
+    class's `REWARD_TERMS` (`biped_slope_env.envs.reward`), each computed and in `info` only with a
+    weight > 0, summed on their own and added to `BipedSlope-v0`'s reward.
 
     ## Starting State
     As `BipedSlope-v0`; with `housing_temp_range_c=(lo, hi)` each motor's housing and winding start at
@@ -147,6 +151,7 @@ class BipedSlopeGaitEnv(BipedSlopeEnv):
     | `overload_cost_weight`   | 0.0     | weight of the torque-over-continuous-rating cost              |
     | `observe_temperature`    | False   | append the winding temperatures to the observation            |
     | `housing_temp_range_c`   | None    | range of the motors' start temperature [deg C]; None: ambient |
+    | `world`                  | None    | a `GaitWorld`: BipedSlope-v0's world and the 4 fields above   |
     | `**env_kwargs`           |         | every `BipedSlopeEnv` argument                                |
 
     ## Version History
@@ -155,20 +160,36 @@ class BipedSlopeGaitEnv(BipedSlopeEnv):
       env unchanged).
     """
 
+    WORLD = GaitWorld
+    REWARD_TERMS = (  # added to BipedSlope-v0's (envs.reward), each only with a weight > 0
+        RewardTerm(
+            "tracking",
+            "tracking_reward_weight",
+            "w exp(-(v - v_cmd)^2 / tracking_sigma), v the low-passed speed",
+            optional=True,
+        ),
+        RewardTerm("termination", "termination_penalty", "w on the step of a fall", cost=True, optional=True),
+        RewardTerm(
+            "overload",
+            "overload_cost_weight",
+            "w sum(max(0, |tau| / tau_c - 1)^2), tau_c the continuous torque",
+            cost=True,
+            optional=True,
+        ),
+    )
+
     def __init__(
         self,
+        world: World | None = None,
+        *,
         residual_scale: float = 0.5,
         rate_max: float = DEFAULT_RATE_MAX,
         hip_residual_scale: float | None = None,
         modulation_filter_hz: float | None = None,
         command_speed_range: tuple[float, float] | None = None,
-        tracking_reward_weight: float = 0.0,
         tracking_sigma: float = 0.001,
         tracking_tau_s: float = 1.0,
-        termination_penalty: float = 0.0,
-        overload_cost_weight: float = 0.0,
         observe_temperature: bool = False,
-        housing_temp_range_c: tuple[float, float] | None = None,
         **env_kwargs: Any,
     ):
         residual_scale = check_residual_scale(residual_scale)
@@ -176,38 +197,32 @@ class BipedSlopeGaitEnv(BipedSlopeEnv):
             raise ValueError(f"rate_max must be a number in [1, 4], got {rate_max!r}")
         hip_scale = residual_scale if hip_residual_scale is None else check_residual_scale(hip_residual_scale)
         if modulation_filter_hz is not None:
-            modulation_filter_hz = _number(
+            modulation_filter_hz = check_number(
                 "modulation_filter_hz", modulation_filter_hz, 0.0, 50.0, open_low=True
             )
         if command_speed_range is not None:
-            command_speed_range = _pair("command_speed_range", command_speed_range, 0.0, MAX_COMMAND_MPS)
-        tracking_reward_weight = _number("tracking_reward_weight", tracking_reward_weight, 0.0, math.inf)
-        if tracking_reward_weight > 0 and command_speed_range is None:
+            command_speed_range = check_pair("command_speed_range", command_speed_range, 0.0, MAX_COMMAND_MPS)
+        fields = GaitWorld.field_names()
+        world = GaitWorld.of(world, **{k: env_kwargs.pop(k) for k in list(env_kwargs) if k in fields})
+        if world.tracking_reward_weight > 0 and command_speed_range is None:
             raise ValueError("tracking_reward_weight > 0 needs a command_speed_range (the speed to track)")
-        tracking_sigma = _number("tracking_sigma", tracking_sigma, 0.0, math.inf, open_low=True)
-        tracking_tau_s = _number("tracking_tau_s", tracking_tau_s, 0.0, 60.0, open_low=True)
-        termination_penalty = _number("termination_penalty", termination_penalty, 0.0, math.inf)
-        overload_cost_weight = _number("overload_cost_weight", overload_cost_weight, 0.0, math.inf)
-        if not isinstance(observe_temperature, bool | np.bool_):
-            raise ValueError(f"observe_temperature must be True or False, got {observe_temperature!r}")
-        if housing_temp_range_c is not None:
-            housing_temp_range_c = _pair("housing_temp_range_c", housing_temp_range_c, -40.0, 120.0)
-        super().__init__(**env_kwargs)
-        own = dict(
+        tracking_sigma = check_number("tracking_sigma", tracking_sigma, 0.0, math.inf, open_low=True)
+        tracking_tau_s = check_number("tracking_tau_s", tracking_tau_s, 0.0, 60.0, open_low=True)
+        observe_temperature = check_flag("observe_temperature", observe_temperature)
+        super().__init__(world, **env_kwargs)
+        utils.EzPickle.__init__(
+            self,
+            world=world,
             residual_scale=residual_scale,
             rate_max=rate_max,
             hip_residual_scale=hip_residual_scale,
             modulation_filter_hz=modulation_filter_hz,
             command_speed_range=command_speed_range,
-            tracking_reward_weight=tracking_reward_weight,
             tracking_sigma=tracking_sigma,
             tracking_tau_s=tracking_tau_s,
-            termination_penalty=termination_penalty,
-            overload_cost_weight=overload_cost_weight,
-            observe_temperature=bool(observe_temperature),
-            housing_temp_range_c=housing_temp_range_c,
+            observe_temperature=observe_temperature,
+            **env_kwargs,
         )
-        utils.EzPickle.__init__(self, **own, **env_kwargs)
         self.residual_scale = residual_scale
         self._scales = [hip_scale] + [residual_scale] * (C.N_ACTUATORS - 1)
         self.rate_max = float(rate_max)
@@ -217,12 +232,11 @@ class BipedSlopeGaitEnv(BipedSlopeEnv):
             None if modulation_filter_hz is None else 1.0 - math.exp(-2 * math.pi * modulation_filter_hz * dt)
         )
         self._command_range = command_speed_range
-        self._w_track, self._sigma_track = tracking_reward_weight, tracking_sigma
+        self._sigma_track = tracking_sigma
         self._speed_alpha = 1.0 - math.exp(-dt / tracking_tau_s)
-        self._w_fall, self._w_overload = termination_penalty, overload_cost_weight
         self._inv_tau_c = (1.0 / TORQUE_CONTINUOUS).tolist()
-        self._observe_temp = bool(observe_temperature)
-        self._housing_range = housing_temp_range_c
+        self._observe_temp = observe_temperature
+        self._housing_range = world.housing_temp_range_c
         # The analytic gait, built on the plain env's spaces (it reads the 30 sensor values).
         self.base = CoPWalkingPolicy(self)
         self.sensor_observation_space = inner = self.observation_space
@@ -296,7 +310,7 @@ class BipedSlopeGaitEnv(BipedSlopeEnv):
         obs, info = super().reset(seed=seed, options=options)
         if self._command_range is not None:
             if "command_speed_mps" in own:
-                self._command = _number(
+                self._command = check_number(
                     "reset option command_speed_mps", own["command_speed_mps"], 0.0, MAX_COMMAND_MPS
                 )
             else:
@@ -338,9 +352,10 @@ class BipedSlopeGaitEnv(BipedSlopeEnv):
         gait = self.gait
         b = base_action.tolist()
         a = [_clip1(r * k + x) for r, k, x in zip(residual, self._scales, b, strict=True)]
-        d_prev = self._distance
         obs, reward, terminated, truncated, info = super().step(np.array(a))
-        reward += self._extra_reward(d_prev, terminated, info)
+        if self._command_range is not None:
+            info["command_speed_mps"] = self._command
+            info["speed_mps"] = self._speed
         self._sensor_obs = obs
         self._phase = base.phase_features()[0].tolist()
         info["base_action"] = base_action.astype(np.float64)
@@ -352,33 +367,30 @@ class BipedSlopeGaitEnv(BipedSlopeEnv):
         info["phase_features"] = np.array(self._phase)
         return self._observation(obs), reward, terminated, truncated, info
 
-    def _extra_reward(self, d_prev: float, terminated: bool, info: dict[str, Any]) -> float:
-        """The terms this env adds to BipedSlope-v0's reward (class docstring), into ``info``."""
-        extra = 0.0
+    def _get_rew(self) -> tuple[float, dict[str, float]]:
+        """BipedSlope-v0's, after the measured speed (which the tracking term reads) has taken this step."""
         if self._command_range is not None:
-            v = (self._distance - d_prev) / self._dt
+            v = (self._distance - self._d_prev) / self._dt
             self._speed += self._speed_alpha * (v - self._speed)
-            info["command_speed_mps"] = self._command
-            info["speed_mps"] = self._speed
-            if self._w_track:
-                err = self._speed - self._command
-                track = self._w_track * math.exp(-err * err / self._sigma_track)
-                info["reward_tracking"] = track
-                extra += track
-        if self._w_fall:
-            fall = self._w_fall if terminated else 0.0
-            info["reward_termination"] = fall
-            extra -= fall
-        if self._w_overload:
-            over = 0.0
-            for f, inv in zip(self._views.actuator_force.tolist(), self._inv_tau_c, strict=True):
-                x = abs(f) * inv - 1.0
-                if x > 0.0:
-                    over += x * x
-            over *= self._w_overload
-            info["reward_overload"] = over
-            extra -= over
-        return extra
+        return super()._get_rew()
+
+    def reward_tracking(self, w: float) -> float:
+        """Speed tracking: w exp(-(v - v_cmd)^2 / tracking_sigma), v the low-passed speed [m/s]."""
+        err = self._speed - self._command
+        return w * math.exp(-err * err / self._sigma_track)
+
+    def reward_termination(self, w: float) -> float:
+        """The fall's cost: w on the step that ends in a fall, else 0."""
+        return w if self._termination_reason is not None else 0.0
+
+    def reward_overload(self, w: float) -> float:
+        """Torque over the continuous rating: w sum(max(0, abs(tau) / tau_c - 1)^2)."""
+        over = 0.0
+        for f, inv in zip(self._views.actuator_force.tolist(), self._inv_tau_c, strict=True):
+            x = abs(f) * inv - 1.0
+            if x > 0.0:
+                over += x * x
+        return over * w
 
     def _modulate(self, m: list[float]) -> dict[str, float]:
         gait = self.gait
@@ -411,33 +423,11 @@ def _clip_list(values: list[float], lo: float, hi: float) -> list[float]:
     return [min(max(v, lo), hi) for v in values]
 
 
-def _number(name: str, value: Any, lo: float, hi: float, open_low: bool = False) -> float:
-    """``value`` as a float in [lo, hi] (``(lo, hi]`` with ``open_low``); ValueError naming ``name``."""
-    what = f"{'(' if open_low else '['}{lo}, {hi}]"
-    if isinstance(value, bool | str | bytes | np.bool_):
-        raise ValueError(f"{name} must be a number in {what}, got {value!r}")
-    try:
-        v = float(value)
-    except (TypeError, ValueError):
-        raise ValueError(f"{name} must be a number in {what}, got {value!r}") from None
-    if math.isnan(v) or v < lo or v > hi or (open_low and v == lo):
-        raise ValueError(f"{name} must be a number in {what}, got {v}")
-    return v
-
-
-def _pair(name: str, value: Any, lo: float, hi: float) -> tuple[float, float]:
-    """``value`` as a pair (low <= high) within [lo, hi]; ValueError naming ``name``."""
-    try:
-        a, b = value
-    except (TypeError, ValueError):
-        raise ValueError(f"{name} must be a pair (low, high) within [{lo}, {hi}], got {value!r}") from None
-    a, b = _number(name, a, lo, hi), _number(name, b, lo, hi)
-    if a > b:
-        raise ValueError(f"{name} must have low <= high, got {value!r}")
-    return a, b
-
-
 _START, _RUNNING = np.array([True]), np.array([False])
+# The signature lists GaitWorld's own fields as keywords (the base env's, World's, pass on in **env_kwargs).
+BipedSlopeGaitEnv.__init__.__signature__ = init_signature(
+    BipedSlopeGaitEnv.__init__, GaitWorld.own_field_names(), GaitWorld, keep_var=True
+)
 __all__ = [
     "ACTION_DIM",
     "MAX_COMMAND_MPS",

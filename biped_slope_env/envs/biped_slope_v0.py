@@ -12,6 +12,16 @@ import numpy as np
 from gymnasium import spaces, utils
 from gymnasium.envs.mujoco.mujoco_env import MujocoEnv
 
+from biped_slope_env.envs.reward import RewardTerm, compile_terms
+from biped_slope_env.envs.world import (
+    MAX_SLOPE_DEG,
+    TERRAINS,
+    World,
+    check_flag,
+    check_positive,
+    check_range,
+    init_signature,
+)
 from biped_slope_env.model import constants as C
 from biped_slope_env.model import motor
 from biped_slope_env.randomization import (
@@ -25,14 +35,7 @@ from biped_slope_env.randomization import (
 from biped_slope_env.sim import drive as drive_sim
 from biped_slope_env.sim.accessors import BipedIndex, cop_xy, dot3, slope_rotation
 from biped_slope_env.sim.ramps import RampFloor, ramps_model
-from biped_slope_env.terrain import (
-    DEFAULT_RAMP_LENGTH_M,
-    FLOOR_AHEAD_M,
-    RampTerrain,
-    check_length_range,
-    check_profile,
-    sample_profile,
-)
+from biped_slope_env.terrain import FLOOR_AHEAD_M, RampTerrain, check_profile, sample_profile
 
 try:  # the ufunc behind np.clip, without np.clip's Python-level argument handling (~3 us a call)
     from numpy._core.umath import clip as _clip
@@ -42,12 +45,10 @@ except ImportError:  # NumPy < 2
     except ImportError:
         _clip = np.clip
 
-MAX_SLOPE_DEG = 30.0  # the largest |gradient| the model supports (joint ranges, contact geometry)
 MAX_RESET_NOISE = 10.0  # [m/s, rad/s]: a root velocity far past anything the robot survives
 MAX_PUSH_IMPULSE = 20.0  # [N s]: 5 m/s for the 4.12 kg robot, far past any survivable push
 PRIVILEGED_BOUND = 20.0  # bound of every entry of the privileged vector (randomization.Sample.vector)
 RESET_OPTIONS = frozenset({"slope_deg", "cross_slope_deg", "profile"})
-TERRAINS = ("plane", "ramps")
 
 # Physical bounds of the sensors (the observation is clipped to them): encoder angles, encoder
 # velocities, load cells (one cell can carry at most ~25 times the weight on impact), gyro,
@@ -72,20 +73,6 @@ DEFAULT_CAMERA_CONFIG = {
 }
 
 
-def check_range(name: str, value: Any) -> tuple[float, float]:
-    try:
-        lo, hi = (float(v) for v in value)
-    except (TypeError, ValueError):
-        raise ValueError(f"{name} must be a pair (low, high) of degrees, got {value!r}") from None
-    if not (math.isfinite(lo) and math.isfinite(hi)):
-        raise ValueError(f"{name} must be finite, got {value!r}")
-    if lo > hi:
-        raise ValueError(f"{name} must have low <= high, got {value!r}")
-    if max(abs(lo), abs(hi)) > MAX_SLOPE_DEG:
-        raise ValueError(f"{name} must lie within +-{MAX_SLOPE_DEG} degrees, got {value!r}")
-    return lo, hi
-
-
 def require_display() -> None:
     """Raise a clear error when ``render_mode="human"`` cannot open a window (no usable display).
 
@@ -106,16 +93,6 @@ def require_display() -> None:
             "(DISPLAY unset or no monitor); render headless instead: render_mode='rgb_array' with "
             "MUJOCO_GL=egl"
         )
-
-
-def _check_positive(name: str, value: Any, allow_zero: bool = True) -> float:
-    try:
-        v = float(value)
-    except (TypeError, ValueError):
-        raise ValueError(f"{name} must be a number, got {value!r}") from None
-    if not math.isfinite(v) or v < 0 or (v == 0 and not allow_zero):
-        raise ValueError(f"{name} must be a finite number {'>=' if allow_zero else '>'} 0, got {v}")
-    return v
 
 
 class BipedSlopeEnv(MujocoEnv, utils.EzPickle):
@@ -189,7 +166,9 @@ class BipedSlopeEnv(MujocoEnv, utils.EzPickle):
     - `reward_healthy = healthy_reward` each step;
     - `reward_ctrl = ctrl_cost_weight * sum(action**2)`.
 
-    Each term is reported in `info` as `reward_forward`, `reward_healthy`, `reward_ctrl`.
+    Each term is reported in `info` as `reward_forward`, `reward_healthy`, `reward_ctrl`. The terms are
+    the class's `REWARD_TERMS` (`biped_slope_env.envs.reward`: name, weight, gain or cost), each computed
+    by one method `reward_<name>(w)`; a subclass adds its own the same way.
 
     ## Starting State
     Standing in double support with both feet flat on the slope, legs vertical (the ankles take up the
@@ -241,8 +220,13 @@ class BipedSlopeEnv(MujocoEnv, utils.EzPickle):
     the slope frame).
 
     ## Arguments
+    The world (terrain, randomisation, reward weights, thermal, drive) is one value,
+    `world=biped_slope_env.envs.world.World(...)` (`env.world`); each of its fields is also a keyword of
+    its own (`gym.make("BipedSlope-v0", slope_range_deg=(-2, 2))`), which overrides the field of `world`.
+
     | Argument                 | Default   | Meaning                                                    |
     |--------------------------|-----------|------------------------------------------------------------|
+    | `world`                  | None      | a `World`: every world field at once (None: the defaults)  |
     | `slope_range_deg`        | (-5, 5)   | range of the gradient along the walking direction          |
     | `cross_slope_range_deg`  | (0, 0)    | range of the gradient across it (positive: left higher)    |
     | `observe_slope`          | False     | append (slope, cross slope) to the observation             |
@@ -272,20 +256,23 @@ class BipedSlopeEnv(MujocoEnv, utils.EzPickle):
 
     metadata = {"render_modes": ["human", "rgb_array", "depth_array"]}
 
+    WORLD = World  # the dataclass of this env's world (its flat keywords; eval.runner resets them)
+    REWARD_TERMS = (  # the reward, term by term (envs.reward): each computed by reward_<name>(w)
+        RewardTerm("forward", "forward_reward_weight", "w (d_t - d_{t-1}) / dt, progress along the slope"),
+        RewardTerm("healthy", "healthy_reward", "w each step, the alive bonus"),
+        RewardTerm("ctrl", "ctrl_cost_weight", "w sum(a^2) of the clipped normalised action", cost=True),
+    )
+
     def __init__(
         self,
-        slope_range_deg: tuple[float, float] = (-5.0, 5.0),
-        cross_slope_range_deg: tuple[float, float] = (0.0, 0.0),
+        world: World | None = None,
+        *,
         observe_slope: bool = False,
         timestep: float = 0.001,
         frame_skip: int = 10,
-        forward_reward_weight: float = 50.0,
-        healthy_reward: float = 0.5,
-        ctrl_cost_weight: float = 0.01,
         max_tilt_deg: float = 40.0,
         min_height: float = 0.15,
         reset_noise_scale: float = 0.01,
-        randomization: Randomization | dict | str | None = None,
         observe_randomization: bool = False,
         render_mode: str | None = None,
         width: int = 480,
@@ -293,63 +280,38 @@ class BipedSlopeEnv(MujocoEnv, utils.EzPickle):
         camera_name: str | None = None,
         camera_id: int | None = None,
         default_camera_config: dict[str, Any] | None = None,
-        terrain: str = "plane",
-        ramp_length_m: tuple[float, float] = DEFAULT_RAMP_LENGTH_M,
-        ambient_temp_c: float = motor.T_AMBIENT,
-        truncate_on_overheat: bool = False,
-        drive: str = motor.DEFAULT_DRIVE,
-        supply_voltage: float = motor.SUPPLY_VOLTAGE,
-        randomization_share: float = 1.0,
+        **world_fields: Any,
     ):
+        world = self.WORLD.of(world, **world_fields)  # checks every field (envs.world)
         utils.EzPickle.__init__(
             self,
-            slope_range_deg,
-            cross_slope_range_deg,
-            observe_slope,
-            timestep,
-            frame_skip,
-            forward_reward_weight,
-            healthy_reward,
-            ctrl_cost_weight,
-            max_tilt_deg,
-            min_height,
-            reset_noise_scale,
-            randomization,
-            observe_randomization,
-            render_mode,
-            width,
-            height,
-            camera_name,
-            camera_id,
-            default_camera_config,
-            terrain,
-            ramp_length_m,
-            ambient_temp_c,
-            truncate_on_overheat,
-            drive,
-            supply_voltage,
-            randomization_share,
+            world=world,
+            observe_slope=observe_slope,
+            timestep=timestep,
+            frame_skip=frame_skip,
+            max_tilt_deg=max_tilt_deg,
+            min_height=min_height,
+            reset_noise_scale=reset_noise_scale,
+            observe_randomization=observe_randomization,
+            render_mode=render_mode,
+            width=width,
+            height=height,
+            camera_name=camera_name,
+            camera_id=camera_id,
+            default_camera_config=default_camera_config,
         )
-        if terrain not in TERRAINS:
-            raise ValueError(f"terrain must be one of {list(TERRAINS)}, got {terrain!r}")
-        self._terrain_kind = terrain
-        self._ramps = terrain == "ramps"
-        self._ramp_length_m = check_length_range(ramp_length_m)
-        try:
-            thermal = motor.ThermalParameters(ambient=float(ambient_temp_c))
-        except (TypeError, ValueError) as e:
-            raise ValueError(
-                f"ambient_temp_c must be a finite temperature below the winding's max: {e}"
-            ) from None
-        if not isinstance(truncate_on_overheat, bool | np.bool_):
-            raise ValueError(f"truncate_on_overheat must be True or False, got {truncate_on_overheat!r}")
-        self._truncate_on_overheat = bool(truncate_on_overheat)
-        self.drive = motor.Drive(drive, supply_voltage)  # checks both
+        self.world = world
+        self._terrain_kind = world.terrain
+        self._ramps = world.terrain == "ramps"
+        self._ramp_length_m = world.ramp_length_m
+        thermal = motor.ThermalParameters(ambient=world.ambient_temp_c)
+        self._truncate_on_overheat = world.truncate_on_overheat
+        self.drive = motor.Drive(world.drive, world.supply_voltage)
         self._current_drive = self.drive.mode == "current"
-        self._slope_range_deg = check_range("slope_range_deg", slope_range_deg)
-        self._cross_slope_range_deg = check_range("cross_slope_range_deg", cross_slope_range_deg)
+        self._slope_range_deg = world.slope_range_deg
+        self._cross_slope_range_deg = world.cross_slope_range_deg
         self._observe_slope = bool(observe_slope)
-        timestep = _check_positive("timestep", timestep, allow_zero=False)
+        timestep = check_positive("timestep", timestep, allow_zero=False)
         if timestep > 0.005:
             raise ValueError(f"timestep must be <= 0.005 s for stable contacts, got {timestep}")
         if timestep < 1e-5:  # below this the control rate (render_fps) is no longer a number
@@ -358,29 +320,18 @@ class BipedSlopeEnv(MujocoEnv, utils.EzPickle):
             raise ValueError(f"frame_skip must be a positive integer, got {frame_skip!r}")
         if frame_skip < 1:
             raise ValueError(f"frame_skip must be a positive integer, got {frame_skip}")
-        self._forward_reward_weight = _check_positive("forward_reward_weight", forward_reward_weight)
-        self._healthy_reward = _check_positive("healthy_reward", healthy_reward)
-        self._ctrl_cost_weight = _check_positive("ctrl_cost_weight", ctrl_cost_weight)
-        self._max_tilt_deg = _check_positive("max_tilt_deg", max_tilt_deg, allow_zero=False)
-        self._min_height = _check_positive("min_height", min_height)
-        self._reset_noise_scale = _check_positive("reset_noise_scale", reset_noise_scale)
+        self._max_tilt_deg = check_positive("max_tilt_deg", max_tilt_deg, allow_zero=False)
+        self._min_height = check_positive("min_height", min_height)
+        self._reset_noise_scale = check_positive("reset_noise_scale", reset_noise_scale)
         if self._reset_noise_scale > MAX_RESET_NOISE:
             raise ValueError(
                 f"reset_noise_scale must be <= {MAX_RESET_NOISE} (m/s and rad/s of root velocity), got "
                 f"{self._reset_noise_scale}"
             )
         self._cos_max_tilt = math.cos(math.radians(self._max_tilt_deg))
-        self._rand = Randomization.from_any(randomization)
-        if not isinstance(observe_randomization, bool | np.bool_):
-            raise ValueError(f"observe_randomization must be True or False, got {observe_randomization!r}")
-        self._observe_rand = bool(observe_randomization)
-        try:
-            share = float(randomization_share)
-        except (TypeError, ValueError):
-            share = math.nan
-        if isinstance(randomization_share, bool) or not 0.0 <= share <= 1.0:
-            raise ValueError(f"randomization_share must be a number in [0, 1], got {randomization_share!r}")
-        self._rand_share = share
+        self._rand = world.randomization
+        self._observe_rand = check_flag("observe_randomization", observe_randomization)
+        self._rand_share = world.randomization_share
         if render_mode == "human":
             require_display()
 
@@ -455,6 +406,12 @@ class BipedSlopeEnv(MujocoEnv, utils.EzPickle):
         self._perturbed = False  # latency or a push: step() takes its slower branch
         self._extra_obs = self._observe_slope or self._observe_rand or self._sensors.active
         self._clear_push()
+        # The reward's terms, looked up once (envs.reward); what they read of a step: the distance before
+        # it, the action the motors got, the termination.
+        self._reward_groups = compile_terms(self, world)
+        self._d_prev = 0.0
+        self._ctrl_list = [0.0] * self.model.nu
+        self._termination_reason: str | None = None
 
     # --- properties -------------------------------------------------------------------------------
     @property
@@ -484,6 +441,9 @@ class BipedSlopeEnv(MujocoEnv, utils.EzPickle):
             self._slope_range_deg = check_range("slope_range_deg", slope_range_deg)
         if cross_slope_range_deg is not None:
             self._cross_slope_range_deg = check_range("cross_slope_range_deg", cross_slope_range_deg)
+        ranges = self._slope_range_deg, self._cross_slope_range_deg
+        if ranges != (self.world.slope_range_deg, self.world.cross_slope_range_deg):  # env.world follows
+            self.world = self.world.replace(slope_range_deg=ranges[0], cross_slope_range_deg=ranges[1])
 
     @property
     def terrain(self) -> RampTerrain | None:
@@ -550,9 +510,10 @@ class BipedSlopeEnv(MujocoEnv, utils.EzPickle):
             ctrl = _clip(action, self._ctrl_low, self._ctrl_high, out=views.ctrl)  # into MjData.ctrl
         else:
             ctrl = self._checked_action(action)
-        # The control cost before the step: MuJoCo zeroes ctrl when it resets MjData on a bad state.
-        reward_ctrl = self.reward_ctrl(ctrl)
-        d_prev = self._distance
+        # The action for the control cost before the step: MuJoCo zeroes ctrl when it resets MjData on a
+        # bad state.
+        self._ctrl_list = ctrl.tolist()
+        self._d_prev = self._distance
         self._step_mujoco_simulation(ctrl, self.frame_skip)
 
         sensors, xpos = views.sensordata.tolist(), views.xpos.tolist()
@@ -564,7 +525,8 @@ class BipedSlopeEnv(MujocoEnv, utils.EzPickle):
         termination_reason, truncation_reason = self._check(sensors, xpos)
         if self._truncate_on_overheat and truncation_reason is None and max(windings) > self._t_max_winding:
             truncation_reason = "overheated"
-        reward, terms = self._get_rew(d_prev, reward_ctrl)
+        self._termination_reason = termination_reason
+        reward, terms = self._get_rew()
         cop = cop_xy(
             sensors[C.OBS_LOAD_CELLS],
             views.load_cells_of(views.site_xpos.tolist()),
@@ -577,17 +539,19 @@ class BipedSlopeEnv(MujocoEnv, utils.EzPickle):
         obs = self._safe_obs() if truncation_reason is not None else self._get_obs()
         return obs, reward, termination_reason is not None, truncation_reason is not None, info
 
-    def _get_rew(self, d_prev: float, reward_ctrl: float) -> tuple[float, dict[str, float]]:
-        """This step's reward and its terms (as Gymnasium's ``walker2d_v5``): the forward progress from
-        ``d_prev`` to the distance now, the alive bonus, the control cost (taken before the step)."""
-        reward_forward = self.reward_forward(d_prev, self._distance)
-        reward_healthy = self.reward_healthy()
-        reward = reward_forward + reward_healthy - reward_ctrl
-        return reward, {
-            "reward_forward": reward_forward,
-            "reward_healthy": reward_healthy,
-            "reward_ctrl": reward_ctrl,
-        }
+    def _get_rew(self) -> tuple[float, dict[str, float]]:
+        """This step's reward and its terms (as Gymnasium's ``walker2d_v5``), from ``REWARD_TERMS``: each
+        class's gains minus its costs, added to the reward of the class it extends (envs.reward)."""
+        terms = {}
+        reward = None
+        for start, group in self._reward_groups:
+            acc = start
+            for key, gain, term, w in group:
+                v = term(self, w)
+                terms[key] = v
+                acc = acc + v if gain else acc - v
+            reward = acc if reward is None else reward + acc
+        return reward, terms
 
     def _get_info(
         self,
@@ -619,20 +583,20 @@ class BipedSlopeEnv(MujocoEnv, utils.EzPickle):
         return info
 
     # --- reward terms -----------------------------------------------------------------------------
-    def reward_forward(self, d_prev: float, d_now: float) -> float:
-        """Progress along the slope's walking direction: w_f * (d_t - d_{t-1}) / dt."""
-        return self._forward_reward_weight * (d_now - d_prev) / self._dt
+    def reward_forward(self, w: float) -> float:
+        """Progress along the slope's walking direction: w (d_t - d_{t-1}) / dt."""
+        return w * (self._distance - self._d_prev) / self._dt
 
-    def reward_healthy(self) -> float:
-        """Alive bonus, paid every step."""
-        return self._healthy_reward
+    def reward_healthy(self, w: float) -> float:
+        """Alive bonus, paid every step: w."""
+        return w
 
-    def reward_ctrl(self, ctrl: np.ndarray) -> float:
-        """Control cost: w_c * sum(a^2) of the (clipped) normalised action."""
+    def reward_ctrl(self, w: float) -> float:
+        """Control cost: w sum(a^2) of the (clipped) normalised action."""
         total = 0.0
-        for a in ctrl.tolist():
+        for a in self._ctrl_list:
             total += a * a
-        return self._ctrl_cost_weight * total
+        return w * total
 
     # --- perturbations ----------------------------------------------------------------------------
     def push(self, impulse, duration: float = 0.05) -> None:
@@ -890,3 +854,10 @@ class BipedSlopeEnv(MujocoEnv, utils.EzPickle):
 
     def _safe_obs(self) -> np.ndarray:
         return np.nan_to_num(self._get_obs(), nan=0.0, posinf=0.0, neginf=0.0)
+
+
+# The signature lists every World field as a keyword (help(), inspect, the training config's checks).
+BipedSlopeEnv.__init__.__signature__ = init_signature(
+    BipedSlopeEnv.__init__, World.field_names(), World, keep_var=False
+)
+__all__ = ["MAX_SLOPE_DEG", "TERRAINS", "BipedSlopeEnv", "check_range", "require_display"]

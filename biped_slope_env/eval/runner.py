@@ -10,7 +10,6 @@ shards the groups over processes or Ray (:mod:`biped_slope_env.eval.distributed`
 
 from __future__ import annotations
 
-import inspect
 import json
 import math
 import sys
@@ -255,38 +254,13 @@ def build_policy_envs(spec: str, env_kwargs: dict[str, Any] | None, n: int) -> t
     return [policy.make_env(max_episode_steps=NO_TIME_LIMIT, **env_kwargs) for _ in range(n)], policy
 
 
-WORLD_KWARGS = (
-    "randomization",
-    "terrain",
-    "ramp_length_m",
-    "slope_range_deg",
-    "cross_slope_range_deg",
-    "forward_reward_weight",
-    "healthy_reward",
-    "ctrl_cost_weight",
-    "ambient_temp_c",
-    "truncate_on_overheat",
-    "drive",
-    "supply_voltage",
-    "randomization_share",
-    # BipedSlopeGait-v0's
-    "tracking_reward_weight",
-    "termination_penalty",
-    "overload_cost_weight",
-    "housing_temp_range_c",
-)
-
-
-"""BipedSlope-v0 arguments that describe the world rather than the policy's env (its spaces, base
-controller and rates): an evaluation runs every policy in the same world."""
-
-
+# Each world field's default, BipedSlope-v0's World then BipedSlopeGait-v0's GaitWorld (envs.world).
 _ENV_DEFAULTS = {
-    name: (None if name == "randomization" else p.default)
-    for cls in (BipedSlopeEnv, BipedSlopeGaitEnv)
-    for name, p in inspect.signature(cls.__init__).parameters.items()
-    if name in WORLD_KWARGS
+    name: d for cls in (BipedSlopeEnv, BipedSlopeGaitEnv) for name, d in cls.WORLD.defaults().items()
 }
+WORLD_KWARGS = tuple(_ENV_DEFAULTS)
+"""The env arguments that describe the world rather than the policy's env (its spaces, base controller
+and rates), the fields of the envs' World dataclasses: an evaluation runs every policy in the same world."""
 
 
 _MODELS: dict[tuple[str, int], Any] = {}  # SavedPolicy by model file, shared by the envs of variants

@@ -202,4 +202,4 @@ def test_pickles_by_keyword():
     env = gym.make("BipedSlopeGait-v0", observe_temperature=True, termination_penalty=3.0, **COMMAND)
     clone = pickle.loads(pickle.dumps(env.unwrapped))
     assert clone.observation_space == env.observation_space
-    assert clone.command_speed_range == (0.02, 0.06) and clone._w_fall == 3.0
+    assert clone.command_speed_range == (0.02, 0.06) and clone.world.termination_penalty == 3.0
