@@ -16,7 +16,6 @@ overrides on the command line, such as ``n_timesteps=2e5``, are parsed as number
 from __future__ import annotations
 
 import copy
-import inspect
 import math
 import re
 import typing
@@ -27,23 +26,9 @@ from typing import Any, Literal
 
 import yaml
 
+from biped_slope_env.envs import world
 from biped_slope_env.errors import UsageError
 
-RESIDUAL_ONLY_KWARGS = ("residual_scale", "base_policy")
-GAIT_ONLY_KWARGS = (
-    "residual_scale",
-    "rate_max",
-    "hip_residual_scale",
-    "modulation_filter_hz",
-    "command_speed_range",
-    "tracking_reward_weight",
-    "tracking_sigma",
-    "tracking_tau_s",
-    "termination_penalty",
-    "overload_cost_weight",
-    "observe_temperature",
-    "housing_temp_range_c",
-)
 # Observation groups a privileged critic may see alone (policy_kwargs.critic_only; BipedSlopeGait-v0's
 # observation_groups()).
 CRITIC_ONLY_GROUPS = ("slope", "randomization", "temperature")
@@ -346,16 +331,9 @@ DEFAULTS: dict[str, Any] = TrainConfig().to_dict()
 
 
 # --- env kwargs -------------------------------------------------------------------------------------
-def env_kwarg_names(env_id: str) -> tuple[str, ...]:
-    """Keyword arguments the env id accepts (BipedSlope-v0's, plus the residual ones)."""
-    from biped_slope_env.envs import BipedSlopeEnv
-
-    names = tuple(p for p in inspect.signature(BipedSlopeEnv.__init__).parameters if p != "self")
-    if env_id == "BipedSlopeResidual-v0":
-        names += RESIDUAL_ONLY_KWARGS
-    elif env_id == "BipedSlopeGait-v0":
-        names += GAIT_ONLY_KWARGS
-    return names
+def env_kwarg_names(env_id: str) -> list[str]:
+    """Keyword arguments the env id accepts (its world's fields and its class's arguments), sorted."""
+    return sorted(world.env_kwarg_names(env_id))
 
 
 def _check_env_kwargs(env_id: str, kwargs: Any) -> dict[str, Any]:
