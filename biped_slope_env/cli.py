@@ -8,6 +8,7 @@ model a user can fix) is printed as one line, with exit status 2.
 
 from __future__ import annotations
 
+import functools
 import importlib
 import sys
 from collections.abc import Sequence
@@ -19,8 +20,8 @@ from biped_slope_env.errors import UsageError
 # name -> (job "module:function" in biped_slope_env.experiments, one line of help); a module is imported
 # only when its job runs.
 JOBS: dict[str, tuple[str, str]] = {
-    "demo": ("demo:demo", "run a few episodes on random slopes and print per-episode figures"),
-    "render": ("render:render", "save a still frame of the robot standing on a slope (PNG)"),
+    "demo": ("demo:run_demo", "run a few episodes on random slopes and print per-episode figures"),
+    "render": ("render:render_still", "save a still frame of the robot standing on a slope (PNG)"),
     "model-report": ("model_report:model_report", "the model's measured figures (mass, size, load cells)"),
     "evaluate": ("evaluate:evaluate", "a policy on a grid of slopes: per-episode figures, summary with CIs"),
     "train": ("train:train", "train PPO (residual, gait or from scratch) from a YAML config"),
@@ -36,7 +37,7 @@ JOBS: dict[str, tuple[str, str]] = {
     "sweep": ("sweep:sweep", "seeds x hyperparameters of a training config, as Ray tasks; one table"),
     "bench-speed": ("bench_speed:bench_speed", "the loops against raw mj_step and Walker2d-v5, workers, PPO"),
     "reproduce": ("reproduce:reproduce", "the paper's Fig. 5 (CoP sway on slopes) or Fig. 6 (gravity term)"),
-    "video": ("video:video", "film a policy walking on a slope from the side (MP4 or GIF, headless)"),
+    "video": ("video:record_video", "film a policy walking on a slope from the side (MP4 or GIF, headless)"),
 }
 
 # Old spellings of options, accepted for one release with a line on stderr: (job, old) -> new.
@@ -47,6 +48,18 @@ def job_function(name: str):
     """The function of the job ``name`` (its module imported now)."""
     module, function = JOBS[name][0].split(":")
     return getattr(importlib.import_module(f"biped_slope_env.experiments.{module}"), function)
+
+
+def parse(name: str, args: Sequence[str]) -> dict:
+    """The keyword arguments the command line ``biped-slope name args...`` gives its job (not run)."""
+    fn, given = job_function(name), []
+
+    @functools.wraps(fn)
+    def record(**kwargs):
+        given.append(kwargs)
+
+    tyro.cli(record, args=list(args), prog=f"biped-slope {name}")
+    return given[0]
 
 
 def usage() -> str:

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import functools
 import inspect
 import re
 import shlex
@@ -10,7 +9,6 @@ from pathlib import Path
 
 import docstring_parser
 import pytest
-import tyro
 
 from biped_slope_env import cli
 
@@ -31,6 +29,10 @@ PLACEHOLDERS = {
 }
 
 
+# What "..." after a flag stands for.
+ELLIPSIS = {"--slopes": "0", "--cross-slopes": "0", "--policies": "cop", "--axes": "slope"}
+
+
 def readme_commands() -> list[str]:
     """Every ``biped-slope ...`` code span of the README, its optional parts filled in."""
     spans = re.findall(r"`(biped-slope [^`]+)`", (ROOT / "README.md").read_text())
@@ -39,8 +41,12 @@ def readme_commands() -> list[str]:
         line = span.replace("\\|", "|")
         line = re.sub(r"\{(\w+),[^}]*\}", r"\1", line)  # {fig5,fig6} -> fig5
         line = re.sub(r"(\w+)\|\w+", r"\1", line)  # paper|lqr -> paper
-        line = line.replace("[", " ").replace("]", " ").replace("...", " ")
-        words = [PLACEHOLDERS.get(w, w) for w in shlex.split(line)[1:]]
+        words = shlex.split(line.replace("[", " ").replace("]", " "))[1:]
+        # "--flag ..." stands for values of the flag; "key=value ..." for more of the same
+        words = [
+            ELLIPSIS.get(prev, "") if w == "..." else w for prev, w in zip(["", *words], words, strict=False)
+        ]
+        words = [PLACEHOLDERS.get(w, w) for w in words if w]
         out.append(" ".join(words))
     return sorted(set(out))
 
@@ -49,23 +55,8 @@ def readme_commands() -> list[str]:
 def test_readme_command_parses_to_its_job(line):
     name, *args = shlex.split(line)
     assert name in cli.JOBS, f"the README names an unknown job {name!r}"
-    calls = []
-    fn = cli.job_function(name)
-
-    @functools.wraps(fn)
-    def record(**kwargs):
-        calls.append(kwargs)
-
-    tyro.cli(record, args=args, prog=f"biped-slope {name}")
-    assert len(calls) == 1
-    params = inspect.signature(fn).parameters
-    for flag in (a for a in args if a.startswith("--")):
-        key = flag[2:].split("=")[0].replace("-", "_")
-        assert (
-            key in params
-            or key.removeprefix("no_") in params
-            or any(key in str(p.annotation) for p in params.values())
-        ), flag
+    kwargs = cli.parse(name, args)
+    assert set(kwargs) <= set(inspect.signature(cli.job_function(name)).parameters)
 
 
 @pytest.mark.parametrize("name", list(cli.JOBS))

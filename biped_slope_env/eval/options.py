@@ -17,3 +17,6 @@ MdPath = Annotated[str | None, tyro.conf.arg(name="md")]
 Argv = tyro.conf.Suppress[Sequence[str] | None]  # the command line, for the record (default: sys.argv)
 Backend = Literal["auto", "serial", "process", "ray"]
 Drive = Literal["voltage", "current"]
+SlopeDeg = Annotated[float, tyro.conf.arg(name="slope")]  # [deg], along the walk
+CrossSlopeDeg = Annotated[float, tyro.conf.arg(name="cross-slope")]  # [deg], across it
+Hidden = tyro.conf.Suppress  # a parameter for callers in code, not on the command line

@@ -54,12 +54,13 @@ import math
 import time
 from collections.abc import Sequence
 from pathlib import Path
-from typing import Any, Literal
+from typing import Any
 
 import numpy as np
 
 from biped_slope_env.errors import UsageError
 from biped_slope_env.eval import hard as hd
+from biped_slope_env.eval import options as opt
 from biped_slope_env.eval import push as pr
 from biped_slope_env.eval import robustness as rb
 from biped_slope_env.eval.checks import check_angles, check_backend, check_run_args
@@ -429,9 +430,9 @@ def seed_markdown(section: dict[str, Any]) -> str:
 def benchmark(
     quick: bool = False,
     out: str | Path | None = None,
-    policies: str | Sequence[str] | None = None,
-    residual: str | Path = "models/residual",
-    scratch: str | Path = "models/scratch",
+    policies: str | None = None,
+    residual: str = "models/residual",
+    scratch: str = "models/scratch",
     slopes: Sequence[float] | None = None,
     cross_slopes: Sequence[float] | None = None,
     seeds: int | None = None,
@@ -439,15 +440,15 @@ def benchmark(
     seed: int = 0,
     success_distance: float | None = None,
     workers: int = 2,
-    argv: Sequence[str] | None = None,
+    argv: opt.Argv = None,
     full: bool = False,
     push: bool = True,
     robustness: bool = True,
-    push_options: dict[str, Any] | None = None,
-    robustness_options: dict[str, Any] | None = None,
-    backend: Literal["auto", "serial", "process", "ray"] = "auto",
+    push_options: opt.Hidden[dict[str, Any] | None] = None,
+    robustness_options: opt.Hidden[dict[str, Any] | None] = None,
+    backend: opt.Backend = "auto",
     hard: bool = True,
-    hard_options: dict[str, Any] | None = None,
+    hard_options: opt.Hidden[dict[str, Any] | None] = None,
     address: str | None = None,
 ) -> dict[str, Any]:
     """Run the benchmark; writes benchmark.json, benchmark.md and success_vs_slope.png into ``out``.

@@ -15,7 +15,6 @@ current limit. Writes ``drives.json`` and ``drives.md``.
 from __future__ import annotations
 
 import json
-from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
@@ -24,6 +23,7 @@ import numpy as np
 
 from biped_slope_env.control.gait import GAITS
 from biped_slope_env.errors import UsageError
+from biped_slope_env.eval import options as opt
 from biped_slope_env.eval.report import command_line, versions
 from biped_slope_env.eval.runner import NO_TIME_LIMIT
 from biped_slope_env.model import constants as C
@@ -87,7 +87,7 @@ def walk(mode: str, gait: str, slope: float, seconds: float) -> dict[str, Any]:
     }
 
 
-def drives(out: str | Path | None = None, seconds: float = 20.0, argv: Sequence[str] | None = None) -> dict:
+def drives(out: str | Path | None = None, seconds: float = 20.0, argv: opt.Argv = None) -> dict:
     """The report (module docstring); returns it and writes ``drives.json`` and ``drives.md`` to ``out``.
 
     Args:

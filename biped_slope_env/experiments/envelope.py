@@ -12,10 +12,10 @@ from __future__ import annotations
 
 import json
 import sys
-from collections.abc import Sequence
 from pathlib import Path
-from typing import Any, Literal
+from typing import Any
 
+from biped_slope_env.eval import options as opt
 from biped_slope_env.eval.checks import check_backend, check_run_args
 from biped_slope_env.eval.envelope import markdown, run_envelope
 from biped_slope_env.eval.metrics import default_success_distance
@@ -24,16 +24,16 @@ from biped_slope_env.outputs import output_folder
 
 
 def envelope(
-    axes: Sequence[str] | str | None = None,
+    axes: str | None = None,
     episodes: int = 10,
     seconds: float = 20.0,
     halvings: int = 5,
     seed: int = 0,
     out: str | Path | None = None,
     workers: int = 2,
-    backend: Literal["auto", "serial", "process", "ray"] = "auto",
+    backend: opt.Backend = "auto",
     address: str | None = None,
-    argv: Sequence[str] | None = None,
+    argv: opt.Argv = None,
 ) -> dict[str, Any]:
     """The ``envelope`` job: bisect each axis for the cop gait; write ``envelope.json`` and ``envelope.md``.
 

@@ -25,15 +25,16 @@ from __future__ import annotations
 
 import json
 import math
-from collections.abc import Sequence
 from dataclasses import asdict, replace
 from pathlib import Path
-from typing import Any
+from typing import Annotated, Any
 
 import numpy as np
+import tyro
 
 from biped_slope_env.control.gait import GaitConfig
 from biped_slope_env.errors import UsageError
+from biped_slope_env.eval import options as opt
 from biped_slope_env.eval.distributed import parallel_map
 from biped_slope_env.eval.report import command_line, versions
 from biped_slope_env.eval.runner import EPISODE_BATCH, NO_TIME_LIMIT, run_episodes
@@ -109,13 +110,13 @@ def speed_ratio(recs: list[dict[str, Any]], base: list[dict[str, Any]]) -> tuple
 
 
 def gait_search(
-    candidates_n: int = 40,
+    candidates_n: Annotated[int, tyro.conf.arg(name="candidates")] = 40,
     seeds: int = 2,
     finalists: int = 3,
     seed: int = 0,
     workers: int = 2,
     out: str | Path | None = None,
-    argv: Sequence[str] | None = None,
+    argv: opt.Argv = None,
 ) -> dict[str, Any]:
     """The search (module docstring); returns the result and writes it to ``out``.
 

@@ -24,8 +24,9 @@ from __future__ import annotations
 import json
 from collections.abc import Sequence
 from pathlib import Path
-from typing import Any, Literal
+from typing import Any
 
+from biped_slope_env.eval import options as opt
 from biped_slope_env.eval.checks import check_backend
 from biped_slope_env.eval.hard import FULL, QUICK, markdown, run_section
 from biped_slope_env.eval.report import command_line, versions
@@ -70,9 +71,9 @@ def plot(section: dict[str, Any], path: str | Path) -> None:
 
 
 def hard(
-    policies: str | Sequence[str] | None = None,
-    residual: str | Path = "models/residual",
-    scratch: str | Path = "models/scratch",
+    policies: str | None = None,
+    residual: str = "models/residual",
+    scratch: str = "models/scratch",
     full: bool = False,
     out: str | Path | None = None,
     episodes: int | None = None,
@@ -80,9 +81,9 @@ def hard(
     seed: int | None = None,
     cells: Sequence[str] | None = None,
     workers: int = 2,
-    backend: Literal["auto", "serial", "process", "ray"] = "auto",
+    backend: opt.Backend = "auto",
     address: str | None = None,
-    argv: Sequence[str] | None = None,
+    argv: opt.Argv = None,
 ) -> dict[str, Any]:
     """The ``hard`` job: resolve the policies, run every cell, write JSON, markdown and PNG.
 

@@ -16,8 +16,11 @@ from __future__ import annotations
 import json
 from collections.abc import Sequence
 from pathlib import Path
-from typing import Any, Literal
+from typing import Annotated, Any, Literal
 
+import tyro
+
+from biped_slope_env.eval import options as opt
 from biped_slope_env.eval.checks import check_backend
 from biped_slope_env.eval.push import FULL, QUICK, markdown, run_protocol
 from biped_slope_env.eval.report import command_line, versions
@@ -29,9 +32,9 @@ Direction = Literal["left", "right", "forward", "backward"]
 
 
 def push_recovery(
-    policies: str | Sequence[str] | None = None,
-    residual: str | Path = "models/residual",
-    scratch: str | Path = "models/scratch",
+    policies: str | None = None,
+    residual: str = "models/residual",
+    scratch: str = "models/scratch",
     full: bool = False,
     out: str | Path | None = None,
     slopes: Sequence[float] | None = None,
@@ -39,12 +42,12 @@ def push_recovery(
     directions: Sequence[Direction] | None = None,
     iterations: int | None = None,
     max_impulse: float | None = None,
-    window_s: float | None = None,
+    window_s: Annotated[float | None, tyro.conf.arg(name="window")] = None,
     seed: int | None = None,
     workers: int = 2,
-    backend: Literal["auto", "serial", "process", "ray"] = "auto",
+    backend: opt.Backend = "auto",
     address: str | None = None,
-    argv: Sequence[str] | None = None,
+    argv: opt.Argv = None,
 ) -> dict[str, Any]:
     """The ``push-recovery`` job: resolve the policies, run the protocol, write JSON and markdown.
 

@@ -13,6 +13,7 @@ from typing import Any
 import gymnasium as gym
 import numpy as np
 
+from biped_slope_env.eval import options as opt
 from biped_slope_env.eval.runner import Episode, EpisodeHooks, run_episode
 from biped_slope_env.outputs import output_folder
 from biped_slope_env.training.policies import make_policy
@@ -34,8 +35,8 @@ class Still(EpisodeHooks):
 
 def render_still(
     out: str | Path | None = None,
-    slope_deg: float = 10.0,
-    cross_slope_deg: float = 0.0,
+    slope_deg: opt.SlopeDeg = 10.0,
+    cross_slope_deg: opt.CrossSlopeDeg = 0.0,
     width: int = 640,
     height: int = 400,
     seconds: float = 0.5,

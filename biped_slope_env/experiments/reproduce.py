@@ -39,6 +39,7 @@ from pathlib import Path
 from typing import Any, Literal
 
 import numpy as np
+import tyro
 
 from biped_slope_env.control.balance import CoPBalanceController
 from biped_slope_env.control.five_link import FiveLinkModel
@@ -51,6 +52,7 @@ from biped_slope_env.control.stability import (
     stationary_state,
 )
 from biped_slope_env.errors import UsageError
+from biped_slope_env.eval import options as opt
 from biped_slope_env.eval.runner import EpisodeHooks, run_episode
 from biped_slope_env.model import constants as C
 from biped_slope_env.outputs import output_folder
@@ -730,12 +732,12 @@ def _plot_fig6(trials: dict, grounds, K_p, path: Path) -> None:
 
 
 def reproduce(
-    figure: Literal["fig5", "fig6"],
+    figure: tyro.conf.Positional[Literal["fig5", "fig6"]],
     out: str | Path | None = None,
     slopes: Sequence[float] | None = None,
     cross_slopes: Sequence[float] | None = None,
     gains: Literal["paper", "lqr"] = "paper",
-    drive: Literal["voltage", "current"] = "voltage",
+    drive: opt.Drive = "voltage",
 ) -> dict:
     """The ``reproduce`` job: :func:`reproduce_fig5` or :func:`reproduce_fig6`; prints each finding.
 

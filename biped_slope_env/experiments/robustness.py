@@ -14,8 +14,9 @@ from __future__ import annotations
 import json
 from collections.abc import Sequence
 from pathlib import Path
-from typing import Any, Literal
+from typing import Any
 
+from biped_slope_env.eval import options as opt
 from biped_slope_env.eval.checks import check_backend
 from biped_slope_env.eval.report import command_line, versions
 from biped_slope_env.eval.robustness import FULL, QUICK, markdown, run_table
@@ -24,9 +25,9 @@ from biped_slope_env.training.policies import available_policies
 
 
 def robustness(
-    policies: str | Sequence[str] | None = None,
-    residual: str | Path = "models/residual",
-    scratch: str | Path = "models/scratch",
+    policies: str | None = None,
+    residual: str = "models/residual",
+    scratch: str = "models/scratch",
     full: bool = False,
     out: str | Path | None = None,
     terms: Sequence[str] | None = None,
@@ -36,9 +37,9 @@ def robustness(
     seed: int | None = None,
     success_distance: float | None = None,
     workers: int = 2,
-    backend: Literal["auto", "serial", "process", "ray"] = "auto",
+    backend: opt.Backend = "auto",
     address: str | None = None,
-    argv: Sequence[str] | None = None,
+    argv: opt.Argv = None,
 ) -> dict[str, Any]:
     """The ``robustness`` job: resolve the policies, run the table, write JSON and markdown.
 

@@ -35,7 +35,6 @@ import platform
 import sys
 import time
 import traceback
-from collections.abc import Sequence
 from pathlib import Path
 from typing import Any, Literal
 
@@ -43,6 +42,7 @@ import gymnasium as gym
 import numpy as np
 
 from biped_slope_env.errors import UsageError
+from biped_slope_env.eval import options as opt
 from biped_slope_env.eval.checks import check_randomization
 from biped_slope_env.eval.report import command_line, versions
 from biped_slope_env.eval.runner import Episode, EpisodeHooks, run_episodes
@@ -190,9 +190,9 @@ def soak(
     policy: Literal["random", "cop"] = "random",
     report_every: int = 50_000,
     seed: int = 0,
-    randomization: str | Sequence[str] | None = ("default",),
-    json_path: str | Path | None = None,
-    argv: list[str] | None = None,
+    randomization: tuple[str, ...] = ("default",),
+    json_path: opt.JsonPath = None,
+    argv: opt.Argv = None,
 ) -> int:
     """The ``soak`` job: run the soak on the episode runner (:class:`SoakHooks`); print the blocks and the
     verdict, write them to ``json_path``.

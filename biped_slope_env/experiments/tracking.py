@@ -20,6 +20,7 @@ from typing import Any
 import numpy as np
 
 from biped_slope_env.errors import UsageError
+from biped_slope_env.eval import options as opt
 from biped_slope_env.eval.checks import check_angles, check_model_path, check_run_args
 from biped_slope_env.eval.report import command_line, versions
 from biped_slope_env.eval.runner import run_tasks
@@ -41,7 +42,7 @@ def tracking(
     workers: int = 2,
     tolerance: float = TOLERANCE,
     out: str | Path | None = None,
-    argv: Sequence[str] | None = None,
+    argv: opt.Argv = None,
 ) -> dict[str, Any]:
     """The report (module docstring); returns it and writes ``tracking.json`` and ``tracking.md``.
 

@@ -20,6 +20,7 @@ from typing import Any, Literal
 import numpy as np
 
 from biped_slope_env.errors import UsageError
+from biped_slope_env.eval import options as opt
 from biped_slope_env.eval.runner import Episode, EpisodeHooks, build_policy, run_episode
 from biped_slope_env.outputs import output_folder
 
@@ -48,8 +49,8 @@ def _make(policy: str, env_kwargs: dict[str, Any] | None = None):
 def record_video(
     out: str | Path | None = None,
     policy: str = "cop",
-    slope_deg: float = 5.0,
-    cross_slope_deg: float = 0.0,
+    slope_deg: opt.SlopeDeg = 5.0,
+    cross_slope_deg: opt.CrossSlopeDeg = 0.0,
     seconds: float = 20.0,
     gif: bool = False,
     fps: float = 20.0,

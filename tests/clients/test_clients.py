@@ -134,8 +134,12 @@ WRITING_JOBS = [
 @pytest.mark.parametrize("job", WRITING_JOBS)
 def test_jobs_default_to_a_fresh_run_folder(job):
     argv = [job, "fig5"] if job == "reproduce" else [job]
-    args = cli.build_parser().parse_args(argv)
-    assert args.out is None  # resolved to runs/<job>/<time>/ when the job writes
+    fn = cli.job_function(job)
+    given = {
+        **{k: p.default for k, p in inspect.signature(fn).parameters.items()},
+        **cli.parse(job, argv[1:]),
+    }
+    assert given["out"] is None  # resolved to runs/<job>/<time>/ when the job writes
 
 
 def test_job_functions_default_to_a_run_folder():

@@ -1,6 +1,7 @@
 """Benchmark: a smoke run on a tiny grid, the grid, missing models reported and left out, the push and
 robustness sections, quick by default."""
 
+import inspect
 import json
 import subprocess
 import sys
@@ -8,7 +9,7 @@ import sys
 import numpy as np
 import pytest
 
-from biped_slope_env.cli import build_parser
+from biped_slope_env.cli import parse
 from biped_slope_env.errors import UsageError
 from biped_slope_env.experiments.benchmark import FULL, QUICK, benchmark, grid_cells, resolve_policies
 
@@ -85,13 +86,15 @@ def test_benchmark_smoke_run(tmp_path):
     assert "## Push recovery" not in md
 
 
+def defaults(fn) -> dict:
+    return {k: p.default for k, p in inspect.signature(fn).parameters.items()}
+
+
 def test_quick_is_the_default_and_full_excludes_it():
-    parser = build_parser()
-    args = parser.parse_args(["benchmark"])
-    assert not args.full and args.push and args.robustness and args.hard and args.workers == 2
-    assert parser.parse_args(["benchmark", "--quick"]).quick
-    with pytest.raises(SystemExit):
-        parser.parse_args(["benchmark", "--quick", "--full"])
+    args = {**defaults(benchmark), **parse("benchmark", [])}
+    assert not args["full"] and args["push"] and args["robustness"] and args["hard"] and args["workers"] == 2
+    assert parse("benchmark", ["--quick"])["quick"]
+    assert not parse("benchmark", ["--no-push", "--no-hard"])["push"]
     with pytest.raises(UsageError, match="exclude each other"):
         benchmark(quick=True, full=True)
 
