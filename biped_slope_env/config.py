@@ -346,8 +346,6 @@ def _check_env_kwargs(env_id: str, kwargs: Any) -> dict[str, Any]:
     # The env validates its own arguments; build it once so a bad value fails here, naming its key.
     import gymnasium as gym
 
-    import biped_slope_env  # noqa: F401  (registers the env ids)
-
     try:
         env = gym.make(env_id, **kwargs)
     except (ValueError, TypeError) as e:

@@ -24,7 +24,7 @@ and ``biped-slope benchmark`` run it.
 from __future__ import annotations
 
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import asdict, dataclass, fields
 from typing import Any
 
 import numpy as np
@@ -64,8 +64,18 @@ CELLS = (
     Cell("latency", "action_latency", 3.0, 2.38),
     Cell("mass", "mass_scale", 1.75, 1.72),
 )
-QUICK = {"episodes": 10, "seconds": 20.0}
-FULL = {"episodes": 30, "seconds": 60.0}
+
+
+@dataclass(frozen=True)
+class Size:
+    """Episodes (seeds) per cell and their length [s]."""
+
+    episodes: int
+    seconds: float
+
+
+QUICK = Size(episodes=10, seconds=20.0)
+FULL = Size(episodes=30, seconds=60.0)
 
 
 def run_section(
@@ -79,8 +89,8 @@ def run_section(
 
     ``options``: ``episodes``, ``seconds``, ``seed``, ``cells`` (names, default all) over :data:`QUICK`.
     """
-    o = {**QUICK, "seed": 0, "cells": None, **(options or {})}
-    unknown = sorted(set(o) - {*QUICK, "seed", "cells"})
+    o = {**asdict(QUICK), "seed": 0, "cells": None, **(options or {})}
+    unknown = sorted(set(o) - {*(f.name for f in fields(Size)), "seed", "cells"})
     if unknown:
         raise UsageError(f"unknown hard options {unknown}")
     check_run_args(o["episodes"], o["seconds"], o["seed"], workers)

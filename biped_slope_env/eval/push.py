@@ -43,7 +43,7 @@ from __future__ import annotations
 import math
 import sys
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import asdict, dataclass, fields
 from typing import Any
 
 import numpy as np
@@ -82,9 +82,22 @@ DIRECTIONS: dict[str, tuple[str, tuple[float, float, float]]] = {
     "forward": ("fore_aft", (1.0, 0.0, 0.0)),
     "backward": ("fore_aft", (-1.0, 0.0, 0.0)),
 }
+
+
 # Sizes: the benchmark's default (quick) and --full. Same protocol, fewer slopes and halvings.
-QUICK: dict[str, Any] = {"slopes": [0.0], "iterations": 5, "max_impulse": 3.0, "window_s": 5.0}
-FULL: dict[str, Any] = {"slopes": [-5.0, 0.0, 5.0], "iterations": 8, "max_impulse": 3.0, "window_s": 5.0}
+@dataclass(frozen=True)
+class Size:
+    """The protocol's size: slopes [deg], bisection halvings, top of the search [N s], the window a
+    push must be survived for [s]."""
+
+    slopes: tuple[float, ...]
+    iterations: int
+    max_impulse: float
+    window_s: float
+
+
+QUICK = Size(slopes=(0.0,), iterations=5, max_impulse=3.0, window_s=5.0)
+FULL = Size(slopes=(-5.0, 0.0, 5.0), iterations=8, max_impulse=3.0, window_s=5.0)
 # Longest search for the push steps: the warm-up, two strides (3.3 s each on flat ground) and a margin.
 SEARCH_S = WARMUP_S + 8.0
 
@@ -345,8 +358,8 @@ def chain_task(
 # --- the protocol -----------------------------------------------------------------------------------
 def check_options(opts: dict[str, Any]) -> dict[str, Any]:
     """Validate the protocol's options (UsageError naming the bad one); returns them with defaults."""
-    o = {**QUICK, "phases": list(PHASES), "directions": list(DIRECTIONS), "seed": 0, **opts}
-    unknown = sorted(set(o) - {*QUICK, "phases", "directions", "seed"})
+    o = {**asdict(QUICK), "phases": list(PHASES), "directions": list(DIRECTIONS), "seed": 0, **opts}
+    unknown = sorted(set(o) - {*(f.name for f in fields(Size)), "phases", "directions", "seed"})
     if unknown:
         raise UsageError(f"unknown push-recovery options {unknown}")
     o["slopes"] = check_angles("push slopes", o["slopes"])

@@ -26,6 +26,7 @@ from __future__ import annotations
 
 import json
 from collections.abc import Sequence
+from dataclasses import asdict, dataclass, fields
 from typing import Any
 
 import numpy as np
@@ -38,8 +39,18 @@ from biped_slope_env.eval.runner import run_tasks
 from biped_slope_env.eval.stats import wilson_interval
 from biped_slope_env.randomization import DEFAULT_RANGES, Randomization
 
-QUICK: dict[str, Any] = {"slopes": [-5.0, 0.0, 5.0], "seeds": 2, "seconds": 12.0}
-FULL: dict[str, Any] = {"slopes": [-5.0, -2.5, 0.0, 2.5, 5.0], "seeds": 8, "seconds": 20.0}
+
+@dataclass(frozen=True)
+class Size:
+    """The table's size: slopes [deg], seeds per slope and row, episode length [s]."""
+
+    slopes: tuple[float, ...]
+    seeds: int
+    seconds: float
+
+
+QUICK = Size(slopes=(-5.0, 0.0, 5.0), seeds=2, seconds=12.0)
+FULL = Size(slopes=(-5.0, -2.5, 0.0, 2.5, 5.0), seeds=8, seconds=20.0)
 NOMINAL, ALL = "none", "default"
 
 
@@ -77,8 +88,8 @@ def run_table(
     ``options``: ``slopes``, ``seeds``, ``seconds``, ``seed``, ``terms``, ``success_distance`` (defaults
     :data:`QUICK`, seed 0, every term, 1 cm/s x seconds).
     """
-    o = {**QUICK, "seed": 0, "terms": None, "success_distance": None, **(options or {})}
-    unknown = sorted(set(o) - {*QUICK, "seed", "terms", "success_distance"})
+    o = {**asdict(QUICK), "seed": 0, "terms": None, "success_distance": None, **(options or {})}
+    unknown = sorted(set(o) - {*(f.name for f in fields(Size)), "seed", "terms", "success_distance"})
     if unknown:
         raise UsageError(f"unknown robustness options {unknown}")
     o["slopes"] = check_angles("robustness slopes", o["slopes"])

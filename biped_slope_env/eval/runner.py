@@ -20,7 +20,6 @@ from typing import Any
 import gymnasium as gym
 import numpy as np
 
-import biped_slope_env  # noqa: F401  (registers the env ids)
 from biped_slope_env.envs.biped_slope_gait_v0 import BipedSlopeGaitEnv
 from biped_slope_env.envs.biped_slope_v0 import BipedSlopeEnv
 from biped_slope_env.errors import UsageError

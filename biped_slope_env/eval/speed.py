@@ -30,7 +30,6 @@ import mujoco
 import numpy as np
 import psutil
 
-import biped_slope_env  # noqa: F401  (registers the env ids)
 from biped_slope_env.config import load_config
 from biped_slope_env.model import constants as C
 from biped_slope_env.policies.cop_walking import VECTORIZE_FROM, CoPWalkingPolicy

@@ -53,6 +53,7 @@ import json
 import math
 import time
 from collections.abc import Sequence
+from dataclasses import asdict, dataclass
 from pathlib import Path
 from typing import Any
 
@@ -77,18 +78,27 @@ from biped_slope_env.training.policies import (  # noqa: F401  (KNOWN, resolve_p
     resolve_policies,
 )
 
-FULL = {
-    "slopes": [-15.0 + 2.5 * i for i in range(13)],
-    "cross_slopes": [-10.0, -5.0, 5.0, 10.0],
-    "seeds": 5,
-    "seconds": 60.0,
-}
-QUICK = {
-    "slopes": [-15.0, -10.0, -5.0, 0.0, 5.0, 10.0, 15.0],
-    "cross_slopes": [-10.0, 10.0],
-    "seeds": 7,
-    "seconds": 20.0,
-}
+
+@dataclass(frozen=True)
+class Grid:
+    """The benchmark's grid: slopes along the walk (at cross slope 0) and cross slopes (at slope 0)
+    [deg], seeds per cell, episode length [s]."""
+
+    slopes: tuple[float, ...]
+    cross_slopes: tuple[float, ...]
+    seeds: int
+    seconds: float
+
+
+FULL = Grid(
+    slopes=tuple(-15.0 + 2.5 * i for i in range(13)),
+    cross_slopes=(-10.0, -5.0, 5.0, 10.0),
+    seeds=5,
+    seconds=60.0,
+)
+QUICK = Grid(
+    slopes=(-15.0, -10.0, -5.0, 0.0, 5.0, 10.0, 15.0), cross_slopes=(-10.0, 10.0), seeds=7, seconds=20.0
+)
 
 
 def grid_cells(slopes: Sequence[float], cross_slopes: Sequence[float]) -> list[tuple[float, float]]:
@@ -494,7 +504,7 @@ def benchmark(
     """
     if quick and full:
         raise UsageError("quick and full exclude each other (quick is the default)")
-    grid = dict(FULL if full else QUICK)
+    grid = asdict(FULL if full else QUICK)
     if slopes is not None:
         grid["slopes"] = check_angles("slopes", slopes)
     if cross_slopes is not None:
@@ -507,9 +517,9 @@ def benchmark(
     kind = check_backend(backend, workers, address)
     if success_distance is None:
         success_distance = default_success_distance(grid["seconds"])
-    push_opts = {**(pr.FULL if full else pr.QUICK), "seed": seed, **(push_options or {})}
-    robust_opts = {**(rb.FULL if full else rb.QUICK), "seed": seed, **(robustness_options or {})}
-    hard_opts = {**(hd.FULL if full else hd.QUICK), "seed": seed, **(hard_options or {})}
+    push_opts = {**asdict(pr.FULL if full else pr.QUICK), "seed": seed, **(push_options or {})}
+    robust_opts = {**asdict(rb.FULL if full else rb.QUICK), "seed": seed, **(robustness_options or {})}
+    hard_opts = {**asdict(hd.FULL if full else hd.QUICK), "seed": seed, **(hard_options or {})}
     if push:
         push_opts = pr.check_options(push_opts)  # fail before the grid runs, not after
     use, skipped = available_policies("benchmark", policies, residual, scratch)

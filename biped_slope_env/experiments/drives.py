@@ -25,11 +25,12 @@ from biped_slope_env.control.gait import GAITS
 from biped_slope_env.errors import UsageError
 from biped_slope_env.eval import options as opt
 from biped_slope_env.eval.report import command_line, versions
-from biped_slope_env.eval.runner import NO_TIME_LIMIT
+from biped_slope_env.eval.runner import NO_TIME_LIMIT, Episode, EpisodeHooks, run_episode
 from biped_slope_env.model import constants as C
 from biped_slope_env.model import motor
 from biped_slope_env.outputs import output_folder
 from biped_slope_env.sim import drive as drive_sim
+from biped_slope_env.training.policies import make_policy
 
 SLOPES = (-5.0, 0.0, 5.0)
 
@@ -55,35 +56,40 @@ def axes_table(mode: str) -> list[dict[str, Any]]:
     return rows
 
 
+class DriveLoad(EpisodeHooks):
+    """The fastest each actuator turned, and the share of control steps with one at its force limit."""
+
+    def __init__(self, model):
+        self.peak = np.zeros(C.N_ACTUATORS)
+        self.limit = model.actuator_forcerange[:, 1] * (1.0 - 1e-9)
+        self.at_limit = 0
+
+    def on_step(self, ep: Episode, obs, action, reward, terminated, truncated, info) -> None:
+        data = ep.env.unwrapped.data
+        self.peak = np.maximum(self.peak, np.abs(data.actuator_velocity))
+        self.at_limit += bool(np.any(np.abs(data.actuator_force) >= self.limit))
+
+    def on_end(self, ep: Episode, record: dict[str, Any]) -> None:
+        self.hottest = float(np.max(ep.info["winding_temp_c"]))
+
+
 def walk(mode: str, gait: str, slope: float, seconds: float) -> dict[str, Any]:
     """One episode of the analytic gait ``gait`` (a name of ``GAITS``) on ``slope`` with drive ``mode``."""
-    from biped_slope_env.policies.cop_walking import CoPWalkingPolicy
-
     env = gym.make("BipedSlope-v0", drive=mode, max_episode_steps=NO_TIME_LIMIT)
-    base = env.unwrapped
-    policy = CoPWalkingPolicy(env, gait=GAITS[gait])
-    obs, info = env.reset(seed=0, options={"slope_deg": slope})
-    peak = np.zeros(C.N_ACTUATORS)
-    limit = base.model.actuator_forcerange[:, 1] * (1.0 - 1e-9)
-    at_limit, steps, end = 0, int(round(seconds / base.dt)), "time_limit"
-    for k in range(steps):
-        action, _ = policy.predict(obs, episode_start=np.array([k == 0]))
-        obs, _, term, trunc, info = env.step(action)
-        peak = np.maximum(peak, np.abs(base.data.actuator_velocity))
-        at_limit += bool(np.any(np.abs(base.data.actuator_force) >= limit))
-        if term or trunc:
-            end = info["termination_reason"] or info["truncation_reason"]
-            break
+    load = DriveLoad(env.unwrapped.model)
+    steps = int(round(seconds / env.unwrapped.dt))
+    policy = make_policy("cop", env, gait=GAITS[gait])
+    rec = run_episode(env, policy, slope, 0.0, 0, steps, 0.0, reset_options={"slope_deg": slope}, hooks=load)
     env.close()
     return {
         "drive": mode,
         "gait": gait,
         "slope_deg": slope,
-        "end_reason": end,
-        "speed_mps": float(info["distance"]) / ((k + 1) * base.dt),
-        "peak_speed_rad_s": dict(zip(C.ACTUATORS, peak.tolist(), strict=True)),
-        "at_current_limit_fraction": at_limit / (k + 1),
-        "hottest_winding_c": float(np.max(info["winding_temp_c"])),
+        "end_reason": rec["end_reason"],
+        "speed_mps": rec["distance_m"] / (rec["steps"] * env.unwrapped.dt),
+        "peak_speed_rad_s": dict(zip(C.ACTUATORS, load.peak.tolist(), strict=True)),
+        "at_current_limit_fraction": load.at_limit / rec["steps"],
+        "hottest_winding_c": load.hottest,
     }
 
 

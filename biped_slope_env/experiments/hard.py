@@ -23,6 +23,7 @@ from __future__ import annotations
 
 import json
 from collections.abc import Sequence
+from dataclasses import asdict
 from pathlib import Path
 from typing import Any
 
@@ -114,7 +115,7 @@ def hard(
     """
     kind = check_backend(backend, workers, address)
     given = {"episodes": episodes, "seconds": seconds, "seed": seed, "cells": cells}
-    opts = {**(FULL if full else QUICK), **{k: v for k, v in given.items() if v is not None}}
+    opts = {**asdict(FULL if full else QUICK), **{k: v for k, v in given.items() if v is not None}}
     use, skipped = available_policies(
         "hard", DEFAULT_POLICIES if policies is None else policies, residual, scratch
     )

@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import json
 from collections.abc import Sequence
+from dataclasses import asdict
 from pathlib import Path
 from typing import Annotated, Any, Literal
 
@@ -90,7 +91,7 @@ def push_recovery(
         "window_s": window_s,
         "seed": seed,
     }
-    opts = {**(FULL if full else QUICK), **{k: v for k, v in given.items() if v is not None}}
+    opts = {**asdict(FULL if full else QUICK), **{k: v for k, v in given.items() if v is not None}}
     use, skipped = available_policies("push-recovery", policies, residual, scratch)
     section = run_protocol(use, opts, workers=workers, backend=backend, address=address)
     command = command_line(argv)

@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import json
 from collections.abc import Sequence
+from dataclasses import asdict
 from pathlib import Path
 from typing import Any
 
@@ -81,7 +82,7 @@ def robustness(
         "seed": seed,
         "success_distance": success_distance,
     }
-    opts = {**(FULL if full else QUICK), **{k: v for k, v in given.items() if v is not None}}
+    opts = {**asdict(FULL if full else QUICK), **{k: v for k, v in given.items() if v is not None}}
     use, skipped = available_policies("robustness", policies, residual, scratch)
     section = run_table(use, opts, workers=workers, backend=backend, address=address)
     command = command_line(argv)

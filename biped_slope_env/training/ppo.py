@@ -61,7 +61,6 @@ def build_env(
     import gymnasium as gym
     from gymnasium.wrappers import RecordEpisodeStatistics
 
-    import biped_slope_env  # noqa: F401  (registers the env ids)
     from biped_slope_env.wrappers.curriculum import CommandCurriculum, SlopeCurriculum
 
     env = gym.make(env_id, max_episode_steps=max_episode_steps, **env_kwargs)

@@ -115,7 +115,6 @@ class SavedPolicy:
                 ) from None
 
     def make_env(self, **overrides: Any) -> gym.Env:
-        import biped_slope_env  # noqa: F401  (registers the env ids)
 
         return gym.make(self.env_id, **{**self.env_kwargs, **overrides})
 

@@ -24,8 +24,8 @@ def test_grid_cells():
     ]
     # The shipped grids span +-15 degrees along the slope and cross slopes at slope 0.
     for grid in (FULL, QUICK):
-        assert min(grid["slopes"]) == -15.0 and max(grid["slopes"]) == 15.0 and grid["cross_slopes"]
-    assert len(FULL["slopes"]) == 13 and FULL["seeds"] >= 5
+        assert min(grid.slopes) == -15.0 and max(grid.slopes) == 15.0 and grid.cross_slopes
+    assert len(FULL.slopes) == 13 and FULL.seeds >= 5
 
 
 def test_missing_models_are_left_out_with_the_reason(tmp_path):
