@@ -13,7 +13,7 @@ if "BipedSlope-v0" not in registry:
     register(
         id="BipedSlope-v0",
         entry_point="biped_slope_env.envs:BipedSlopeEnv",
-        vector_entry_point="biped_slope_env.vector:make_biped_slope_vector_env",
+        vector_entry_point="biped_slope_env.vector.engine:make_biped_slope_vector_env",
         max_episode_steps=EPISODE_STEPS,
     )
 # BipedSlope-v0 with a residual action on top of a base controller (biped_slope_env.envs.
@@ -22,7 +22,7 @@ if "BipedSlopeResidual-v0" not in registry:
     register(
         id="BipedSlopeResidual-v0",
         entry_point="biped_slope_env.envs:BipedSlopeResidualEnv",
-        vector_entry_point="biped_slope_env.vector:make_biped_slope_residual_vector_env",
+        vector_entry_point="biped_slope_env.vector.engine:make_biped_slope_residual_vector_env",
         max_episode_steps=EPISODE_STEPS,
     )
 # BipedSlope-v0 driven by a policy that modulates the paper's walking gait (clock rate, step angle, CoP
@@ -31,7 +31,7 @@ if "BipedSlopeGait-v0" not in registry:
     register(
         id="BipedSlopeGait-v0",
         entry_point="biped_slope_env.envs:BipedSlopeGaitEnv",
-        vector_entry_point="biped_slope_env.vector:make_biped_slope_gait_vector_env",
+        vector_entry_point="biped_slope_env.vector.engine:make_biped_slope_gait_vector_env",
         max_episode_steps=EPISODE_STEPS,
     )
 

@@ -30,7 +30,7 @@ hyperparameters:
   max_grad_norm: 0.5
 normalize: {norm_obs: true, norm_reward: true, clip_obs: 10.0, clip_reward: 10.0}
 n_envs: 8                        # 8 envs: measured faster than 2 on the 2 cores
-vec_env: batched                 # 2 worker processes (one per core) of 4 envs: the same run as subproc, faster
+vec_env: threaded                # one process, the physics in threads: the same run as subproc, faster
 n_timesteps: !!float 1e6         # ramps cost about 1.9x the plane's step time (bench-speed)
 seed: 0
 checkpoint_freq: 100000

@@ -22,7 +22,7 @@ from biped_slope_env.policies.residual import (
     check_residual_scale,
     checked_vector,
 )
-from biped_slope_env.randomization import PRIVILEGED_DIM
+from biped_slope_env.sim.randomization import PRIVILEGED_DIM
 
 # The gait parameters the policy modulates, in action order after the 6 torque residuals: how each
 # normalised action m in [-1, 1] maps to the value (the config's value at m = 0).

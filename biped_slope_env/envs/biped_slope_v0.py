@@ -24,7 +24,10 @@ from biped_slope_env.envs.world import (
 )
 from biped_slope_env.model import constants as C
 from biped_slope_env.model import motor
-from biped_slope_env.randomization import (
+from biped_slope_env.sim import drive as drive_sim
+from biped_slope_env.sim.accessors import BipedIndex, cop_xy, dot3, slope_rotation
+from biped_slope_env.sim.ramps import RampFloor, ramps_model
+from biped_slope_env.sim.randomization import (
     PRIVILEGED_DIM,
     ActionPipeline,
     ModelRandomizer,
@@ -32,10 +35,7 @@ from biped_slope_env.randomization import (
     SensorPipeline,
     sample,
 )
-from biped_slope_env.sim import drive as drive_sim
-from biped_slope_env.sim.accessors import BipedIndex, cop_xy, dot3, slope_rotation
-from biped_slope_env.sim.ramps import RampFloor, ramps_model
-from biped_slope_env.terrain import FLOOR_AHEAD_M, RampTerrain, check_profile, sample_profile
+from biped_slope_env.sim.terrain import FLOOR_AHEAD_M, RampTerrain, check_profile, sample_profile
 
 try:  # the ufunc behind np.clip, without np.clip's Python-level argument handling (~3 us a call)
     from numpy._core.umath import clip as _clip
@@ -107,7 +107,7 @@ class BipedSlopeEnv(MujocoEnv, utils.EzPickle):
     stays vertical.
 
     With `terrain="ramps"` the floor is a chain of planar segments along world +x whose gradient
-    changes along the walk, joined at kinks without steps or gaps (`biped_slope_env.terrain`): each
+    changes along the walk, joined at kinks without steps or gaps (`biped_slope_env.sim.terrain`): each
     episode draws the segments' lengths from `ramp_length_m` and their gradients from
     `slope_range_deg`, until the floor's 24 m ahead of the start are covered (at most 64 segments; the
     last runs to the end of the floor; behind the start the first segment continues). The cross slope
@@ -209,7 +209,7 @@ class BipedSlopeEnv(MujocoEnv, utils.EzPickle):
     mu < tan(gradient) + margin).
 
     ## Randomisation
-    `randomization=None | "default" | {term: range}` (see `biped_slope_env.randomization`, every term off
+    `randomization=None | "default" | {term: range}` (see `biped_slope_env.sim.randomization`, every term off
     by default): floor friction, link masses and CoM offsets, motor strength, the drives' damping, load-cell
     noise, bias and a 5 Hz low-pass, encoder noise, action latency, observation delay and a push at a
     random time. Sampled at every reset from the episode's seed; with `randomization_share` p < 1 an
@@ -447,7 +447,7 @@ class BipedSlopeEnv(MujocoEnv, utils.EzPickle):
 
     @property
     def terrain(self) -> RampTerrain | None:
-        """This episode's ramps (:class:`biped_slope_env.terrain.RampTerrain`); None on the plane."""
+        """This episode's ramps (:class:`biped_slope_env.sim.terrain.RampTerrain`); None on the plane."""
         return self._terrain
 
     def _initialize_simulation(self) -> tuple[mujoco.MjModel, mujoco.MjData]:

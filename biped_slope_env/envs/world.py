@@ -27,8 +27,8 @@ from gymnasium import spec as gym_spec
 from gymnasium.envs.registration import load_env_creator
 
 from biped_slope_env.model import motor
-from biped_slope_env.randomization import Randomization
-from biped_slope_env.terrain import DEFAULT_RAMP_LENGTH_M, check_length_range
+from biped_slope_env.sim.randomization import Randomization
+from biped_slope_env.sim.terrain import DEFAULT_RAMP_LENGTH_M, check_length_range
 
 MAX_SLOPE_DEG = 30.0  # the largest |gradient| the model supports (joint ranges, contact geometry)
 TERRAINS = ("plane", "ramps")
@@ -134,7 +134,7 @@ class World:
     """BipedSlope-v0's world (every BipedSlope-v0 env's): each field is the env keyword of its name.
 
     Checked and normalised at construction (ranges as float pairs, ``randomization`` as a
-    :class:`~biped_slope_env.randomization.Randomization`); ``ValueError`` names the field.
+    :class:`~biped_slope_env.sim.randomization.Randomization`); ``ValueError`` names the field.
     """
 
     # --- terrain ------------------------------------------------------------------------------------
@@ -149,7 +149,7 @@ class World:
 
     # --- randomisation ------------------------------------------------------------------------------
     randomization: Randomization | dict | str | None = _field(None, lambda _, v: Randomization.from_any(v))
-    """Domain randomisation: None, "default" or a dict of ranges (`biped_slope_env.randomization`)."""
+    """Domain randomisation: None, "default" or a dict of ranges (`biped_slope_env.sim.randomization`)."""
     randomization_share: float = _field(1.0, _check_share)
     """Share of the episodes randomised, in [0, 1] (the rest nominal)."""
 

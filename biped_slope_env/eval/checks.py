@@ -6,9 +6,12 @@ import math
 from collections.abc import Sequence
 from typing import Any
 
+from biped_slope_env.envs.biped_slope_v0 import MAX_SLOPE_DEG
 from biped_slope_env.errors import UsageError
+from biped_slope_env.eval.distributed import resolve_backend
 from biped_slope_env.eval.report import jsonable
 from biped_slope_env.policies.registry import NAMED_POLICIES
+from biped_slope_env.sim.randomization import DEFAULT_RANGES, Randomization
 from biped_slope_env.training.policies import make_policy
 
 
@@ -18,7 +21,6 @@ def check_randomization(value: Any) -> Any:
     A list (or comma-separated string) of term names turns each named term on at its default range;
     "none" (or ``["none"]``) is off.
     """
-    from biped_slope_env.randomization import DEFAULT_RANGES, Randomization
 
     if value is None or value in ("none", [], ["none"], ("none",)):
         return None
@@ -44,7 +46,6 @@ def check_randomization(value: Any) -> Any:
 
 
 def check_angles(name: str, values: Sequence[float]) -> list[float]:
-    from biped_slope_env.envs.biped_slope_v0 import MAX_SLOPE_DEG
 
     out = []
     for v in values:
@@ -96,7 +97,6 @@ def check_run_args(
 def check_backend(backend: str, workers: int, address: str | None) -> str:
     """The backend episodes will run on (see :mod:`biped_slope_env.distributed`); UsageError if it
     cannot be used (unknown name, an address without Ray, Ray not installed: the message says how)."""
-    from biped_slope_env.eval.distributed import resolve_backend
 
     try:
         return resolve_backend(backend, workers, address)

@@ -27,7 +27,7 @@ from biped_slope_env.errors import UsageError
 from biped_slope_env.eval.metrics import default_success_distance
 from biped_slope_env.eval.runner import run_tasks
 from biped_slope_env.eval.stats import wilson_ci
-from biped_slope_env.terrain import FLOOR_AHEAD_M
+from biped_slope_env.sim.terrain import FLOOR_AHEAD_M
 
 KINK_AT_M = 0.1  # [m] from the start to the kink: the toes (75 mm ahead of the ankles) stay before it,
 # and half the success distance of a 20 s episode (0.2 m) lies past it

@@ -51,7 +51,9 @@ import numpy as np
 from biped_slope_env.control.gait import LAND, PHASE_NAMES, SHIFT, SWING
 from biped_slope_env.errors import UsageError
 from biped_slope_env.eval.checks import check_angles
+from biped_slope_env.eval.distributed import parallel_map
 from biped_slope_env.eval.runner import Episode, EpisodeHooks, cached_policy, run_episode
+from biped_slope_env.training.saved_policy import resolve_model_files
 
 WARMUP_S = 2.0
 STANCE = "left"  # the stance foot at the push (in double support: the foot the CoP moves to)
@@ -155,7 +157,6 @@ def phase_source(spec: str) -> str:
         return "policy"
     if spec in ("hold", "zero"):
         return "cop_clock"
-    from biped_slope_env.training.saved_policy import resolve_model_files
 
     _, _, meta = resolve_model_files(spec)
     kwargs = meta.get("env_kwargs") or {}
@@ -391,8 +392,6 @@ def run_protocol(
 ) -> dict[str, Any]:
     """Run the protocol for ``use`` = [(label, spec)]; returns the JSON section (meta, chains, summary)."""
     from tqdm.auto import tqdm
-
-    from biped_slope_env.eval.distributed import parallel_map
 
     o = check_options(options or {})
     search_s = SEARCH_S + o["window_s"]

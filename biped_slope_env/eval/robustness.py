@@ -1,7 +1,7 @@
 """The robustness table: success of each policy with each randomisation term alone, and all together.
 
 Rows (:func:`rows`): ``none`` (the nominal env, for reference), each term of
-:data:`biped_slope_env.randomization.DEFAULT_RANGES` alone at its default range (what
+:data:`biped_slope_env.sim.randomization.DEFAULT_RANGES` alone at its default range (what
 ``Randomization.single(term)`` builds), and ``default`` (every term on at once). Every row runs every
 policy on the same episodes: slopes along the walk (cross slope 0) x seeds ``seed .. seed+seeds-1``;
 the seed draws the initial state and the randomisation, so every policy meets the same draws. The
@@ -37,7 +37,7 @@ from biped_slope_env.eval.metrics import default_success_distance
 from biped_slope_env.eval.report import jsonable
 from biped_slope_env.eval.runner import run_tasks
 from biped_slope_env.eval.stats import wilson_interval
-from biped_slope_env.randomization import DEFAULT_RANGES, Randomization
+from biped_slope_env.sim.randomization import DEFAULT_RANGES, Randomization
 
 
 @dataclass(frozen=True)

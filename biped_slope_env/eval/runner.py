@@ -24,11 +24,13 @@ from biped_slope_env.envs.biped_slope_gait_v0 import BipedSlopeGaitEnv
 from biped_slope_env.envs.biped_slope_v0 import BipedSlopeEnv
 from biped_slope_env.errors import UsageError
 from biped_slope_env.eval.checks import check_backend
+from biped_slope_env.eval.distributed import parallel_map
 from biped_slope_env.eval.metrics import MIN_COT_DISTANCE, EpisodeMeter
 from biped_slope_env.eval.report import jsonable
 from biped_slope_env.model import motor
 from biped_slope_env.policies.registry import NAMED_POLICIES
 from biped_slope_env.training.policies import make_policy, policy_key
+from biped_slope_env.vector.engine import EnvThreads, usable_cores
 
 
 def run_episode(
@@ -228,7 +230,7 @@ def run_episodes(
     Each env runs one episode at a time, taking the next job when its episode ends; every control step,
     one batched ``policy.predict`` on the observations of all the envs (``episode_start`` true on a
     row's first observation of an episode; an idle row's action is not used), then the running envs
-    step, in ``n_threads`` threads (:class:`biped_slope_env.vector.EnvThreads`). Each episode is what
+    step, in ``n_threads`` threads (:class:`biped_slope_env.vector.engine.EnvThreads`). Each episode is what
     :func:`run_episode` alone gives for its job (the env reset with the job's seed, the policy's row
     restarted): bit for bit for a policy whose rows are independent (the analytic controllers, and a
     saved network, whose forward pass runs on fixed blocks of rows). Returns the records in job order.
@@ -238,7 +240,6 @@ def run_episodes(
     ``measure=False`` leaves the meter out (a job that times the env itself): the records then hold
     only the job, ``steps``, ``end_reason`` and ``return``.
     """
-    from biped_slope_env.vector import EnvThreads
 
     rows = [Episode(env, i) for i, env in enumerate(envs)]
     records: dict[int, dict[str, Any]] = {}
@@ -415,9 +416,6 @@ def run_tasks(
     batch (``SavedPolicy.predict`` runs a network on fixed blocks of rows). Returned in task order.
     """
     from tqdm.auto import tqdm
-
-    from biped_slope_env.eval.distributed import parallel_map
-    from biped_slope_env.vector import usable_cores
 
     if isinstance(workers, bool) or not isinstance(workers, int) or workers < 1:
         raise UsageError(f"workers must be >= 1, got {workers}")

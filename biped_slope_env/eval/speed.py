@@ -30,10 +30,11 @@ import mujoco
 import numpy as np
 import psutil
 
-from biped_slope_env.config import load_config
 from biped_slope_env.model import constants as C
 from biped_slope_env.policies.cop_walking import VECTORIZE_FROM, CoPWalkingPolicy
+from biped_slope_env.training.config import load_config
 from biped_slope_env.training.ppo import activation, build_model, make_vec_env
+from biped_slope_env.vector.engine import BipedSlopeVecEnv, usable_cores
 
 BLOCK = 50  # control steps per timed block (each followed by the raw replay of its states)
 MIN_BLOCKS = 3  # timed blocks per measurement at the least (after one untimed warm-up block)
@@ -329,7 +330,6 @@ def measure_vector(
     ``batched_cop`` the actions of one ``CoPWalkingPolicy.predict`` on all the observations
     (``episode_start`` from the dones). Medians over blocks of ``BLOCK`` vector steps.
     """
-    from biped_slope_env.vector import BipedSlopeVecEnv, usable_cores
 
     venv = BipedSlopeVecEnv(n_envs, env_id=env_id, seed=SEED, n_threads=n_threads, **env_kwargs)
     try:

@@ -45,12 +45,12 @@ import numpy as np
 import torch
 import tyro
 
-from biped_slope_env.config import load_config
 from biped_slope_env.eval import options as opt
 from biped_slope_env.eval import speed
 from biped_slope_env.eval.report import command_line, versions
 from biped_slope_env.eval.speed_report import to_markdown
 from biped_slope_env.policies import CoPWalkingPolicy, HoldPolicy
+from biped_slope_env.training.config import load_config
 
 START_METHODS = ("fork", "forkserver", "spawn")
 RAMPS_KWARGS = {"terrain": "ramps", "slope_range_deg": (-10.0, 10.0)}

@@ -66,10 +66,17 @@ from biped_slope_env.eval import push as pr
 from biped_slope_env.eval import robustness as rb
 from biped_slope_env.eval.checks import check_angles, check_backend, check_run_args
 from biped_slope_env.eval.metrics import DEFINITIONS, default_success_distance
+from biped_slope_env.eval.outputs import output_folder
 from biped_slope_env.eval.report import command_line, markdown_table, versions
 from biped_slope_env.eval.runner import run_tasks
-from biped_slope_env.eval.stats import across_seeds, summarize, wilson_interval
-from biped_slope_env.outputs import output_folder
+from biped_slope_env.eval.stats import (
+    across_seeds,
+    paired_speed_ratio,
+    paired_success_test,
+    summarize,
+    wilson_ci,
+    wilson_interval,
+)
 from biped_slope_env.training.policies import (  # noqa: F401  (KNOWN, resolve_policies: names of old)
     DEFAULT_POLICIES,
     KNOWN,
@@ -204,7 +211,6 @@ def bands(
 ) -> list[dict[str, Any]]:
     """Per band and policy: success with its Wilson interval; against ``cop`` (if it ran): the exact
     McNemar test on paired success and the paired speed ratio with its bootstrap interval."""
-    from biped_slope_env.eval.stats import paired_speed_ratio, paired_success_test, wilson_ci
 
     rows = []
     for band, eps in band_episodes(records, hard_section, robust_section).items():

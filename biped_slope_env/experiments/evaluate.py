@@ -21,7 +21,7 @@ success and fall rates with Wilson 95 % intervals, means with Student-t 95 % int
 (:mod:`biped_slope_env.eval.stats`). Success: no fall, the full episode, and at least
 ``--success-distance`` along the slope; by default 0.6 m per 60 s, scaled linearly with ``--seconds``.
 
-``--randomization`` turns on domain randomisation (``biped_slope_env.randomization``): ``default`` (every
+``--randomization`` turns on domain randomisation (``biped_slope_env.sim.randomization``): ``default`` (every
 term at its default range) or the names of terms, each at its default range; each episode's draw is in
 its record (``randomization``, ``friction_insufficient``).
 

@@ -36,10 +36,11 @@ from biped_slope_env.control.gait import GaitConfig
 from biped_slope_env.errors import UsageError
 from biped_slope_env.eval import options as opt
 from biped_slope_env.eval.distributed import parallel_map
+from biped_slope_env.eval.outputs import output_folder
 from biped_slope_env.eval.report import command_line, versions
 from biped_slope_env.eval.runner import EPISODE_BATCH, NO_TIME_LIMIT, run_episodes
 from biped_slope_env.model import motor
-from biped_slope_env.outputs import output_folder
+from biped_slope_env.policies.cop_walking import CoPWalkingPolicy
 
 # The benchmark's quick grid (experiments/benchmark.py): slopes along at cross 0, then cross slopes.
 GRID = [(s, 0.0) for s in (-15.0, -10.0, -5.0, 0.0, 5.0, 10.0, 15.0)] + [(0.0, -10.0), (0.0, 10.0)]
@@ -77,8 +78,6 @@ def walk(
 ) -> list[dict[str, Any]]:
     """Episodes ``(slope, cross, seed)`` of ``CoPWalkingPolicy`` with this gait, 8 side by side."""
     import gymnasium as gym
-
-    from biped_slope_env.policies.cop_walking import CoPWalkingPolicy
 
     cfg = GaitConfig(**gait)
     n = min(EPISODE_BATCH, len(jobs))

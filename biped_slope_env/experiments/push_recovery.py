@@ -23,9 +23,9 @@ import tyro
 
 from biped_slope_env.eval import options as opt
 from biped_slope_env.eval.checks import check_backend
+from biped_slope_env.eval.outputs import output_folder
 from biped_slope_env.eval.push import FULL, QUICK, markdown, run_protocol
 from biped_slope_env.eval.report import command_line, versions
-from biped_slope_env.outputs import output_folder
 from biped_slope_env.training.policies import available_policies
 
 Phase = Literal["double_support", "early_single", "late_single"]

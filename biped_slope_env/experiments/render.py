@@ -14,8 +14,8 @@ import gymnasium as gym
 import numpy as np
 
 from biped_slope_env.eval import options as opt
+from biped_slope_env.eval.outputs import output_folder
 from biped_slope_env.eval.runner import Episode, EpisodeHooks, run_episode
-from biped_slope_env.outputs import output_folder
 from biped_slope_env.training.policies import make_policy
 
 

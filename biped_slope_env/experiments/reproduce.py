@@ -51,11 +51,12 @@ from biped_slope_env.control.stability import (
     lqr_gains,
     stationary_state,
 )
+from biped_slope_env.envs import BipedSlopeEnv
 from biped_slope_env.errors import UsageError
 from biped_slope_env.eval import options as opt
+from biped_slope_env.eval.outputs import output_folder
 from biped_slope_env.eval.runner import EpisodeHooks, run_episode
 from biped_slope_env.model import constants as C
-from biped_slope_env.outputs import output_folder
 
 T_START = 2.0  # [s] control starts (Section 4.2)
 FIG5_GAINS = CoPGains(K_d=0.0005, K_p=15.0, K_cop=300.0)
@@ -91,7 +92,6 @@ def shift_reference(t: float, t0: float = T_START, ramp: float = 5.0, target: fl
 # --- set-up ---------------------------------------------------------------------------------------
 def make_env(timestep: float = 0.001, frame_skip: int = 10, drive: str = "voltage"):
     """A BipedSlope-v0 without time limit or initial velocity noise (the experiments start at rest)."""
-    from biped_slope_env.envs import BipedSlopeEnv
 
     return BipedSlopeEnv(reset_noise_scale=0.0, timestep=timestep, frame_skip=frame_skip, drive=drive)
 

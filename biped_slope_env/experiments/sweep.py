@@ -49,9 +49,17 @@ from typing import Any
 import numpy as np
 import yaml
 
-from biped_slope_env.config import ConfigError
+from biped_slope_env.envs.biped_slope_v0 import MAX_SLOPE_DEG
 from biped_slope_env.errors import UsageError
 from biped_slope_env.eval import options as opt
+from biped_slope_env.eval.distributed import parallel_map, ray_address, wants_ray
+from biped_slope_env.eval.metrics import default_success_distance
+from biped_slope_env.eval.report import command_line
+from biped_slope_env.eval.runner import run_tasks
+from biped_slope_env.eval.stats import summarize
+from biped_slope_env.training.checkpoint import atomic_write_bytes, atomic_write_json, latest_checkpoint
+from biped_slope_env.training.config import ConfigError, load_config
+from biped_slope_env.training.run import train_ppo
 
 SWEEP_KEYS = {
     "base_config",
@@ -90,7 +98,6 @@ def _number(key: str, v: Any, positive: bool = False) -> float:
 
 
 def _check_eval(ev: dict[str, Any]) -> dict[str, Any]:
-    from biped_slope_env.envs.biped_slope_v0 import MAX_SLOPE_DEG
 
     ev = {**EVAL_DEFAULTS, **ev}
     for key in ("slopes", "cross_slopes"):
@@ -172,7 +179,6 @@ def load_sweep(path: str | Path) -> dict[str, Any]:
         )
     cfg["eval"] = _check_eval(dict(ev))
     # Validate every trial's overrides against the train config now, so a typo fails before any training.
-    from biped_slope_env.config import load_config
 
     for trial in trials(cfg):
         load_config(cfg["base_config"], cfg["overrides"] + trial["overrides"])
@@ -215,12 +221,6 @@ def _as_stored(value: Any) -> Any:
 
 def run_trial(sweep: dict[str, Any], trial: dict[str, Any]) -> dict[str, Any]:
     """Train (or resume) and evaluate one trial; returns and stores its result (``result.json``)."""
-    from biped_slope_env.eval.metrics import default_success_distance
-    from biped_slope_env.eval.report import command_line
-    from biped_slope_env.eval.runner import run_tasks
-    from biped_slope_env.eval.stats import summarize
-    from biped_slope_env.training.checkpoint import atomic_write_json, latest_checkpoint
-    from biped_slope_env.training.run import train_ppo
 
     out = Path(sweep["out"])
     run_dir = out / trial["name"]
@@ -338,9 +338,6 @@ def sweep(
         workers: trials at once on a local Ray (default: the config's).
         argv: the command line to record (default: ``sys.argv``).
     """
-    from biped_slope_env.eval.distributed import parallel_map, ray_address, wants_ray
-    from biped_slope_env.eval.report import command_line
-    from biped_slope_env.training.checkpoint import atomic_write_bytes, atomic_write_json
 
     cfg = load_sweep(config)
     if workers is not None:

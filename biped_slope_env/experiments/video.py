@@ -21,8 +21,8 @@ import numpy as np
 
 from biped_slope_env.errors import UsageError
 from biped_slope_env.eval import options as opt
+from biped_slope_env.eval.outputs import output_folder
 from biped_slope_env.eval.runner import Episode, EpisodeHooks, build_policy, run_episode
-from biped_slope_env.outputs import output_folder
 
 # Side view from the robot's right side (the walk goes to the right), nearly level so that the tilted
 # floor shows the gradient; a tracking camera that follows the hip structure's subtree CoM.

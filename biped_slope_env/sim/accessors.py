@@ -16,7 +16,7 @@ import mujoco
 import numpy as np
 
 from biped_slope_env.model import constants as C
-from biped_slope_env.terrain import slope_rotation
+from biped_slope_env.sim.terrain import slope_rotation
 
 __all__ = ["BipedIndex", "BipedViews", "cop_xy", "dot3", "slope_rotation"]
 

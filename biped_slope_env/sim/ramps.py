@@ -1,6 +1,6 @@
 """The ramps scene: ``scene.xml`` with its floor plane replaced by a chain of boxes on mocap bodies.
 
-:func:`ramps_model` compiles the scene with :data:`~biped_slope_env.terrain.MAX_SEGMENTS` box geoms,
+:func:`ramps_model` compiles the scene with :data:`~biped_slope_env.sim.terrain.MAX_SEGMENTS` box geoms,
 each on its own mocap body, with the floor's contact parameters (friction, solref, condim, contype;
 ``scene.xml`` stays their one source). Segment 0 keeps the floor's names (``floor``, ``floor_frame``),
 the others are ``floor_<i>`` on ``floor_frame_<i>``. Every box gets conaffinity 1 and contype 0, so
@@ -8,7 +8,7 @@ the boxes never collide with each other where they overlap under a valley, while
 geoms (contype 1) touch them all. Odd segments get a darker copy of the floor's material, so a render
 shows the kinks.
 
-:class:`RampFloor` writes one episode's :class:`~biped_slope_env.terrain.RampTerrain` into a model and
+:class:`RampFloor` writes one episode's :class:`~biped_slope_env.sim.terrain.RampTerrain` into a model and
 its data: the boxes' poses (mocap), sizes and bounding volumes; the unused boxes are parked far below.
 """
 
@@ -18,7 +18,7 @@ import mujoco
 import numpy as np
 
 from biped_slope_env.model import constants as C
-from biped_slope_env.terrain import BOX_HALF_THICKNESS_M, MAX_SEGMENTS, RampTerrain
+from biped_slope_env.sim.terrain import BOX_HALF_THICKNESS_M, MAX_SEGMENTS, RampTerrain
 
 PARK_Z = -100.0  # [m]: where the unused boxes wait, far below the robot's reach
 ALT_MATERIAL = "groundplane_alt"

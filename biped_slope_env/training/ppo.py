@@ -7,12 +7,14 @@ functions that need them (a worker builds its env without loading torch).
 from __future__ import annotations
 
 import functools
-import warnings
 from pathlib import Path
 from typing import Any
 
-from biped_slope_env.config import ConfigError
+from biped_slope_env.training.asymmetric import AsymmetricActorCriticPolicy, critic_only_indices
 from biped_slope_env.training.checkpoint import set_rng_state
+from biped_slope_env.training.config import ConfigError
+from biped_slope_env.vector.engine import ThreadedVecEnv, usable_cores
+from biped_slope_env.wrappers.curriculum import CommandCurriculum, SlopeCurriculum
 
 PER_ENV_CURRICULUM_KEYS = (
     "levels",
@@ -61,8 +63,6 @@ def build_env(
     import gymnasium as gym
     from gymnasium.wrappers import RecordEpisodeStatistics
 
-    from biped_slope_env.wrappers.curriculum import CommandCurriculum, SlopeCurriculum
-
     env = gym.make(env_id, max_episode_steps=max_episode_steps, **env_kwargs)
     if per_env_curriculum is not None:
         env = CommandCurriculum(env, **per_env_curriculum)
@@ -83,8 +83,6 @@ def make_vec_env(cfg: dict[str, Any], curriculum_ranges=None):
     """The ``n_envs`` training envs of a config on its ``vec_env`` (threaded, subproc or dummy)."""
     from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv
 
-    from biped_slope_env.vector import ThreadedVecEnv, usable_cores
-
     fn = functools.partial(
         build_env,
         cfg["env_id"],
@@ -95,13 +93,6 @@ def make_vec_env(cfg: dict[str, Any], curriculum_ranges=None):
     )
     fns = [fn] * cfg["n_envs"]
     kind = cfg["vec_env"]
-    if kind == "batched":
-        warnings.warn(
-            "vec_env: batched (BatchedSubprocVecEnv) is retired; running vec_env: threaded, the same run",
-            DeprecationWarning,
-            stacklevel=2,
-        )
-        kind = "threaded"
     if kind == "subproc" and cfg["n_envs"] > 1:
         return SubprocVecEnv(fns, start_method="forkserver")
     if kind == "threaded" and cfg["n_envs"] > 1:
@@ -142,8 +133,6 @@ def build_model(cfg: dict[str, Any], run_dir: Path, venv, ckpt=None):
         policy = cfg["policy"]
         groups = pk.pop("critic_only", [])
         if groups:  # a privileged critic: the actor does not see these observation groups
-            from biped_slope_env.training.asymmetric import AsymmetricActorCriticPolicy, critic_only_indices
-
             try:
                 pk["critic_only"] = critic_only_indices(
                     venv.env_method("observation_groups", indices=0)[0], groups

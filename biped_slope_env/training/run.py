@@ -35,7 +35,16 @@ from typing import Any
 
 import numpy as np
 
-from biped_slope_env.config import (
+from biped_slope_env.eval.report import versions
+from biped_slope_env.training.callbacks import CheckpointEvery, CurriculumSchedule, EpisodeLogger
+from biped_slope_env.training.checkpoint import (
+    Checkpoint,
+    atomic_write_bytes,
+    atomic_write_json,
+    latest_checkpoint,
+    save_checkpoint,
+)
+from biped_slope_env.training.config import (
     DEFAULTS,
     ConfigError,
     apply_overrides,
@@ -45,14 +54,6 @@ from biped_slope_env.config import (
     parse_override,
     read_yaml,
     validate,
-)
-from biped_slope_env.eval.report import versions
-from biped_slope_env.training.checkpoint import (
-    Checkpoint,
-    atomic_write_bytes,
-    atomic_write_json,
-    latest_checkpoint,
-    save_checkpoint,
 )
 from biped_slope_env.training.ppo import build_model, make_vec_env, per_env_curriculum
 from biped_slope_env.training.saved_policy import META_FILE, MODEL_FILE, VECNORMALIZE_FILE
@@ -162,8 +163,6 @@ def train_ppo(
     t0 = time.monotonic()  # wall time counts from here: config checks, env workers, training, saving
     cfg, run_dir, ckpt = prepare_run(config, list(overrides), resume, runs_dir, run_name)
     import torch  # after the checks, so a bad config fails fast
-
-    from biped_slope_env.training.callbacks import CheckpointEvery, CurriculumSchedule, EpisodeLogger
 
     start_step = ckpt.step if ckpt is not None else 0
     prior_wall = float(ckpt.state.get("wall_s", 0.0)) if ckpt is not None else 0.0

@@ -19,6 +19,7 @@ import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
 
+from biped_slope_env.envs import BipedSlopeEnv
 from biped_slope_env.model import constants as C
 from biped_slope_env.policies.residual import (
     BASE_POLICIES,
@@ -141,7 +142,6 @@ def make_residual_env(
     residual_scale: float = DEFAULT_RESIDUAL_SCALE, base_policy: str = "cop", **env_kwargs: Any
 ) -> ResidualAction:
     """Entry point of ``BipedSlopeResidual-v0``: BipedSlope-v0 (any of its kwargs) + ResidualAction."""
-    from biped_slope_env.envs import BipedSlopeEnv
 
     residual_scale = check_residual_scale(residual_scale)
     check_base_policy(base_policy)

@@ -9,7 +9,7 @@
 # What does not carry over from `biped-slope train`:
 # - the run folder's atomic checkpoints with resume of step count, RNG state and curriculum level (the
 #   zoo has --save-freq checkpoints and -i to continue from a model, with the curriculum restarting);
-# - vec_env: batched (the zoo runs DummyVecEnv, or SubprocVecEnv with --vec-env subproc);
+# - vec_env: threaded (the zoo runs DummyVecEnv, or SubprocVecEnv with --vec-env subproc);
 # - torch_threads: 1 is the zoo's --num-threads 1;
 # - the export to a model folder (meta.json): evaluate the zoo's logs/ppo/<env>_<n>/ with the zoo's
 #   enjoy, or copy its <env>.zip and <env>/vecnormalize.pkl into a folder with a meta.json.

@@ -165,7 +165,7 @@ def test_render_writes_a_run_folder_and_prints_it(tmp_path, monkeypatch, capsys)
 
 
 def test_fresh_run_folders_do_not_collide(tmp_path):
-    from biped_slope_env.outputs import fresh_run_folder
+    from biped_slope_env.eval.outputs import fresh_run_folder
 
     a, b = fresh_run_folder("job", tmp_path), fresh_run_folder("job", tmp_path)
     assert a != b and a.is_dir() and b.is_dir() and a.parent == b.parent == tmp_path / "job"

@@ -8,7 +8,7 @@ import biped_slope_env  # noqa: F401
 from biped_slope_env.control.gait import LAND, LIFT, SHIFT, START, SWING
 from biped_slope_env.control.gait_batch import GaitRow, WalkingGaitBatch
 from biped_slope_env.policies.cop_walking import VECTORIZE_FROM, CoPWalkingPolicy
-from biped_slope_env.randomization import DEFAULT_RANGES
+from biped_slope_env.sim.randomization import DEFAULT_RANGES
 
 N = 5
 

@@ -194,7 +194,7 @@ range_terms = st.sampled_from(
 @given(ranges=st.dictionaries(range_terms, range_values, max_size=4), seed=st.integers(0, 2**31 - 1))
 def test_fuzz_randomization_ranges(ranges, seed):
     """Inverted, negative, out-of-range or ill-typed ranges: a working draw or a ValueError naming it."""
-    from biped_slope_env.randomization import Randomization, sample
+    from biped_slope_env.sim.randomization import Randomization, sample
 
     cfg = _ok_or_value_error(lambda: Randomization.from_any(ranges))
     if cfg is not None:
@@ -250,7 +250,7 @@ config_values = st.one_of(
 )
 def test_fuzz_config_overrides(key, value, env_id):
     """A config with any key=value override validates or fails with a ValueError that names the key."""
-    from biped_slope_env.config import DEFAULTS, apply_overrides, merge, validate
+    from biped_slope_env.training.config import DEFAULTS, apply_overrides, merge, validate
 
     base = merge(DEFAULTS, {"env_id": env_id})
     try:

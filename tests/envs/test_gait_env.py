@@ -11,7 +11,7 @@ from biped_slope_env.control.gait import LIFT, SHIFT, SWING, GaitConfig, Walking
 from biped_slope_env.envs.biped_slope_gait_v0 import ACTION_DIM, MODULATIONS, modulation_values
 from biped_slope_env.model.params import robot_params
 from biped_slope_env.policies.cop_walking import CoPWalkingPolicy
-from biped_slope_env.randomization import DEFAULT_RANGES
+from biped_slope_env.sim.randomization import DEFAULT_RANGES
 
 STEPS = 400
 

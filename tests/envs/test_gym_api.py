@@ -12,7 +12,7 @@ from stable_baselines3.common.env_checker import check_env as sb3_check_env
 import biped_slope_env  # noqa: F401
 from biped_slope_env.envs import BipedSlopeEnv, BipedSlopeGaitEnv, BipedSlopeResidualEnv
 from biped_slope_env.model import constants as C
-from biped_slope_env.randomization import DEFAULT_RANGES
+from biped_slope_env.sim.randomization import DEFAULT_RANGES
 from biped_slope_env.wrappers import make_residual_env
 
 IDS = ["BipedSlope-v0", "BipedSlopeResidual-v0", "BipedSlopeGait-v0"]

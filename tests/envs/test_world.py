@@ -14,7 +14,7 @@ from biped_slope_env.envs import BipedSlopeEnv, BipedSlopeGaitEnv, BipedSlopeRes
 from biped_slope_env.envs.reward import reward_terms
 from biped_slope_env.envs.world import GaitWorld, World, added_kwarg_names, env_kwarg_names
 from biped_slope_env.eval.runner import WORLD_KWARGS
-from biped_slope_env.randomization import Randomization
+from biped_slope_env.sim.randomization import Randomization
 
 CLASSES = (BipedSlopeEnv, BipedSlopeResidualEnv, BipedSlopeGaitEnv)
 

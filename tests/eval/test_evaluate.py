@@ -298,7 +298,7 @@ def test_evaluate_the_walking_gait_briefly():
 
 def test_randomised_episodes_record_their_draw():
     """Each seed draws its own friction; the record keeps the draw, the nominal run keeps none."""
-    from biped_slope_env.randomization import DEFAULT_RANGES
+    from biped_slope_env.sim.randomization import DEFAULT_RANGES
 
     res = evaluate("hold", slopes=[0.0], episodes=2, seconds=0.1, randomization=["friction"])
     lo, hi = DEFAULT_RANGES["friction"]

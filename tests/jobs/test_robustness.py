@@ -10,7 +10,7 @@ import pytest
 from biped_slope_env.errors import UsageError
 from biped_slope_env.eval.robustness import env_kwargs_of, markdown, rows, run_table
 from biped_slope_env.eval.stats import wilson_interval
-from biped_slope_env.randomization import DEFAULT_RANGES, Randomization
+from biped_slope_env.sim.randomization import DEFAULT_RANGES, Randomization
 
 
 def test_rows_are_nominal_each_term_alone_and_all():

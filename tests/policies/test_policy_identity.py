@@ -20,7 +20,7 @@ import pytest
 
 import biped_slope_env  # noqa: F401
 from biped_slope_env.policies.cop_walking import CoPWalkingPolicy
-from biped_slope_env.randomization import DEFAULT_RANGES
+from biped_slope_env.sim.randomization import DEFAULT_RANGES
 
 REFERENCE = Path(__file__).resolve().parents[1] / "data" / "reference_policies.npz"
 STEPS = 400

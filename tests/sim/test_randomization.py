@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from biped_slope_env.model import constants as C
-from biped_slope_env.randomization import (
+from biped_slope_env.sim.randomization import (
     DEFAULT_RANGES,
     PRIVILEGED_DIM,
     ActionPipeline,

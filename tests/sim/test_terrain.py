@@ -12,7 +12,7 @@ import biped_slope_env  # noqa: F401
 from biped_slope_env import BipedSlopeEnv
 from biped_slope_env.model import constants as C
 from biped_slope_env.sim.accessors import slope_rotation
-from biped_slope_env.terrain import (
+from biped_slope_env.sim.terrain import (
     FLOOR_AHEAD_M,
     FLOOR_BEHIND_M,
     MAX_SEGMENTS,

@@ -9,8 +9,8 @@ import numpy as np
 import pytest
 
 import biped_slope_env  # noqa: F401
-from biped_slope_env.config import ConfigError, load_config
 from biped_slope_env.envs.biped_slope_gait_v0 import ACTION_DIM
+from biped_slope_env.training.config import ConfigError, load_config
 from biped_slope_env.wrappers.curriculum import CommandCurriculum
 
 ROOT = __import__("pathlib").Path(__file__).resolve().parents[2]

@@ -5,7 +5,7 @@ from pathlib import Path
 import pytest
 import yaml
 
-from biped_slope_env.config import (
+from biped_slope_env.training.config import (
     DEFAULTS,
     ConfigError,
     apply_overrides,
@@ -173,7 +173,7 @@ def test_learning_rate_schedule_string():
 
 
 def test_typed_config_is_the_schema():
-    from biped_slope_env.config import TrainConfig
+    from biped_slope_env.training.config import TrainConfig
 
     cfg = TrainConfig.load(CONFIGS / "ppo_gait.yaml", ["hyperparameters.n_epochs=3"])
     assert cfg.env_id == "BipedSlopeGait-v0" and cfg.hyperparameters.n_epochs == 3

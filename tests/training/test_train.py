@@ -13,7 +13,6 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from biped_slope_env.config import load_config
 from biped_slope_env.training.checkpoint import (
     CKPT_DIR,
     LATEST,
@@ -22,6 +21,7 @@ from biped_slope_env.training.checkpoint import (
     save_checkpoint,
     set_rng_state,
 )
+from biped_slope_env.training.config import load_config
 
 ROOT = Path(__file__).resolve().parents[2]
 SMOKE = ROOT / "configs" / "smoke.yaml"

@@ -17,8 +17,8 @@ import yaml
 from stable_baselines3 import PPO
 
 import biped_slope_env  # noqa: F401
-from biped_slope_env.config import load_config
 from biped_slope_env.training.callbacks import CurriculumSchedule
+from biped_slope_env.training.config import load_config
 
 ROOT = Path(__file__).resolve().parents[2]
 ZOO_FILE = ROOT / "configs" / "rl_zoo3" / "ppo.yml"

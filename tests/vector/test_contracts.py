@@ -8,7 +8,7 @@ from gymnasium import spaces
 from stable_baselines3.common.vec_env import DummyVecEnv
 
 import biped_slope_env  # noqa: F401
-from biped_slope_env.vector import BipedSlopeVecEnv, ThreadedSyncVectorEnv, make_vector_env
+from biped_slope_env.vector.engine import BipedSlopeVecEnv, ThreadedSyncVectorEnv, make_vector_env
 
 
 def _steps(env) -> int:

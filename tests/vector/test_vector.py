@@ -11,8 +11,8 @@ from gymnasium.vector import AutoresetMode, SyncVectorEnv
 from stable_baselines3.common.vec_env import DummyVecEnv
 
 import biped_slope_env  # noqa: F401
-from biped_slope_env.randomization import DEFAULT_RANGES
-from biped_slope_env.vector import (
+from biped_slope_env.sim.randomization import DEFAULT_RANGES
+from biped_slope_env.vector.engine import (
     BipedSlopeVecEnv,
     ThreadedSyncVectorEnv,
     ThreadedVecEnv,

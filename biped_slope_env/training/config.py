@@ -135,9 +135,8 @@ class TrainConfig:
     normalize: Normalize = field(default_factory=Normalize)
     n_envs: int = _field(2, lo=1)
     # how the training envs run (training.ppo.make_vec_env): "threaded" (one process, physics in threads:
-    # biped_slope_env.vector), "subproc" (SB3 SubprocVecEnv), "dummy" (one thread); "batched" (retired)
-    # loads as "threaded"
-    vec_env: Literal["threaded", "subproc", "dummy", "batched"] = "threaded"
+    # biped_slope_env.vector), "subproc" (SB3 SubprocVecEnv), "dummy" (one thread)
+    vec_env: Literal["threaded", "subproc", "dummy"] = "threaded"
     n_timesteps: int = _field(1_000_000, lo=1)
     seed: int = _field(0, lo=0)
     checkpoint_freq: int = _field(100_000, lo=1)
