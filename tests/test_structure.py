@@ -148,3 +148,22 @@ def test_cli_is_derived_from_the_jobs():
     sources = {p: p.read_text() for p in PACKAGE.rglob("*.py")}
     assert [str(p) for p, s in sources.items() if "add_argument(" in s] == []
     assert len((PACKAGE / "cli.py").read_text().splitlines()) <= 120
+
+
+# The layers, from the bottom up (docs/architecture.md): a module imports its own layer and those below.
+LAYERS = ("errors", "model", "sim", "control", "policies", "envs", "wrappers", "vector", "training", "eval",
+          "experiments", "cli")  # fmt: skip
+
+
+def test_imports_go_downwards(graph):
+    def layer(module: str) -> str:
+        return (module.split(".") + ["__init__"])[1]
+
+    assert {layer(m) for m in graph} <= {*LAYERS, "__init__"}, "a module outside the layers"
+    upward = sorted(
+        (m, d)
+        for m, deps in graph.items()
+        for d in deps
+        if layer(m) in LAYERS and layer(d) in LAYERS and LAYERS.index(layer(d)) > LAYERS.index(layer(m))
+    )
+    assert upward == []

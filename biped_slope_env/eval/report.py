@@ -1,27 +1,13 @@
-"""What a job writes beside its numbers: the command line, the versions, JSON-safe values, markdown."""
+"""What a job writes beside its numbers: JSON-safe values and markdown tables (the command line and the
+versions are :mod:`biped_slope_env.training.provenance`'s)."""
 
 from __future__ import annotations
 
 import math
-import platform
-import shlex
-import sys
 from collections.abc import Sequence
 from typing import Any
 
-import gymnasium as gym
-import mujoco
 import numpy as np
-
-import biped_slope_env
-
-
-def command_line(argv: Sequence[str] | None = None) -> str:
-    """The command as typed: ``biped-slope <job> ...`` or ``agents/<job>.py ...`` (from ``sys.argv``)."""
-    argv = list(sys.argv if argv is None else argv)
-    if argv and (argv[0].endswith(("biped_slope_env/cli.py", "-c")) or not argv[0].endswith(".py")):
-        argv[0] = "biped-slope"
-    return shlex.join(argv)
 
 
 def jsonable(x: Any) -> Any:
@@ -94,19 +80,3 @@ def markdown_table(summary: Sequence[dict[str, Any]], with_policy: bool = False)
         ]
         lines.append("| " + " | ".join(cells) + " |")
     return "\n".join(lines) + "\n"
-
-
-def versions() -> dict[str, str]:
-    """The releases a result depends on, written into every result's and model's ``meta``."""
-    import stable_baselines3
-    import torch
-
-    return {
-        "biped_slope_env": biped_slope_env.__version__,
-        "mujoco": mujoco.__version__,
-        "gymnasium": gym.__version__,
-        "numpy": np.__version__,
-        "stable_baselines3": stable_baselines3.__version__,
-        "torch": torch.__version__,
-        "python": platform.python_version(),
-    }

@@ -31,8 +31,9 @@ import numpy as np
 import psutil
 
 from biped_slope_env.model import constants as C
-from biped_slope_env.policies.cop_walking import VECTORIZE_FROM, CoPWalkingPolicy
+from biped_slope_env.policies.cop_walking import VECTORIZE_FROM
 from biped_slope_env.training.config import load_config
+from biped_slope_env.training.policies import make_policy
 from biped_slope_env.training.ppo import activation, build_model, make_vec_env
 from biped_slope_env.vector.engine import BipedSlopeVecEnv, usable_cores
 
@@ -337,7 +338,7 @@ def measure_vector(
         zero = np.zeros((n_envs, *venv.action_space.shape), dtype=venv.action_space.dtype)
         starts = np.ones(n_envs, dtype=bool)
         if batched_cop:
-            policy = CoPWalkingPolicy(venv)
+            policy = make_policy("cop", venv)
         models, datas = venv.get_attr("model"), venv.get_attr("data")
         frame_skip = int(venv.get_attr("frame_skip")[0])
         spec = int(mujoco.mjtState.mjSTATE_INTEGRATION)
@@ -402,7 +403,7 @@ def measure_cop_predict(sizes: tuple[int, ...] = COP_BATCH_SIZES, steps: int = 2
     WalkingGait per row, on the observations of 8 walking robots (repeated to ``n`` rows)."""
     envs = [gym.make("BipedSlope-v0") for _ in range(8)]
     obs = np.stack([e.reset(seed=SEED + i)[0] for i, e in enumerate(envs)])
-    policy, starts, trajectory = CoPWalkingPolicy(envs[0]), np.ones(8, dtype=bool), []
+    policy, starts, trajectory = make_policy("cop", envs[0]), np.ones(8, dtype=bool), []
     for _ in range(steps):
         trajectory.append(obs.copy())
         action, _ = policy.predict(obs, episode_start=starts)
@@ -416,7 +417,7 @@ def measure_cop_predict(sizes: tuple[int, ...] = COP_BATCH_SIZES, steps: int = 2
         rows = np.concatenate([np.array(trajectory)] * math.ceil(n / 8), axis=1)[:, :n]
         us = {}
         for name, vectorize_from in (("vectorised", 2), ("per_row", n + 1)):
-            pi = CoPWalkingPolicy(envs[0], vectorize_from=vectorize_from)
+            pi = make_policy("cop", envs[0], vectorize_from=vectorize_from)
             t0 = time.perf_counter()
             for o in rows:
                 pi.predict(o)

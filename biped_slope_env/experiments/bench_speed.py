@@ -47,10 +47,10 @@ import tyro
 
 from biped_slope_env.eval import options as opt
 from biped_slope_env.eval import speed
-from biped_slope_env.eval.report import command_line, versions
 from biped_slope_env.eval.speed_report import to_markdown
-from biped_slope_env.policies import CoPWalkingPolicy, HoldPolicy
 from biped_slope_env.training.config import load_config
+from biped_slope_env.training.policies import make_policy
+from biped_slope_env.training.provenance import command_line, versions
 
 START_METHODS = ("fork", "forkserver", "spawn")
 RAMPS_KWARGS = {"terrain": "ramps", "slope_range_deg": (-10.0, 10.0)}
@@ -75,7 +75,7 @@ def _loops(seconds: float, config: str | Path) -> dict[str, Any]:
     env_id, walking = "BipedSlope-v0", "BipedSlope-v0, CoPWalkingPolicy (walking)"
 
     def cop(env):
-        return speed.policy_act(CoPWalkingPolicy(env))
+        return speed.policy_act(make_policy("cop", env))
 
     def residual() -> dict[str, Any]:  # an untrained SB3 policy of the config's architecture in the loop
         cfg = load_config(config)
@@ -84,7 +84,7 @@ def _loops(seconds: float, config: str | Path) -> dict[str, Any]:
         return speed.measure_env_loop(what, cfg["env_id"], act, seconds, **cfg["env_kwargs"])
 
     def hold(env):
-        return speed.policy_act(HoldPolicy(env))
+        return speed.policy_act(make_policy("hold", env))
 
     zero = functools.partial(speed.zero_act, dtype=np.float64)  # a float64 zero, as np.zeros(6) gives
     loop, maybe = speed.measure_env_loop, speed.or_not_available

@@ -67,7 +67,7 @@ from biped_slope_env.eval import robustness as rb
 from biped_slope_env.eval.checks import check_angles, check_backend, check_run_args
 from biped_slope_env.eval.metrics import DEFINITIONS, default_success_distance
 from biped_slope_env.eval.outputs import output_folder
-from biped_slope_env.eval.report import command_line, markdown_table, versions
+from biped_slope_env.eval.report import markdown_table
 from biped_slope_env.eval.runner import run_tasks
 from biped_slope_env.eval.stats import (
     across_seeds,
@@ -84,6 +84,7 @@ from biped_slope_env.training.policies import (  # noqa: F401  (KNOWN, resolve_p
     available_policies,
     resolve_policies,
 )
+from biped_slope_env.training.provenance import command_line, versions
 
 
 @dataclass(frozen=True)

@@ -56,11 +56,12 @@ from biped_slope_env.eval.checks import (
     check_run_args,
 )
 from biped_slope_env.eval.metrics import DEFINITIONS, default_success_distance
-from biped_slope_env.eval.report import command_line, markdown_table, versions
+from biped_slope_env.eval.report import markdown_table
 from biped_slope_env.eval.runner import run_tasks
 from biped_slope_env.eval.stats import summarize
 from biped_slope_env.model.motor import DEFAULT_DRIVE, SUPPLY_VOLTAGE, Drive
 from biped_slope_env.policies.registry import NAMED_POLICIES
+from biped_slope_env.training.provenance import command_line, versions
 
 __all__ = ["evaluate"]
 

@@ -37,10 +37,10 @@ from biped_slope_env.errors import UsageError
 from biped_slope_env.eval import options as opt
 from biped_slope_env.eval.distributed import parallel_map
 from biped_slope_env.eval.outputs import output_folder
-from biped_slope_env.eval.report import command_line, versions
 from biped_slope_env.eval.runner import EPISODE_BATCH, NO_TIME_LIMIT, run_episodes
 from biped_slope_env.model import motor
-from biped_slope_env.policies.cop_walking import CoPWalkingPolicy
+from biped_slope_env.training.policies import make_policy
+from biped_slope_env.training.provenance import command_line, versions
 
 # The benchmark's quick grid (experiments/benchmark.py): slopes along at cross 0, then cross slopes.
 GRID = [(s, 0.0) for s in (-15.0, -10.0, -5.0, 0.0, 5.0, 10.0, 15.0)] + [(0.0, -10.0), (0.0, 10.0)]
@@ -83,7 +83,7 @@ def walk(
     n = min(EPISODE_BATCH, len(jobs))
     envs = [gym.make("BipedSlope-v0", max_episode_steps=NO_TIME_LIMIT) for _ in range(n)]
     try:
-        policy = CoPWalkingPolicy(envs[0], gait=cfg)
+        policy = make_policy("cop", envs[0], gait=cfg)
         steps = int(round(seconds / envs[0].unwrapped.dt))
         recs = run_episodes(envs, policy, [(s, c, k, None) for s, c, k in jobs], steps, 0.01 * seconds)
     finally:

@@ -31,8 +31,8 @@ from biped_slope_env.eval import options as opt
 from biped_slope_env.eval.checks import check_backend
 from biped_slope_env.eval.hard import FULL, QUICK, markdown, run_section
 from biped_slope_env.eval.outputs import output_folder
-from biped_slope_env.eval.report import command_line, versions
 from biped_slope_env.training.policies import available_policies
+from biped_slope_env.training.provenance import command_line, versions
 
 DEFAULT_POLICIES = "cop,cop_fast,residual,residual_rand,fast"
 

@@ -18,8 +18,8 @@ import numpy as np
 import tyro
 
 from biped_slope_env.model import constants as C
-from biped_slope_env.policies import HoldPolicy
 from biped_slope_env.sim.accessors import BipedIndex
+from biped_slope_env.training.policies import make_policy
 
 
 def _contact_cop(model, data, idx) -> np.ndarray:
@@ -50,7 +50,7 @@ def model_report(json_path: Annotated[str | None, tyro.conf.arg(name="json")] = 
     fl, fr = g("foot_L_visual"), g("foot_R_visual")
     width = (data.geom_xpos[fl.id][1] + fl.size[1]) - (data.geom_xpos[fr.id][1] - fr.size[1])
 
-    pi = HoldPolicy()
+    pi = make_policy("hold")
     for k in range(200):
         data.ctrl[:] = pi.predict(data.sensordata[: C.OBS_SENSOR_DIM].copy(), episode_start=[k == 0])[0]
         mujoco.mj_step(model, data, nstep=10)

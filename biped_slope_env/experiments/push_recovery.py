@@ -25,8 +25,8 @@ from biped_slope_env.eval import options as opt
 from biped_slope_env.eval.checks import check_backend
 from biped_slope_env.eval.outputs import output_folder
 from biped_slope_env.eval.push import FULL, QUICK, markdown, run_protocol
-from biped_slope_env.eval.report import command_line, versions
 from biped_slope_env.training.policies import available_policies
+from biped_slope_env.training.provenance import command_line, versions
 
 Phase = Literal["double_support", "early_single", "late_single"]
 Direction = Literal["left", "right", "forward", "backward"]

@@ -20,9 +20,9 @@ from typing import Any
 from biped_slope_env.eval import options as opt
 from biped_slope_env.eval.checks import check_backend
 from biped_slope_env.eval.outputs import output_folder
-from biped_slope_env.eval.report import command_line, versions
 from biped_slope_env.eval.robustness import FULL, QUICK, markdown, run_table
 from biped_slope_env.training.policies import available_policies
+from biped_slope_env.training.provenance import command_line, versions
 
 
 def robustness(

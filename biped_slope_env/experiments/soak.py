@@ -44,9 +44,9 @@ import numpy as np
 from biped_slope_env.errors import UsageError
 from biped_slope_env.eval import options as opt
 from biped_slope_env.eval.checks import check_randomization
-from biped_slope_env.eval.report import command_line, versions
 from biped_slope_env.eval.runner import Episode, EpisodeHooks, run_episodes
 from biped_slope_env.training.policies import make_policy
+from biped_slope_env.training.provenance import command_line, versions
 
 POLICIES = ("random", "cop")
 MAX_EPISODE_STEPS = 2000

@@ -54,11 +54,11 @@ from biped_slope_env.errors import UsageError
 from biped_slope_env.eval import options as opt
 from biped_slope_env.eval.distributed import parallel_map, ray_address, wants_ray
 from biped_slope_env.eval.metrics import default_success_distance
-from biped_slope_env.eval.report import command_line
 from biped_slope_env.eval.runner import run_tasks
 from biped_slope_env.eval.stats import summarize
 from biped_slope_env.training.checkpoint import atomic_write_bytes, atomic_write_json, latest_checkpoint
 from biped_slope_env.training.config import ConfigError, load_config
+from biped_slope_env.training.provenance import command_line
 from biped_slope_env.training.run import train_ppo
 
 SWEEP_KEYS = {

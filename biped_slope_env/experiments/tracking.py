@@ -23,9 +23,9 @@ from biped_slope_env.errors import UsageError
 from biped_slope_env.eval import options as opt
 from biped_slope_env.eval.checks import check_angles, check_model_path, check_run_args
 from biped_slope_env.eval.outputs import output_folder
-from biped_slope_env.eval.report import command_line, versions
 from biped_slope_env.eval.runner import run_tasks
 from biped_slope_env.training.policies import make_policy
+from biped_slope_env.training.provenance import command_line, versions
 
 DEFAULT_SLOPES = (-10.0, -5.0, 0.0, 5.0, 10.0)
 DEFAULT_MULTIPLES = (1.0, 2.0)

@@ -35,7 +35,6 @@ from typing import Any
 
 import numpy as np
 
-from biped_slope_env.eval.report import versions
 from biped_slope_env.training.callbacks import CheckpointEvery, CurriculumSchedule, EpisodeLogger
 from biped_slope_env.training.checkpoint import (
     Checkpoint,
@@ -56,6 +55,7 @@ from biped_slope_env.training.config import (
     validate,
 )
 from biped_slope_env.training.ppo import build_model, make_vec_env, per_env_curriculum
+from biped_slope_env.training.provenance import versions
 from biped_slope_env.training.saved_policy import META_FILE, MODEL_FILE, VECNORMALIZE_FILE
 
 # Keys that may change when a run is resumed (the rest define the run and stay as they were).

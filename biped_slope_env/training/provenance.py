@@ -1,0 +1,39 @@
+"""What a training run, a saved model and every result record of how they were made: the command line as
+typed and the releases the numbers depend on."""
+
+from __future__ import annotations
+
+import platform
+import shlex
+import sys
+from collections.abc import Sequence
+
+import gymnasium as gym
+import mujoco
+import numpy as np
+
+import biped_slope_env
+
+
+def command_line(argv: Sequence[str] | None = None) -> str:
+    """The command as typed: ``biped-slope <job> ...`` or ``agents/<job>.py ...`` (from ``sys.argv``)."""
+    argv = list(sys.argv if argv is None else argv)
+    if argv and (argv[0].endswith(("biped_slope_env/cli.py", "-c")) or not argv[0].endswith(".py")):
+        argv[0] = "biped-slope"
+    return shlex.join(argv)
+
+
+def versions() -> dict[str, str]:
+    """The releases a result depends on, written into every result's and model's ``meta``."""
+    import stable_baselines3
+    import torch
+
+    return {
+        "biped_slope_env": biped_slope_env.__version__,
+        "mujoco": mujoco.__version__,
+        "gymnasium": gym.__version__,
+        "numpy": np.__version__,
+        "stable_baselines3": stable_baselines3.__version__,
+        "torch": torch.__version__,
+        "python": platform.python_version(),
+    }
