@@ -46,7 +46,7 @@ any geometry (``tests/control/test_control_five_link.py``).
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, fields
 
 import numpy as np
 
@@ -90,29 +90,10 @@ def gravity_in_slope_frame(
 
 
 @dataclass(frozen=True)
-class FrontalParams:
-    """The five-link model's parameters (Table 1 symbols, SI units), see ``RobotParams`` for each.
-
-    ``I_a`` and ``b`` are the joints' armature [kg m^2] and damping [N m s/rad] in ``theta`` order
-    (RA, RH, LH, LA); zero switches them off.
-    """
-
-    m_B: float
-    I_B: float
-    m_L: float
-    I_L: float
-    m_F: float
-    L: float
-    l: float
-    l_B: float
-    h_B: float
-    x_f: float
-    l_f: float
-    h_a: float
-    d_F: float
-    g: float
-    I_a: tuple[float, float, float, float] = (0.0, 0.0, 0.0, 0.0)
-    b: tuple[float, float, float, float] = (0.0, 0.0, 0.0, 0.0)
+class FrontalParams(RobotParams):
+    """The five-link model's parameters: a :class:`RobotParams` (Table 1 symbols, SI units) as the
+    frontal plane sees it (:meth:`RobotParams.frontal`), with the joints' motor terms in ``theta``
+    order (:attr:`I_a`, :attr:`b`)."""
 
     @classmethod
     def from_robot(
@@ -123,35 +104,22 @@ class FrontalParams:
         motor_damping: bool = True,
         leg_pitch: float = 0.0,
     ) -> FrontalParams:
-        """The frontal model of the MJCF robot.
-
-        ``leg_pitch`` [rad] is the legs' fore-aft swing (both legs by the same amount, as the hip
-        differential makes it): the frontal chain then sees legs shortened to ``L cos(leg_pitch)``.
-        """
-        p = p or robot_params()
-        if not (math.isfinite(leg_pitch) and abs(leg_pitch) < HALF_PI):
-            raise ValueError(f"leg_pitch must be a finite angle within (-pi/2, pi/2) rad, got {leg_pitch!r}")
-        c = math.cos(leg_pitch)
-        I_a = (p.armature_ankle_roll, p.armature_hip, p.armature_hip, p.armature_ankle_roll)
-        b = (p.damping_ankle_roll, p.damping_hip, p.damping_hip, p.damping_ankle_roll)
-        return cls(
-            m_B=p.m_B,
-            I_B=p.I_B,
-            m_L=p.m_L,
-            I_L=p.I_L,
-            m_F=p.m_F,
-            L=p.L * c,
-            l=p.l * c,
-            l_B=p.l_B,
-            h_B=p.h_B,
-            x_f=p.x_f,
-            l_f=p.l_f,
-            h_a=p.h_a,
-            d_F=p.d_F,
-            g=p.g,
-            I_a=I_a if motor_inertia else (0.0,) * 4,
-            b=b if motor_damping else (0.0,) * 4,
+        """The frontal model of the MJCF robot (:meth:`RobotParams.frontal`; zero armature/damping
+        switches the motor terms off)."""
+        fp = (p or robot_params()).frontal(
+            motor_inertia=motor_inertia, motor_damping=motor_damping, leg_pitch=leg_pitch
         )
+        return cls(**{f.name: getattr(fp, f.name) for f in fields(RobotParams)})
+
+    @property
+    def I_a(self) -> tuple[float, float, float, float]:
+        """The joints' armature [kg m^2], ``theta`` order (RA, RH, LH, LA)."""
+        return (self.armature_ankle_roll, self.armature_hip, self.armature_hip, self.armature_ankle_roll)
+
+    @property
+    def b(self) -> tuple[float, float, float, float]:
+        """The joints' damping [N m s/rad], ``theta`` order (RA, RH, LH, LA)."""
+        return (self.damping_ankle_roll, self.damping_hip, self.damping_hip, self.damping_ankle_roll)
 
     @property
     def m_links(self) -> float:

@@ -26,8 +26,12 @@ Phase changes never wait on a force threshold alone: SHIFT ends when the CoP has
 foot (held for ``dwell``) or a time-out; LAND ends at a sustained load share on the swing foot or a
 time-out; SWING and the references run on the clock.
 
-Pure Python on floats (no numpy in the per-step path, no mujoco, no gymnasium): :class:`WalkingGait`
-takes the 30 sensor values of one BipedSlope-v0 observation and returns six motor torques [N m].
+The laws of the phases (:func:`double_support`, :func:`single_support`, :func:`height_reference`) and
+the phase entries (:func:`start_shift`, :func:`start_single`) are functions written once for one robot
+on floats and for n robots on arrays (:class:`~biped_slope_env.control.law.MathOps`). :class:`WalkingGait`
+runs them on floats (pure Python: no numpy in the per-step path, no mujoco, no gymnasium): it takes the 30
+sensor values of one BipedSlope-v0 observation and returns six motor torques [N m];
+:class:`~biped_slope_env.control.gait_batch.WalkingGaitBatch` runs them on the rows of an array.
 
 Symbols (the frontal ones as in :mod:`biped_slope_env.control.law`):
 
@@ -46,12 +50,14 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field, fields
+from operator import itemgetter
 
 from biped_slope_env.control.law import (
+    FLOAT_MATH,
     CoPGains,
+    MathOps,
     cop_lateral,
     dphi_of_dtheta,
-    gravity_term,
     jacobian,
     joint_torques,
     motor_torques_frontal,
@@ -261,35 +267,383 @@ class WalkingGains:
                 raise ValueError(f"WalkingGains.{f.name} must be a {kind.__name__}, got {type(v).__name__}")
 
 
-def min_jerk(x: float) -> tuple[float, float, float]:
+@dataclass(frozen=True)
+class GaitConstants:
+    """The robot's constants in the gait's laws, from its parameters and the gains (computed once).
+
+    - ``c_sway``, ``c_roll_L``, ``c_roll_R``: eq. (4) for this robot, the motor torques per unit
+      ``tau_phi`` (the Jacobian (B.11) of the parallel legs is constant);
+    - ``k_P`` [m]: the static lateral CoP of a double-support sway ``phi``, ``P = k_P sin(phi)``
+      (``y_G`` of eq. (B.3));
+    - ``z_com`` [m]: the height of the whole CoM above the soles (the ZMP terms of the feedforwards);
+    - ``c_gravity`` [N m]: ``-(m_B + 2 m_L) g 2 rho``, the constant factor of ``G`` of eq. (5);
+    - ``b_phi`` [N m s/rad]: the drives' damping along ``phi`` (``J = +-1``);
+    - ``m_lean`` [kg m]: the sum of ``m`` times (ankle to CoM) of the leaning parts;
+    - ``A``, ``B`` [kg m]: the fore-aft CoM offset from the stance ankle in single support is
+      ``(A sin psi_s - B sin psi_w + m_B h_B sin theta) / M``;
+    - ``M`` [kg], ``g`` [m/s^2], ``weight`` [N], ``mBhB`` = ``m_B h_B`` [kg m];
+    - ``c_roll_hip`` [kg m]: the torso's and the swing leg's mass moment about the stance hip;
+    - ``lim_frontal``, ``lim_single``, ``lim_sagittal`` [m s]: the anti-windup bounds of the three CoP
+      integrals, ``|K_CoP tau_CoP| <= tau_cop_limit``.
+    """
+
+    c_sway: float
+    c_roll_L: float
+    c_roll_R: float
+    k_P: float
+    z_com: float
+    c_gravity: float
+    b_phi: float
+    m_lean: float
+    A: float
+    B: float
+    M: float
+    g: float
+    weight: float
+    mBhB: float
+    c_roll_hip: float
+    lim_frontal: float
+    lim_single: float
+    lim_sagittal: float
+
+    @classmethod
+    def of(cls, p: RobotParams, gains: WalkingGains) -> GaitConstants:
+        J = jacobian(theta_from_encoders(0.0, 0.0, 0.0), p)
+        c_sway, c_roll_L, c_roll_R = motor_torques_frontal(joint_torques(J, 1.0))  # Eq. (4)
+        M = p.total_mass
+        lim_frontal, lim_single, lim_sagittal = (
+            c.tau_cop_limit / c.K_cop if c.K_cop > 0 else 0.0
+            for c in (gains.frontal, gains.frontal_single, gains.sagittal)
+        )
+        return cls(
+            c_sway=c_sway,
+            c_roll_L=c_roll_L,
+            c_roll_R=c_roll_R,
+            k_P=2.0 * rho(p) * (p.m_B + 2.0 * p.m_L) / M,
+            z_com=(p.m_B * (p.L + p.h_a + p.h_B) + 2.0 * p.m_L * (p.l + p.h_a) + p.m_F * p.h_a) / M,
+            c_gravity=-(p.m_B + 2.0 * p.m_L) * p.g * 2.0 * rho(p),
+            b_phi=gains.b_hip + 2.0 * gains.b_ankle_roll,
+            m_lean=p.m_B * p.L + 2.0 * p.m_L * p.l,
+            A=p.m_L * p.l + (p.m_B + p.m_L + p.m_F) * p.L,
+            B=p.m_L * (p.L - p.l) + p.m_F * p.L,
+            M=M,
+            g=p.g,
+            weight=M * p.g,
+            mBhB=p.m_B * p.h_B,
+            c_roll_hip=(p.m_B + 2.0 * (p.m_L + p.m_F)) * p.l_B,
+            lim_frontal=lim_frontal,
+            lim_single=lim_single,
+            lim_sagittal=lim_sagittal,
+        )
+
+
+def gait_arguments(
+    dt: float, params: RobotParams, config: GaitConfig | None, gains: WalkingGains | None
+) -> tuple[float, RobotParams, GaitConfig, WalkingGains]:
+    """The checked arguments of a gait, ``(dt, params, config, gains)``, with the defaults filled in."""
+    if isinstance(dt, bool) or not isinstance(dt, int | float) or not (math.isfinite(dt) and dt > 0):
+        raise ValueError(f"dt must be a positive number of seconds, got {dt!r}")
+    if not isinstance(params, RobotParams):
+        raise ValueError(f"params must be a RobotParams, got {type(params).__name__}")
+    if config is not None and not isinstance(config, GaitConfig):
+        raise ValueError(f"config must be a GaitConfig, got {type(config).__name__}")
+    if gains is not None and not isinstance(gains, WalkingGains):
+        raise ValueError(f"gains must be a WalkingGains, got {type(gains).__name__}")
+    return float(dt), params, config or GaitConfig(), gains or WalkingGains()
+
+
+# --- the laws, once for floats (one robot) and arrays (n robots) ---------------------------------------
+# Each function takes the math of its operands (law.FLOAT_MATH or law.ARRAY_MATH) and, where it needs
+# the gait's state, the gait ``s``: a WalkingGait, or the rows of a WalkingGaitBatch (arrays of shape
+# (n,), observations ``o[i]`` of shape (n,), one entry per row). It reads and writes the attributes of
+# WalkingGait's state (``reset``) by their names, and ``s.cfg``, ``s.p``, ``s.gains``, ``s.const``,
+# ``s.dt`` and ``s.rate``.
+
+
+def min_jerk(x: float, m: MathOps = FLOAT_MATH) -> tuple[float, float, float]:
     """Minimum-jerk blend ``10 x^3 - 15 x^4 + 6 x^5`` on x in [0, 1] (clamped): value, d/dx, d2/dx2."""
-    if x <= 0.0:
-        return 0.0, 0.0, 0.0
-    if x >= 1.0:
-        return 1.0, 0.0, 0.0
+    if m.scalar:
+        if x <= 0.0:
+            return 0.0, 0.0, 0.0
+        if x >= 1.0:
+            return 1.0, 0.0, 0.0
+        inside = end = True
+    else:
+        inside = (x > 0.0) & (x < 1.0)  # the polynomial is evaluated everywhere, used inside
+        end = m.where(x >= 1.0, 1.0, 0.0)
     x2 = x * x
-    return (
+    y, dy, ddy = (
         x2 * x * (10.0 + x * (-15.0 + 6.0 * x)),
-        30.0 * x2 * (1.0 - x) ** 2,
+        30.0 * x2 * m.pow(1.0 - x, 2.0),
         60.0 * x * (1.0 - x) * (1.0 - 2.0 * x),
     )
+    if m.scalar:
+        return y, dy, ddy
+    return m.where(inside, y, end), m.where(inside, dy, 0.0), m.where(inside, ddy, 0.0)
 
 
-def _clamp(x: float, lim: float) -> float:
-    return lim if x > lim else -lim if x < -lim else x
-
-
-def _torso_roll(o) -> float:
-    """Torso roll from the vertical [rad] (IMU; positive: left side up), yaw-free like the pitch."""
+def torso_attitude(o, m: MathOps = FLOAT_MATH) -> tuple[float, float]:
+    """Torso roll (positive: left side up) and pitch (positive: leaning forward) from the vertical [rad],
+    from the IMU quaternion (w, x, y, z); yaw-free: they read the world's z axis in the torso frame,
+    the last row of the rotation matrix."""
     qw, qx, qy, qz = o[OBS_QUAT], o[OBS_QUAT + 1], o[OBS_QUAT + 2], o[OBS_QUAT + 3]
-    return math.atan2(2.0 * (qy * qz + qw * qx), 1.0 - 2.0 * (qx * qx + qy * qy))
+    zz = 1.0 - 2.0 * (qx * qx + qy * qy)
+    return m.atan2(2.0 * (qy * qz + qw * qx), zz), m.atan2(-2.0 * (qx * qz - qw * qy), zz)
 
 
-def _torso_pitch(o) -> float:
-    """Torso pitch from the vertical [rad] from the IMU quaternion (w, x, y, z); yaw-free: it reads the
-    world's z axis in the torso frame, the last row of the rotation matrix."""
-    qw, qx, qy, qz = o[OBS_QUAT], o[OBS_QUAT + 1], o[OBS_QUAT + 2], o[OBS_QUAT + 3]
-    return math.atan2(-2.0 * (qx * qz - qw * qy), 1.0 - 2.0 * (qx * qx + qy * qy))
+def left_ankle_ahead(o, p: RobotParams, m: MathOps = FLOAT_MATH) -> float:
+    """Fore-aft position of the left ankle from the ankle midpoint [m], by the ankle-pitch encoders."""
+    return 0.5 * p.L * (m.sin(o[OBS_AP_L]) - m.sin(o[OBS_AP_R]))
+
+
+def leg_height(p: RobotParams, k, ap_st, delta, m: MathOps = FLOAT_MATH) -> float:
+    """The legs' part of the swing sole's height above the stance sole's plane [m]."""
+    return p.L * (m.cos(ap_st) - m.cos(ap_st + 2.0 * k * delta))
+
+
+def height_reference(s, m: MathOps = FLOAT_MATH) -> tuple[float, float]:
+    """Swing-sole height reference [m] and its rate: the lift to the clearance, then the landing."""
+    cfg, rate = s.cfg, s.rate
+    land = s.phase == LAND
+    any_land = m.any(land)
+    if any_land:
+        t_phase, h_land0 = s.t_phase, s.h_land0
+        x = t_phase / cfg.t_land
+        y, dy, _ = min_jerk(x, m)
+        span = cfg.touch_height - h_land0
+        down = x < 1.0
+        # Not down yet after t_land: go on at the landing speed until the load cells feel the floor.
+        h_land = m.where(down, h_land0 + span * y, cfg.touch_height - cfg.land_speed * (t_phase - cfg.t_land))
+        dh_land = m.where(down, span * dy / cfg.t_land * rate, -cfg.land_speed * rate)
+        if m.all(land):
+            return h_land, dh_land
+    x, dx, _ = min_jerk(s.t_ss / cfg.t_lift, m)
+    h0 = s.h0
+    span = s.clearance - h0
+    h, dh = h0 + span * x, span * dx / cfg.t_lift * rate
+    if not any_land:
+        return h, dh
+    return m.where(land, h_land, h), m.where(land, dh_land, dh)
+
+
+# Observation items of the stance and the swing side: (a_st, ap_st, a_sw, ap_sw, da_st, da_sw, dap_sw,
+# and the stance foot's cells fo, fi, ro, ri), stance on the right foot and on the left.
+_STANCE_RIGHT = itemgetter(
+    OBS_AR_R, OBS_AP_R, OBS_AR_L, OBS_AP_L, OBS_VEL + OBS_AR_R, OBS_VEL + OBS_AR_L, OBS_VEL + OBS_AP_L,
+    *range(OBS_LOAD + 4, OBS_LOAD + 8),
+)  # fmt: skip
+_STANCE_LEFT = itemgetter(
+    OBS_AR_L, OBS_AP_L, OBS_AR_R, OBS_AP_R, OBS_VEL + OBS_AR_L, OBS_VEL + OBS_AR_R, OBS_VEL + OBS_AP_R,
+    *range(OBS_LOAD, OBS_LOAD + 4),
+)  # fmt: skip
+# The last double-support torques of (ankle pitch of the stance foot, of the swing foot, swing ankle roll).
+_LAST_RIGHT = itemgetter(OBS_AP_R, OBS_AP_L, OBS_AR_L)
+_LAST_LEFT = itemgetter(OBS_AP_L, OBS_AP_R, OBS_AR_R)
+# (ankle roll, ankle pitch) of the right foot, then of the left, from (stance roll, pitch, swing roll, pitch).
+_RIGHT_FIRST, _LEFT_FIRST = itemgetter(0, 1, 2, 3), itemgetter(2, 3, 0, 1)
+
+
+def double_support(s, o, P: float, F: float, m: MathOps = FLOAT_MATH) -> list[float]:
+    """The six motor torques [N m] of START and SHIFT; advances the frontal and fore-aft CoP integrals
+    and sets ``P_d``, ``X_d``, ``X`` and ``tau_ds``. ``P``: the lateral CoP (NaN without load), ``F``
+    the total load [N]."""
+    cfg, p, g, c = s.cfg, s.p, s.gains, s.const
+    sin, cos, asin, where, clamp = m.sin, m.cos, m.asin, m.where, m.clamp
+    dt, rate, k = s.dt, s.rate, s.k
+    shift = s.phase == SHIFT
+    x, dx, ddx = min_jerk(where(shift, s.t_phase / cfg.t_shift, 0.0), m)  # 0 in START
+    dx, ddx = dx / cfg.t_shift * rate, ddx / cfg.t_shift**2 * rate * rate
+    tau = [0.0] * 6
+
+    # Frontal: eqs. (2)-(4) with the gravity term and the integral (7)-(8) on the paper's P_d.
+    P_from = s.P_from
+    span = where(shift, k * s.sway_cop - P_from, 0.0)
+    s.P_d = P_d = P_from + span * x
+    dP, ddP = span * dx, span * ddx
+    sw = o[OBS_SWAY]
+    theta_f = (o[OBS_AR_R], HALF_PI - sw, HALF_PI + sw, -o[OBS_AR_L])  # law.theta_from_encoders
+    phi = phi_of_theta(theta_f)
+    dphi = dphi_of_dtheta(
+        (o[OBS_VEL + OBS_AR_R], -o[OBS_VEL + OBS_SWAY], o[OBS_VEL + OBS_SWAY], -o[OBS_VEL + OBS_AR_L])
+    )
+    # Not NaN: no integration without load (eq. (D.3) zero); eqs. (7)-(8).
+    tcf = s.tau_cop_frontal
+    s.tau_cop_frontal = tcf = where(P == P, clamp(tcf + (P_d - P) * dt, c.lim_frontal), tcf)
+    # phi_d of eq. (2) as a trajectory: the sway whose CoM path has the ZMP P_d
+    # (y_G - z_G y_G'' / g = P_d), with the drives' damping along it as a velocity feedforward.
+    # Both refer the legs to gravity: the IMU's roll r of the hip structure (parallel to the line
+    # between the ankles in double support) turns the legs' lean phi from the floor normal into
+    # phi + r from the vertical, so a cross slope needs no help from the integral.
+    r, theta = torso_attitude(o, m)
+    phi_d = asin(clamp((P_d + c.z_com * ddP / p.g) / c.k_P, 0.99))
+    dphi_d = dP / (c.k_P * cos(phi_d))
+    phi_d = phi_d - r
+    th0, th3 = theta_f[0] - r, theta_f[3] + r
+    G = c.c_gravity * cos(0.5 * (th0 + th3)) * sin(0.5 * (th3 - th0))  # law.gravity_term, Eq. (5)
+    tau_phi = tau_phi_law(phi - phi_d, dphi - dphi_d, tcf, G, g.frontal)  # Eq. (2)
+    tau_phi = tau_phi + c.b_phi * dphi_d
+    tau[OBS_SWAY] = c.c_sway * tau_phi  # Eq. (4)
+    tau[OBS_AR_L] = c.c_roll_L * tau_phi
+    tau[OBS_AR_R] = c.c_roll_R * tau_phi
+
+    # Sagittal: eq. (2) form on the legs' common pitch theta (the differential holds delta) with
+    # the fore-aft CoP of both feet; X_d moves from under the old stance ankle to the new one.
+    delta, dtheta = o[OBS_DIFF], o[OBS_GYRO + 1]
+    x_L = left_ankle_ahead(o, p, m)
+    X_from = s.X_from
+    span = where(shift, -k * x_L + s.cop_x - X_from, 0.0)  # the old stance ankle: -k x_L
+    s.X_d = X_d = X_from + span * x
+    dX, ddX = span * dx, span * ddx
+    loaded = F > 0.05 * c.weight
+    f0, f1, f2, f3, f4, f5, f6, f7 = o[OBS_LOAD : OBS_LOAD + 8]
+    l_x = p.l_x  # the cells sit +-l_x fore and aft of their ankle
+    X = (
+        (f0 + f1) * (x_L + l_x) + (f2 + f3) * (x_L - l_x) + (f4 + f5) * (l_x - x_L) - (f6 + f7) * (x_L + l_x)
+    ) / where(loaded, F, 1.0)
+    s.X = where(loaded, X, s.X)  # eqs. (7)-(8) on the fore-aft CoP:
+    tcs = s.tau_cop_sagittal
+    s.tau_cop_sagittal = tcs = where(loaded, clamp(tcs + (X_d - X) * dt, c.lim_sagittal), tcs)
+    # The pitch that holds the CoM above the CoP path (its ZMP): x_G = k_X sin(theta) from the
+    # ankle midpoint, the feet's mass at the ankles.
+    k_X = (c.m_lean * cos(delta) + c.mBhB) / c.M
+    th_d = asin(clamp((X_d + c.z_com * ddX / p.g) / k_X, 0.9))
+    dth_d = dX / (k_X * cos(th_d))
+    G_th = -c.weight * k_X * sin(theta)  # dV/dtheta
+    tau_th = tau_phi_law(theta - th_d, dtheta - dth_d, tcs, G_th, g.sagittal)  # Eq. (2) form
+    tau[OBS_AP_L] = tau[OBS_AP_R] = -0.5 * tau_th  # minimum-norm split, as eq. (4)
+    gd = g.differential
+    tau[OBS_DIFF] = gd.K_p * (s.hold_delta - delta) - gd.K_d * o[OBS_VEL + OBS_DIFF]
+    s.tau_ds = tau
+    return tau
+
+
+def single_support(s, o, P: float, m: MathOps = FLOAT_MATH) -> list[float]:
+    """The six motor torques [N m] of LIFT, SWING and LAND; advances the stance foot's CoP integrals."""
+    cfg, p, g, c = s.cfg, s.p, s.gains, s.const
+    sin, cos, asin, where, clamp = m.sin, m.cos, m.asin, m.where, m.clamp
+    dt, rate, k = s.dt, s.rate, s.k
+    right = k > 0
+    delta, sw, ddelta, ds = o[OBS_DIFF], o[OBS_SWAY], o[OBS_VEL + OBS_DIFF], o[OBS_VEL + OBS_SWAY]
+    a_st, ap_st, a_sw, ap_sw, da_st, da_sw, dap_sw, fo, fi, ro, ri = m.pick(
+        right, o, _STANCE_RIGHT, _STANCE_LEFT
+    )
+    r, theta = torso_attitude(o, m)
+    dtheta = o[OBS_GYRO + 1]
+    handover = min_jerk(s.t_ss / cfg.t_lift, m)[0]  # 1 from t_lift on
+    handing = handover < 1.0
+    any_handing = m.any(handing)
+    last = s.tau_ds
+
+    # -- frontal, torso roll: the swing sole's height, with the gravity moment about the stance hip --
+    rho_u, drho_u = k * (-a_st - sw), k * (-da_st - ds)  # from the stance foot (the lift)
+    # From the vertical (the gravity terms): the IMU's roll r of the hip structure and the hip sway.
+    rho_uw = k * r
+    lam_o, dlam_o = k * (r + sw), k * (o[OBS_GYRO] + ds)
+    h_legs = leg_height(p, k, ap_st, delta, m)
+    h_ref, dh_ref = height_reference(s, m)
+    rho_ref = asin(clamp((h_ref - h_legs) / (2.0 * p.l_B), 0.9))
+    drho_ref = dh_ref / (2.0 * p.l_B * cos(rho_ref))
+    cr, sr = cos(rho_uw), sin(rho_uw)
+    dV_drho = c.g * (c.c_roll_hip * cr - c.mBhB * sr)
+    gr = g.torso_roll
+    tau_rho = gr.K_p * (rho_ref - rho_u) + gr.K_d * (drho_ref - drho_u) + dV_drho + g.b_hip * drho_ref
+    tau_s = -k * tau_rho  # the generalised force on rho_u is -k tau_s
+    if any_handing:  # bumpless: from the last double-support sway torque while the foot unloads
+        tau_s = where(handing, last[OBS_SWAY] + handover * (tau_s - last[OBS_SWAY]), tau_s)
+
+    # -- frontal, stance ankle roll: eq. (2) form on lambda_o with the lateral CoP --
+    tcs1 = s.tau_cop_single  # not NaN; eqs. (7)-(8), outward positive
+    s.tau_cop_single = tcs1 = where(P == P, clamp(tcs1 + k * (s.P_d - P) * dt, c.lim_single), tcs1)
+    # The lean that puts the whole CoM above P_d (outward offset u from the stance ankle), statically.
+    u_ref = (k * s.P_d - p.x_f) * c.M
+    sin_lam = (u_ref + c.c_roll_hip * cr - c.mBhB * sr) / c.m_lean
+    lam_d = asin(clamp(sin_lam, 0.99))
+    # dV/dlambda_o at fixed rho_u: the legs rotate, the parts above the stance hip translate.
+    dV_dlam = -c.g * sin(lam_o) * c.m_lean
+    tau_lam = tau_phi_law(lam_o - lam_d, dlam_o, tcs1, dV_dlam, g.frontal_single)  # Eq. (2) form
+    # The generalised force on lambda_o is k (tau_s - b_hip ds - tau_ar_st): the stance ankle also
+    # takes the sway's net torque (its drive damping included) off the stance leg.
+    tau_ar_st = tau_s - g.b_hip * ds - k * tau_lam
+
+    # -- sagittal, stance leg: eq. (2) form on psi_s with the fore-aft CoP of the stance foot --
+    psi_s, psi_w = theta + k * delta, theta - k * delta
+    dpsi_s = dtheta + k * ddelta
+    sin_th, sin_w = sin(theta), sin(psi_w)
+    # The stance pitch that keeps the CoM above the CoP reference while the swing leg moves,
+    # blended in from the posture at the end of double support.
+    psi_d = asin(clamp((s.cop_x * c.M + c.B * sin_w - c.mBhB * sin_th) / c.A, 0.9))
+    psi0 = s.psi0
+    psi_d = psi0 + (psi_d - psi0) * handover
+    F_st = fo + fi + ro + ri
+    loaded = F_st > 0.05 * c.weight
+    X = p.l_x * (fo + fi - ro - ri) / where(loaded, F_st, 1.0)  # eqs. (7)-(8) on the stance foot's CoP:
+    tcs = s.tau_cop_sagittal
+    s.tau_cop_sagittal = tcs = where(loaded, clamp(tcs + (s.cop_x - X) * dt, c.lim_sagittal), tcs)
+    torso = 0.5 * c.mBhB * sin_th
+    dV_dpsi_s = -c.g * (c.A * sin(psi_s) + torso)
+    dV_dpsi_w = c.g * (c.B * sin_w - torso)
+    tau_psi = tau_phi_law(psi_s - psi_d, dpsi_s, tcs, dV_dpsi_s, g.sagittal)  # Eq. (2) form
+
+    # -- sagittal, swing leg: the differential to the touchdown angle, with the swing leg's gravity --
+    x, dx, _ = min_jerk(where(s.phase == LIFT, 0.0, s.t_sw / cfg.t_swing), m)  # 0 in LIFT
+    dx = dx / cfg.t_swing * rate
+    delta0 = s.delta0
+    span = k * s.step_angle - delta0  # k = +1: the left foot swings forward, delta rises
+    d_ref, dd_ref = delta0 + span * x, span * dx
+    gd = g.differential
+    tau_d = gd.K_p * (d_ref - delta) + gd.K_d * (dd_ref - ddelta) - 2.0 * k * dV_dpsi_w + g.b_hip * dd_ref
+    # Generalised forces: on psi_s -tau_ap_st + k (tau_d - b_hip ddelta) / 2, the differential's net
+    # torque (its drive damping included); on psi_w the opposite of the second term.
+    tau_ap_st = 0.5 * k * (tau_d - g.b_hip * ddelta) - tau_psi
+
+    # -- swing foot parallel to the stance foot --
+    sp, sq = g.swing_ankle_pitch, g.swing_ankle_roll
+    tau_ap_sw = sp.K_p * (ap_st + psi_s - psi_w - ap_sw) - sp.K_d * dap_sw
+    tau_ar_sw = sq.K_p * (a_st - a_sw) + sq.K_d * (da_st - da_sw)
+
+    if any_handing:
+        # Bumpless hand-over from the last double-support torques while the swing foot unloads; the
+        # stance ankle roll acts at once (it carries the whole lateral balance when the foot lifts).
+        last_d = last[OBS_DIFF]
+        last_ap_st, last_ap_sw, last_ar_sw = m.pick(right, last, _LAST_RIGHT, _LAST_LEFT)
+        tau_d = where(handing, last_d + handover * (tau_d - last_d), tau_d)
+        tau_ap_st = where(handing, last_ap_st + handover * (tau_ap_st - last_ap_st), tau_ap_st)
+        tau_ap_sw = where(handing, last_ap_sw + handover * (tau_ap_sw - last_ap_sw), tau_ap_sw)
+        tau_ar_sw = where(handing, last_ar_sw + handover * (tau_ar_sw - last_ar_sw), tau_ar_sw)
+    tau = [0.0] * 6
+    tau[OBS_DIFF], tau[OBS_SWAY] = tau_d, tau_s
+    tau[OBS_AR_R], tau[OBS_AP_R], tau[OBS_AR_L], tau[OBS_AP_L] = m.pick(
+        right, (tau_ar_st, tau_ap_st, tau_ar_sw, tau_ap_sw), _RIGHT_FIRST, _LEFT_FIRST
+    )
+    return tau
+
+
+def start_shift(s, o, m: MathOps = FLOAT_MATH) -> None:
+    """Enter SHIFT: the CoP references start where they are, the double-support integrals at zero."""
+    s.phase, s.t_phase, s.dwell = SHIFT, 0.0, 0.0
+    s.P_from = s.P_d
+    # The fore-aft CoP reference starts under the old stance ankle (the other foot than the new
+    # stance foot), placed from the ankle midpoint by the ankle-pitch encoders.
+    x_L = left_ankle_ahead(o, s.p, m)
+    s.X_from = s.X_d = s.X = s.cop_x + s.k * x_L
+    s.tau_cop_frontal = 0.0
+    s.tau_cop_sagittal = 0.0
+    s.hold_delta = o[OBS_DIFF]
+
+
+def start_single(s, o, m: MathOps = FLOAT_MATH) -> None:
+    """Enter LIFT: the postures the single-support references start from; its integrals at zero."""
+    k, delta = s.k, o[OBS_DIFF]
+    a_st, ap_st = m.pick(k > 0, o, itemgetter(OBS_AR_R, OBS_AP_R), itemgetter(OBS_AR_L, OBS_AP_L))
+    s.phase, s.t_phase, s.dwell = LIFT, 0.0, 0.0
+    s.t_ss = 0.0
+    # The swing sole's height above the stance sole's plane: the legs' part and 2 l_B sin(rho_u).
+    s.h0 = leg_height(s.p, k, ap_st, delta, m) + 2.0 * s.p.l_B * m.sin(k * (-a_st - o[OBS_SWAY]))
+    s.psi0 = torso_attitude(o, m)[1] + k * delta
+    s.delta0 = delta
+    s.X_d = s.X = s.cop_x
+    s.tau_cop_single = 0.0
+    s.tau_cop_sagittal = 0.0
 
 
 class WalkingGait:
@@ -307,43 +661,8 @@ class WalkingGait:
         config: GaitConfig | None = None,
         gains: WalkingGains | None = None,
     ):
-        if isinstance(dt, bool) or not isinstance(dt, int | float) or not (math.isfinite(dt) and dt > 0):
-            raise ValueError(f"dt must be a positive number of seconds, got {dt!r}")
-        if not isinstance(params, RobotParams):
-            raise ValueError(f"params must be a RobotParams, got {type(params).__name__}")
-        if config is not None and not isinstance(config, GaitConfig):
-            raise ValueError(f"config must be a GaitConfig, got {type(config).__name__}")
-        if gains is not None and not isinstance(gains, WalkingGains):
-            raise ValueError(f"gains must be a WalkingGains, got {type(gains).__name__}")
-        self.dt = float(dt)
-        self.p = p = params
-        self.cfg = config or GaitConfig()
-        self.gains = gains or WalkingGains()
-        # Eq. (4) for this robot: the Jacobian (B.11) of the parallel legs is constant, so the
-        # generalised inverse maps tau_phi to the motor torques by fixed factors, computed once here.
-        J = jacobian(theta_from_encoders(0.0, 0.0, 0.0), p)
-        self._c_sway, self._c_roll_L, self._c_roll_R = motor_torques_frontal(joint_torques(J, 1.0))
-        M = p.total_mass
-        # Static lateral CoP of a double-support sway phi, P = k_P sin(phi) (y_G of eq. (B.3)).
-        self._k_P = 2.0 * rho(p) * (p.m_B + 2.0 * p.m_L) / M
-        # Height of the whole CoM above the soles (the ZMP terms of the feedforwards).
-        self._z_com = (p.m_B * (p.L + p.h_a + p.h_B) + 2.0 * p.m_L * (p.l + p.h_a) + p.m_F * p.h_a) / M
-        self._b_phi = self.gains.b_hip + 2.0 * self.gains.b_ankle_roll  # drive damping along phi (J = +-1)
-        self._m_lean = p.m_B * p.L + 2.0 * p.m_L * p.l  # sum of m * (ankle to CoM) of the leaning parts
-        # Fore-aft CoM offset from the stance ankle in single support: (A sin psi_s - B sin psi_w
-        # + m_B h_B sin theta) / M.
-        self._A = p.m_L * p.l + (p.m_B + p.m_L + p.m_F) * p.L
-        self._B = p.m_L * (p.L - p.l) + p.m_F * p.L
-        self._weight = M * p.g
-        # Constants of the per-step gravity terms (plain floats: the step runs on floats only).
-        self._M, self._g, self._mBhB = M, p.g, p.m_B * p.h_B
-        self._c_roll_hip = (p.m_B + 2.0 * (p.m_L + p.m_F)) * p.l_B  # torso and swing leg about the stance hip
-        # Anti-windup bounds of the three CoP integrals: |K_CoP tau_CoP| <= tau_cop_limit.
-        gn = self.gains
-        self._lim_frontal, self._lim_single, self._lim_sagittal = (
-            c.tau_cop_limit / c.K_cop if c.K_cop > 0 else 0.0
-            for c in (gn.frontal, gn.frontal_single, gn.sagittal)
-        )
+        self.dt, self.p, self.cfg, self.gains = gait_arguments(dt, params, config, gains)
+        self.const = GaitConstants.of(self.p, self.gains)
         self.reset()
 
     # --- state --------------------------------------------------------------------------------------
@@ -363,11 +682,11 @@ class WalkingGait:
         self.tau_cop_frontal = 0.0  # eq. (7), double support
         self.tau_cop_single = 0.0  # eq. (7) on the stance ankle roll
         self.tau_cop_sagittal = 0.0  # the fore-aft counterpart
-        self._dwell = 0.0
-        self._hold_delta: float | None = None  # differential angle held in double support
-        self._psi0 = self._delta0 = 0.0  # stance pitch and differential at the start of single support
-        self._h0 = self._h_land0 = 0.0  # swing-sole height reference at the start of LIFT and of LAND
-        self._tau_ds = [0.0] * 6  # the last double-support torques (start of the LIFT hand-over)
+        self.dwell = 0.0  # how long the condition that ends the phase has held [s]
+        self.hold_delta: float | None = None  # differential angle held in double support
+        self.psi0 = self.delta0 = 0.0  # stance pitch and differential at the start of single support
+        self.h0 = self.h_land0 = 0.0  # swing-sole height reference at the start of LIFT and of LAND
+        self.tau_ds = [0.0] * 6  # the last double-support torques (start of the LIFT hand-over)
         # Modulation (modulate()): the clock rate, and the geometry in force (the config's until the
         # first phase entry) and the values to latch at the next one.
         cfg = self.cfg
@@ -434,12 +753,12 @@ class WalkingGait:
     def _enter(self, phase: int) -> None:
         self.phase = phase
         self.t_phase = 0.0
-        self._dwell = 0.0
+        self.dwell = 0.0
 
     def _held(self, cond: bool) -> bool:
         """True once ``cond`` has held for ``dwell`` seconds without interruption (hysteresis)."""
-        self._dwell = self._dwell + self.dt if cond else 0.0
-        return self._dwell >= self.cfg.dwell - 1e-12
+        self.dwell = self.dwell + self.dt if cond else 0.0
+        return self.dwell >= self.cfg.dwell - 1e-12
 
     # --- the control step ---------------------------------------------------------------------------
     def update(self, o) -> list[float]:
@@ -449,10 +768,9 @@ class WalkingGait:
         F_L = f0 + f1 + f2 + f3
         F = F_L + f4 + f5 + f6 + f7
         P = cop_lateral(f4 + f6, f5 + f7, f1 + f3, f0 + f2, self.p)  # Eq. (D.2): F_RO, F_RI, F_LI, F_LO
-        if self._hold_delta is None:
-            self._hold_delta = o[OBS_DIFF]
-        dt = self.dt
-        dt_clock = dt * self.rate  # the gait's clock (modulate()); the integrators run on real time
+        if self.hold_delta is None:
+            self.hold_delta = o[OBS_DIFF]
+        dt_clock = self.dt * self.rate  # the gait's clock (modulate()); the integrators run on real time
         self.t += dt_clock
         self.t_phase += dt_clock
         self.t_ss += dt_clock
@@ -476,7 +794,7 @@ class WalkingGait:
                     self.t_sw = 0.0
             elif phase == SWING:
                 if self.t_sw >= cfg.land_start * cfg.t_swing:
-                    self._h_land0 = self._height_reference()[0]
+                    self.h_land0 = height_reference(self)[0]
                     self._enter(LAND)
             elif phase == LAND:
                 ok = F > 0.0 and F_sw > cfg.touchdown_share * F
@@ -485,238 +803,15 @@ class WalkingGait:
                     self.k = -self.k
                     self._start_shift(o)
         if self.phase in (START, SHIFT):
-            return self._double_support(o, P, F)
-        return self._single_support(o, P)
+            return double_support(self, o, P, F)
+        return single_support(self, o, P)
 
-    # --- double support -------------------------------------------------------------------------------
-    def _double_support(self, o, P: float, F: float) -> list[float]:
-        cfg, p, g = self.cfg, self.p, self.gains
-        dt = self.dt
-        x = dx = ddx = 0.0
-        if self.phase == SHIFT:
-            x, dx, ddx = min_jerk(self.t_phase / cfg.t_shift)
-            dx, ddx = dx / cfg.t_shift * self.rate, ddx / cfg.t_shift**2 * self.rate * self.rate
-        tau = [0.0] * 6
-
-        # Frontal: eqs. (2)-(4) with the gravity term and the integral (7)-(8) on the paper's P_d.
-        span = self.k * self.sway_cop - self.P_from if self.phase == SHIFT else 0.0
-        self.P_d = self.P_from + span * x
-        dP, ddP = span * dx, span * ddx
-        s = o[OBS_SWAY]
-        theta_f = (o[OBS_AR_R], HALF_PI - s, HALF_PI + s, -o[OBS_AR_L])  # law.theta_from_encoders, as floats
-        phi = phi_of_theta(theta_f)
-        dphi = dphi_of_dtheta(
-            (o[OBS_VEL + OBS_AR_R], -o[OBS_VEL + OBS_SWAY], o[OBS_VEL + OBS_SWAY], -o[OBS_VEL + OBS_AR_L])
-        )
-        gf = g.frontal
-        if P == P:  # not NaN: no integration without load (eq. (D.3) zero); eqs. (7)-(8)
-            self.tau_cop_frontal = _clamp(self.tau_cop_frontal + (self.P_d - P) * dt, self._lim_frontal)
-        # phi_d of eq. (2) as a trajectory: the sway whose CoM path has the ZMP P_d
-        # (y_G - z_G y_G'' / g = P_d), with the drives' damping along it as a velocity feedforward.
-        # Both refer the legs to gravity: the IMU's roll r of the hip structure (parallel to the line
-        # between the ankles in double support) turns the legs' lean phi from the floor normal into
-        # phi + r from the vertical, so a cross slope needs no help from the integral.
-        r = _torso_roll(o)
-        phi_d = math.asin(_clamp((self.P_d + self._z_com * ddP / p.g) / self._k_P, 0.99))
-        dphi_d = dP / (self._k_P * math.cos(phi_d))
-        phi_d -= r
-        G = gravity_term((theta_f[0] - r, theta_f[1], theta_f[2], theta_f[3] + r), p)
-        tau_phi = tau_phi_law(phi - phi_d, dphi - dphi_d, self.tau_cop_frontal, G, gf)  # Eq. (2)
-        tau_phi += self._b_phi * dphi_d
-        tau[OBS_SWAY] = self._c_sway * tau_phi  # Eq. (4)
-        tau[OBS_AR_L] = self._c_roll_L * tau_phi
-        tau[OBS_AR_R] = self._c_roll_R * tau_phi
-
-        # Sagittal: eq. (2) form on the legs' common pitch theta (the differential holds delta) with
-        # the fore-aft CoP of both feet; X_d moves from under the old stance ankle to the new one.
-        delta = o[OBS_DIFF]
-        theta, dtheta = _torso_pitch(o), o[OBS_GYRO + 1]
-        x_L = 0.5 * p.L * (math.sin(o[OBS_AP_L]) - math.sin(o[OBS_AP_R]))  # left ankle ahead of the midpoint
-        span = (x_L if self.k < 0 else -x_L) + self.cop_x - self.X_from if self.phase == SHIFT else 0.0
-        self.X_d = X_d = self.X_from + span * x
-        dX, ddX = span * dx, span * ddx
-        gs = g.sagittal
-        if F > 0.05 * self._weight:
-            f0, f1, f2, f3, f4, f5, f6, f7 = o[OBS_LOAD : OBS_LOAD + 8]
-            l_x = p.l_x  # the cells sit +-l_x fore and aft of their ankle
-            X = (
-                (f0 + f1) * (x_L + l_x)
-                + (f2 + f3) * (x_L - l_x)
-                + (f4 + f5) * (l_x - x_L)
-                - (f6 + f7) * (x_L + l_x)
-            ) / F
-            self.X = X  # eqs. (7)-(8) on the fore-aft CoP:
-            self.tau_cop_sagittal = _clamp(self.tau_cop_sagittal + (X_d - X) * dt, self._lim_sagittal)
-        # The pitch that holds the CoM above the CoP path (its ZMP): x_G = k_X sin(theta) from the
-        # ankle midpoint, the feet's mass at the ankles.
-        k_X = (self._m_lean * math.cos(delta) + self._mBhB) / self._M
-        th_d = math.asin(_clamp((X_d + self._z_com * ddX / p.g) / k_X, 0.9))
-        dth_d = dX / (k_X * math.cos(th_d))
-        G_th = -self._weight * k_X * math.sin(theta)  # dV/dtheta
-        tau_th = tau_phi_law(theta - th_d, dtheta - dth_d, self.tau_cop_sagittal, G_th, gs)  # Eq. (2) form
-        tau[OBS_AP_L] = tau[OBS_AP_R] = -0.5 * tau_th  # minimum-norm split, as eq. (4)
-        gd = g.differential
-        tau[OBS_DIFF] = gd.K_p * (self._hold_delta - delta) - gd.K_d * o[OBS_VEL + OBS_DIFF]
-        self._tau_ds = tau
-        return tau
-
-    # --- single support -------------------------------------------------------------------------------
-    def _height_reference(self) -> tuple[float, float]:
-        """Swing-sole height reference [m] and its rate: the lift to the clearance, then the landing."""
-        cfg = self.cfg
-        if self.phase != LAND:
-            x, dx, _ = min_jerk(self.t_ss / cfg.t_lift)
-            span = self.clearance - self._h0
-            return self._h0 + span * x, span * dx / cfg.t_lift * self.rate
-        x = self.t_phase / cfg.t_land
-        if x < 1.0:
-            y, dy, _ = min_jerk(x)
-            span = cfg.touch_height - self._h_land0
-            return self._h_land0 + span * y, span * dy / cfg.t_land * self.rate
-        # Not down yet: go on at the landing speed until the load cells feel the floor.
-        return cfg.touch_height - cfg.land_speed * (self.t_phase - cfg.t_land), -cfg.land_speed * self.rate
-
-    def _swing_sole_height(self, ap_st: float, delta: float, rho_u: float) -> tuple[float, float]:
-        """(height of the swing sole above the stance sole's plane [m], the legs' part of it)."""
-        p = self.p
-        h_legs = p.L * (math.cos(ap_st) - math.cos(ap_st + 2.0 * self.k * delta))
-        return h_legs + 2.0 * p.l_B * math.sin(rho_u), h_legs
-
-    def _single_support(self, o, P: float) -> list[float]:
-        cfg, p, g = self.cfg, self.p, self.gains
-        dt = self.dt
-        k = self.k
-        delta, s, ddelta, ds = o[OBS_DIFF], o[OBS_SWAY], o[OBS_VEL + OBS_DIFF], o[OBS_VEL + OBS_SWAY]
-        if k > 0:
-            a_st, ap_st, a_sw, ap_sw = o[OBS_AR_R], o[OBS_AP_R], o[OBS_AR_L], o[OBS_AP_L]
-            da_st, da_sw, dap_sw = o[OBS_VEL + OBS_AR_R], o[OBS_VEL + OBS_AR_L], o[OBS_VEL + OBS_AP_L]
-            fo, fi, ro, ri = o[OBS_LOAD + 4 : OBS_LOAD + 8]
-        else:
-            a_st, ap_st, a_sw, ap_sw = o[OBS_AR_L], o[OBS_AP_L], o[OBS_AR_R], o[OBS_AP_R]
-            da_st, da_sw, dap_sw = o[OBS_VEL + OBS_AR_L], o[OBS_VEL + OBS_AR_R], o[OBS_VEL + OBS_AP_R]
-            fo, fi, ro, ri = o[OBS_LOAD : OBS_LOAD + 4]
-        theta, dtheta = _torso_pitch(o), o[OBS_GYRO + 1]
-        handover = min_jerk(self.t_ss / cfg.t_lift)[0] if self.t_ss < cfg.t_lift else 1.0
-
-        # -- frontal, torso roll: the swing sole's height, with the gravity moment about the stance hip --
-        rho_u, drho_u = k * (-a_st - s), k * (-da_st - ds)  # from the stance foot (the lift)
-        # From the vertical (the gravity terms): the IMU's roll of the hip structure and the hip sway.
-        r = _torso_roll(o)
-        rho_uw = k * r
-        lam_o, dlam_o = k * (r + s), k * (o[OBS_GYRO] + ds)
-        h_legs = p.L * (math.cos(ap_st) - math.cos(ap_st + 2.0 * k * delta))  # the legs' part of the height
-        h_ref, dh_ref = self._height_reference()
-        rho_ref = math.asin(_clamp((h_ref - h_legs) / (2.0 * p.l_B), 0.9))
-        drho_ref = dh_ref / (2.0 * p.l_B * math.cos(rho_ref))
-        cr, sr = math.cos(rho_uw), math.sin(rho_uw)
-        dV_drho = self._g * (self._c_roll_hip * cr - self._mBhB * sr)
-        gr = g.torso_roll
-        tau_rho = gr.K_p * (rho_ref - rho_u) + gr.K_d * (drho_ref - drho_u) + dV_drho + g.b_hip * drho_ref
-        tau_s = -k * tau_rho  # the generalised force on rho_u is -k tau_s
-        if handover < 1.0:  # bumpless: from the last double-support sway torque while the foot unloads
-            tau_s = self._tau_ds[OBS_SWAY] + handover * (tau_s - self._tau_ds[OBS_SWAY])
-
-        # -- frontal, stance ankle roll: eq. (2) form on lambda_o with the lateral CoP --
-        gl = g.frontal_single
-        if P == P:  # not NaN; eqs. (7)-(8), outward positive
-            self.tau_cop_single = _clamp(self.tau_cop_single + k * (self.P_d - P) * dt, self._lim_single)
-        # The lean that puts the whole CoM above P_d (outward offset u from the stance ankle), statically.
-        u_ref = (k * self.P_d - p.x_f) * self._M
-        sin_lam = (u_ref + self._c_roll_hip * cr - self._mBhB * sr) / self._m_lean
-        lam_d = math.asin(_clamp(sin_lam, 0.99))
-        # dV/dlambda_o at fixed rho_u: the legs rotate, the parts above the stance hip translate.
-        dV_dlam = -self._g * math.sin(lam_o) * self._m_lean
-        tau_lam = tau_phi_law(lam_o - lam_d, dlam_o, self.tau_cop_single, dV_dlam, gl)  # Eq. (2) form
-        # The generalised force on lambda_o is k (tau_s - b_hip ds - tau_ar_st): the stance ankle also
-        # takes the sway's net torque (its drive damping included) off the stance leg.
-        tau_ar_st = tau_s - g.b_hip * ds - k * tau_lam
-
-        # -- sagittal, stance leg: eq. (2) form on psi_s with the fore-aft CoP of the stance foot --
-        psi_s, psi_w = theta + k * delta, theta - k * delta
-        dpsi_s = dtheta + k * ddelta
-        sin_th = math.sin(theta)
-        # The stance pitch that keeps the CoM above the CoP reference while the swing leg moves,
-        # blended in from the posture at the end of double support.
-        psi_d = math.asin(
-            _clamp((self.cop_x * self._M + self._B * math.sin(psi_w) - self._mBhB * sin_th) / self._A, 0.9)
-        )
-        psi_d = self._psi0 + (psi_d - self._psi0) * handover
-        gs = g.sagittal
-        F_st = fo + fi + ro + ri
-        if F_st > 0.05 * self._weight:
-            X = p.l_x * (fo + fi - ro - ri) / F_st  # eqs. (7)-(8) on the stance foot's fore-aft CoP:
-            self.tau_cop_sagittal = _clamp(self.tau_cop_sagittal + (self.cop_x - X) * dt, self._lim_sagittal)
-        dV_dpsi_s = -self._g * (self._A * math.sin(psi_s) + 0.5 * self._mBhB * sin_th)
-        dV_dpsi_w = self._g * (self._B * math.sin(psi_w) - 0.5 * self._mBhB * sin_th)
-        tau_psi = tau_phi_law(psi_s - psi_d, dpsi_s, self.tau_cop_sagittal, dV_dpsi_s, gs)  # Eq. (2) form
-
-        # -- sagittal, swing leg: the differential to the touchdown angle, with the swing leg's gravity --
-        if self.phase == LIFT:
-            x = dx = 0.0
-        else:
-            x, dx, _ = min_jerk(self.t_sw / cfg.t_swing)
-            dx = dx / cfg.t_swing * self.rate
-        span = k * self.step_angle - self._delta0  # k = +1: the left foot swings forward, delta rises
-        d_ref, dd_ref = self._delta0 + span * x, span * dx
-        gd = g.differential
-        tau_d = gd.K_p * (d_ref - delta) + gd.K_d * (dd_ref - ddelta) - 2.0 * k * dV_dpsi_w + g.b_hip * dd_ref
-        # Generalised forces: on psi_s -tau_ap_st + k (tau_d - b_hip ddelta) / 2, the differential's net
-        # torque (its drive damping included); on psi_w the opposite of the second term.
-        tau_ap_st = 0.5 * k * (tau_d - g.b_hip * ddelta) - tau_psi
-
-        # -- swing foot parallel to the stance foot --
-        sp, sq = g.swing_ankle_pitch, g.swing_ankle_roll
-        tau_ap_sw = sp.K_p * (ap_st + psi_s - psi_w - ap_sw) - sp.K_d * dap_sw
-        tau_ar_sw = sq.K_p * (a_st - a_sw) + sq.K_d * (da_st - da_sw)
-
-        tau = [0.0] * 6
-        tau[OBS_DIFF], tau[OBS_SWAY] = tau_d, tau_s
-        if k > 0:
-            tau[OBS_AR_R], tau[OBS_AP_R], tau[OBS_AR_L], tau[OBS_AP_L] = (
-                tau_ar_st,
-                tau_ap_st,
-                tau_ar_sw,
-                tau_ap_sw,
-            )
-        else:
-            tau[OBS_AR_L], tau[OBS_AP_L], tau[OBS_AR_R], tau[OBS_AP_R] = (
-                tau_ar_st,
-                tau_ap_st,
-                tau_ar_sw,
-                tau_ap_sw,
-            )
-        if handover < 1.0:
-            # Bumpless hand-over from the last double-support torques while the swing foot unloads; the
-            # stance ankle roll acts at once (it carries the whole lateral balance when the foot lifts).
-            last = self._tau_ds
-            i_ar = OBS_AR_R if k > 0 else OBS_AR_L
-            for i in (OBS_DIFF, OBS_AP_L, OBS_AP_R, OBS_AR_L + OBS_AR_R - i_ar):
-                tau[i] = last[i] + handover * (tau[i] - last[i])
-        return tau
-
-    # --- phase entries ----------------------------------------------------------------------------------
+    # --- phase entries, with the geometry latched for the step (modulate()) --------------------------
     def _start_shift(self, o) -> None:
-        self._enter(SHIFT)
-        self.P_from = self.P_d
-        # The fore-aft CoP reference starts under the old stance ankle (the other foot than the new
-        # stance foot), placed from the ankle midpoint by the ankle-pitch encoders.
-        x_L = 0.5 * self.p.L * (math.sin(o[OBS_AP_L]) - math.sin(o[OBS_AP_R]))
-        self.sway_cop, self.cop_x = self._next["sway_cop"], self._next["cop_x"]  # latched for the step
-        self.X_from = self.X_d = self.X = self.cop_x + (x_L if self.k > 0 else -x_L)
-        self.tau_cop_frontal = 0.0
-        self.tau_cop_sagittal = 0.0
-        self._hold_delta = o[OBS_DIFF]
+        self.sway_cop, self.cop_x = self._next["sway_cop"], self._next["cop_x"]
+        start_shift(self, o)
 
     def _start_single(self, o) -> None:
-        k = self.k
-        a_st, ap_st = (o[OBS_AR_R], o[OBS_AP_R]) if k > 0 else (o[OBS_AR_L], o[OBS_AP_L])
-        self._enter(LIFT)
-        self.t_ss = 0.0
-        self._h0 = self._swing_sole_height(ap_st, o[OBS_DIFF], k * (-a_st - o[OBS_SWAY]))[0]
-        self._psi0 = _torso_pitch(o) + k * o[OBS_DIFF]
-        self._delta0 = o[OBS_DIFF]
         self.step_angle, self.clearance = self._next["step_angle"], self._next["clearance"]
         self.cop_x = self._next["cop_x"]
-        self.X_d = self.X = self.cop_x
-        self.tau_cop_single = 0.0
-        self.tau_cop_sagittal = 0.0
+        start_single(self, o)

@@ -23,13 +23,89 @@ and by virtual work the motor torques follow from the paper's joint torques ``ta
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass, field
+from typing import NamedTuple
 
 import numpy as np
 
 from biped_slope_env.model.params import RobotParams
 
 HALF_PI = 0.5 * math.pi
+
+
+# --- the elementary functions of the laws, on floats or on arrays ------------------------------------
+class MathOps(NamedTuple):
+    """The functions a law written once for one robot (floats) and for n robots (arrays of shape (n,))
+    calls besides the arithmetic operators, which work on both: :data:`FLOAT_MATH` and
+    :data:`ARRAY_MATH`. The two give the same result, bit for bit, for each entry.
+
+    ``pow(x, y)``: the C library's ``pow`` (Python's ``x ** y`` on floats); ``where(c, a, b)``: ``a``
+    where ``c`` holds, else ``b`` (both evaluated); ``clamp(x, lim)``: ``x`` limited to ``[-lim, lim]``;
+    ``any(c)``, ``all(c)``: whether ``c`` holds anywhere, everywhere; ``pick(c, seq, a, b)``: the items
+    ``a(seq)`` where ``c`` holds, else ``b(seq)`` (``a``, ``b``: :func:`operator.itemgetter` of several
+    items). ``scalar``: True for floats (a law may take a shortcut that only floats allow).
+    """
+
+    sin: Callable
+    cos: Callable
+    asin: Callable
+    atan2: Callable
+    pow: Callable
+    where: Callable
+    clamp: Callable
+    any: Callable
+    all: Callable
+    pick: Callable
+    scalar: bool
+
+
+def _where(c, a, b):
+    return a if c else b
+
+
+def _clamp(x: float, lim: float) -> float:
+    return lim if x > lim else -lim if x < -lim else x
+
+
+def _pick(c, seq, a, b) -> tuple:
+    return (a if c else b)(seq)
+
+
+FLOAT_MATH = MathOps(
+    math.sin, math.cos, math.asin, math.atan2, math.pow, _where, _clamp, bool, bool, _pick, True
+)
+"""The laws on floats: the functions of :mod:`math`, ``if`` for ``where``."""
+
+# Element by element through math: NumPy's arcsin (and, on some builds, sin and cos) and its x ** 2
+# (x * x) differ from the C library's in the last bit.
+_sin1, _cos1, _asin1 = (np.frompyfunc(f, 1, 1) for f in (math.sin, math.cos, math.asin))
+_atan21, _pow1 = np.frompyfunc(math.atan2, 2, 1), np.frompyfunc(math.pow, 2, 1)
+
+
+def _clamp_array(x: np.ndarray, lim: float) -> np.ndarray:
+    return np.where(x > lim, lim, np.where(x < -lim, -lim, x))
+
+
+def _pick_array(c: np.ndarray, seq, a, b) -> list[np.ndarray]:
+    return [np.where(c, u, v) for u, v in zip(a(seq), b(seq), strict=True)]
+
+
+ARRAY_MATH = MathOps(
+    lambda x: _sin1(x).astype(np.float64),
+    lambda x: _cos1(x).astype(np.float64),
+    lambda x: _asin1(x).astype(np.float64),
+    lambda y, x: _atan21(y, x).astype(np.float64),
+    lambda x, y: _pow1(x, y).astype(np.float64),
+    np.where,
+    _clamp_array,
+    lambda c: np.count_nonzero(c) > 0,
+    lambda c: np.count_nonzero(c) == c.size,
+    _pick_array,
+    False,
+)
+"""The laws on float64 arrays, entry by entry as :data:`FLOAT_MATH` on floats (the transcendental
+functions through :mod:`math`, element by element)."""
 
 
 # --- kinematics of the frontal five-link model (Appendix B) -----------------------------------------
@@ -65,7 +141,7 @@ def rho(p: RobotParams) -> float:
     return (p.m_B * p.L + 2.0 * p.m_L * p.l) / (2.0 * (p.m_B + 2.0 * p.m_L))
 
 
-def gravity_term(theta: np.ndarray, p: RobotParams) -> float:
+def gravity_term(theta: np.ndarray, p: RobotParams, m: MathOps = FLOAT_MATH) -> float:
     """``G(theta, g)`` of eq. (5) [N m]: the derivative along ``phi`` of the potential energy.
 
     With ``y_G`` of eq. (B.3) the potential is ``V = (m_B + 2 m_L) g y_G``; for the parallelogram
@@ -76,22 +152,22 @@ def gravity_term(theta: np.ndarray, p: RobotParams) -> float:
     phi = phi_of_theta(theta)
     half_sum = 0.5 * (theta[0] + theta[3])
     # Eq. (B.3) differentiated along phi at fixed (theta_RA + theta_LA).
-    return -(p.m_B + 2.0 * p.m_L) * p.g * 2.0 * rho(p) * math.cos(half_sum) * math.sin(phi)
+    return -(p.m_B + 2.0 * p.m_L) * p.g * 2.0 * rho(p) * m.cos(half_sum) * m.sin(phi)
 
 
 # --- CoP from the load cells (Appendix D) ------------------------------------------------------------
-def cop_lateral(F_RO: float, F_RI: float, F_LI: float, F_LO: float, p: RobotParams) -> float:
+def cop_lateral(
+    F_RO: float, F_RI: float, F_LI: float, F_LO: float, p: RobotParams, m: MathOps = FLOAT_MATH
+) -> float:
     """Eqs. (D.2)-(D.3): the lateral CoP [m] from the outer/inner vertical forces of each foot.
 
     Positive towards the right foot; ``x_f`` is half the ankle spacing, ``l_f`` the lateral distance from
     an ankle to a sole edge. NaN when the feet carry no load.
     """
     F_all = F_RO + F_RI + F_LI + F_LO  # Eq. (D.3)
-    if F_all <= 1e-9:
-        return math.nan
     return (  # Eq. (D.2)
         F_RO * (p.x_f + p.l_f) + F_RI * (p.x_f - p.l_f) - F_LI * (p.x_f - p.l_f) - F_LO * (p.x_f + p.l_f)
-    ) / F_all
+    ) / m.where(F_all <= 1e-9, math.nan, F_all)
 
 
 # --- the control law ----------------------------------------------------------------------------------
@@ -140,6 +216,10 @@ class CoPGains:
         for name in ("gravity_compensation", "sway_feedforward"):
             if not isinstance(getattr(self, name), bool):
                 raise ValueError(f"CoPGains.{name} must be True or False, got {getattr(self, name)!r}")
+
+
+FIG5_GAINS = CoPGains()
+"""The gains of the paper's Fig. 5 (CoPGains' defaults): K_d 0.0005, K_p 15, K_CoP 300."""
 
 
 def phi_of_cop(P: float, p: RobotParams) -> float:

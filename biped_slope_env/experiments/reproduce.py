@@ -41,7 +41,7 @@ import numpy as np
 
 from biped_slope_env.control.balance import CoPBalanceController
 from biped_slope_env.control.five_link import FiveLinkModel
-from biped_slope_env.control.law import CoPGains
+from biped_slope_env.control.law import FIG5_GAINS, CoPGains
 from biped_slope_env.control.stability import (
     closed_loop_matrix,
     is_stabilising,
@@ -53,7 +53,6 @@ from biped_slope_env.model import constants as C
 from biped_slope_env.outputs import output_folder
 
 T_START = 2.0  # [s] control starts (Section 4.2)
-FIG5_GAINS = CoPGains(K_d=0.0005, K_p=15.0, K_cop=300.0)
 FIG6_K_P = (10.0, 7.5, 7.0, 6.0, 5.5)
 FIG6_GAINS = CoPGains(K_d=0.0005, K_p=10.0, K_cop=75.0, lowpass_hz=5.0)
 # LQR weights on [phi, dphi, tau_CoP] and on u = Delta tau_phi (Bryson's rule: about 3 mm s of integrated

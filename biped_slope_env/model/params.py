@@ -29,8 +29,9 @@ is the default drive's back-EMF, the velocity bias of each joint's actuator, ``-
 from __future__ import annotations
 
 import functools
+import math
 import xml.etree.ElementTree as ET
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -67,6 +68,24 @@ class RobotParams:
     @property
     def total_mass(self) -> float:
         return self.m_B + 2 * self.m_L + 2 * self.m_F
+
+    def frontal(
+        self, *, motor_inertia: bool = True, motor_damping: bool = True, leg_pitch: float = 0.0
+    ) -> RobotParams:
+        """The robot as the frontal plane sees it: ``leg_pitch`` [rad] is the legs' fore-aft swing (both
+        legs by the same amount, as the hip differential makes it), which shortens the legs to
+        ``L cos(leg_pitch)`` (and ``l`` likewise); ``motor_inertia``/``motor_damping`` False zero the
+        joints' armature/damping."""
+        if not (math.isfinite(leg_pitch) and abs(leg_pitch) < 0.5 * math.pi):
+            raise ValueError(f"leg_pitch must be a finite angle within (-pi/2, pi/2) rad, got {leg_pitch!r}")
+        c = math.cos(leg_pitch)
+        no_inertia = {} if motor_inertia else dict.fromkeys(_ARMATURES, 0.0)
+        no_damping = {} if motor_damping else dict.fromkeys(_DAMPINGS, 0.0)
+        return replace(self, L=self.L * c, l=self.l * c, **no_inertia, **no_damping)
+
+
+_ARMATURES = ("armature_hip", "armature_ankle_roll", "armature_ankle_pitch")
+_DAMPINGS = ("damping_hip", "damping_ankle_roll", "damping_ankle_pitch")
 
 
 def _vec(s: str | None, n: int = 3) -> np.ndarray:

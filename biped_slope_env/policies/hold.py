@@ -5,6 +5,7 @@ from __future__ import annotations
 import gymnasium as gym
 import numpy as np
 
+from biped_slope_env.control.balance import HoldGains
 from biped_slope_env.model import constants as C
 from biped_slope_env.policies.env_info import env_drive
 
@@ -12,7 +13,8 @@ from biped_slope_env.policies.env_info import env_drive
 class HoldPolicy:
     """PD hold of the motor encoders at the angles read at episode start (a joint hold).
 
-    ``tau = K_p (q_0 - q) - K_d dq`` per motor axis, over the env's drive's torque per unit action
+    ``tau = K_p (q_0 - q) - K_d dq`` per motor axis (by default the gains of
+    :class:`~biped_slope_env.control.balance.HoldGains`), over the env's drive's torque per unit action
     (``env.unwrapped.drive.action_scale``; the default drive without an env). Used for the
     standing checks and as the demo's reference behaviour; it has no balance feedback.
     """
@@ -20,8 +22,8 @@ class HoldPolicy:
     def __init__(
         self,
         env: gym.Env | None = None,
-        kp: float | np.ndarray = (40.0, 40.0, 10.0, 20.0, 10.0, 20.0),
-        kd: float | np.ndarray = 0.2,
+        kp: float | np.ndarray = HoldGains.K_p,
+        kd: float | np.ndarray = HoldGains.K_d,
     ):
         self.kp = np.broadcast_to(np.asarray(kp, dtype=float), (C.N_ACTUATORS,)).copy()
         self.kd = np.broadcast_to(np.asarray(kd, dtype=float), (C.N_ACTUATORS,)).copy()
