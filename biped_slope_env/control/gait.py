@@ -362,15 +362,11 @@ def gait_arguments(
 
 def min_jerk(x: float, m: MathOps = FLOAT_MATH) -> tuple[float, float, float]:
     """Minimum-jerk blend ``10 x^3 - 15 x^4 + 6 x^5`` on x in [0, 1] (clamped): value, d/dx, d2/dx2."""
-    if m.scalar:
+    if m.scalar:  # the ends at once; arrays evaluate the polynomial everywhere and keep it inside
         if x <= 0.0:
             return 0.0, 0.0, 0.0
         if x >= 1.0:
             return 1.0, 0.0, 0.0
-        inside = end = True
-    else:
-        inside = (x > 0.0) & (x < 1.0)  # the polynomial is evaluated everywhere, used inside
-        end = m.where(x >= 1.0, 1.0, 0.0)
     x2 = x * x
     y, dy, ddy = (
         x2 * x * (10.0 + x * (-15.0 + 6.0 * x)),
@@ -379,7 +375,12 @@ def min_jerk(x: float, m: MathOps = FLOAT_MATH) -> tuple[float, float, float]:
     )
     if m.scalar:
         return y, dy, ddy
-    return m.where(inside, y, end), m.where(inside, dy, 0.0), m.where(inside, ddy, 0.0)
+    inside = (x > 0.0) & (x < 1.0)
+    return (
+        m.where(inside, y, m.where(x >= 1.0, 1.0, 0.0)),
+        m.where(inside, dy, 0.0),
+        m.where(inside, ddy, 0.0),
+    )
 
 
 def torso_attitude(o, m: MathOps = FLOAT_MATH) -> tuple[float, float]:
@@ -401,8 +402,9 @@ def leg_height(p: RobotParams, k, ap_st, delta, m: MathOps = FLOAT_MATH) -> floa
     return p.L * (m.cos(ap_st) - m.cos(ap_st + 2.0 * k * delta))
 
 
-def height_reference(s, m: MathOps = FLOAT_MATH) -> tuple[float, float]:
-    """Swing-sole height reference [m] and its rate: the lift to the clearance, then the landing."""
+def height_reference(s, m: MathOps = FLOAT_MATH, lift: tuple | None = None) -> tuple[float, float]:
+    """Swing-sole height reference [m] and its rate: the lift to the clearance, then the landing.
+    ``lift``: ``min_jerk(s.t_ss / s.cfg.t_lift)`` when the caller has it."""
     cfg, rate = s.cfg, s.rate
     land = s.phase == LAND
     any_land = m.any(land)
@@ -417,7 +419,7 @@ def height_reference(s, m: MathOps = FLOAT_MATH) -> tuple[float, float]:
         dh_land = m.where(down, span * dy / cfg.t_land * rate, -cfg.land_speed * rate)
         if m.all(land):
             return h_land, dh_land
-    x, dx, _ = min_jerk(s.t_ss / cfg.t_lift, m)
+    x, dx, _ = min_jerk(s.t_ss / cfg.t_lift, m) if lift is None else lift
     h0 = s.h0
     span = s.clearance - h0
     h, dh = h0 + span * x, span * dx / cfg.t_lift * rate
@@ -448,10 +450,10 @@ def double_support(s, o, P: float, F: float, m: MathOps = FLOAT_MATH) -> list[fl
     and sets ``P_d``, ``X_d``, ``X`` and ``tau_ds``. ``P``: the lateral CoP (NaN without load), ``F``
     the total load [N]."""
     cfg, p, g, c = s.cfg, s.p, s.gains, s.const
-    sin, cos, asin, where, clamp = m.sin, m.cos, m.asin, m.where, m.clamp
+    sin, cos, asin, _, _, where, clamp, step, any_, _, pick, _ = m
     dt, rate, k = s.dt, s.rate, s.k
     shift = s.phase == SHIFT
-    x, dx, ddx = min_jerk(where(shift, s.t_phase / cfg.t_shift, 0.0), m)  # 0 in START
+    x, dx, ddx = min_jerk(s.t_phase / cfg.t_shift * shift, m)  # 0 in START (the clock is >= 0)
     dx, ddx = dx / cfg.t_shift * rate, ddx / cfg.t_shift**2 * rate * rate
     tau = [0.0] * 6
 
@@ -468,7 +470,7 @@ def double_support(s, o, P: float, F: float, m: MathOps = FLOAT_MATH) -> list[fl
     )
     # Not NaN: no integration without load (eq. (D.3) zero); eqs. (7)-(8).
     tcf = s.tau_cop_frontal
-    s.tau_cop_frontal = tcf = where(P == P, clamp(tcf + (P_d - P) * dt, c.lim_frontal), tcf)
+    s.tau_cop_frontal = tcf = step(P == P, tcf, (P_d - P) * dt, c.lim_frontal)
     # phi_d of eq. (2) as a trajectory: the sway whose CoM path has the ZMP P_d
     # (y_G - z_G y_G'' / g = P_d), with the drives' damping along it as a velocity feedforward.
     # Both refer the legs to gravity: the IMU's roll r of the hip structure (parallel to the line
@@ -502,7 +504,7 @@ def double_support(s, o, P: float, F: float, m: MathOps = FLOAT_MATH) -> list[fl
     ) / where(loaded, F, 1.0)
     s.X = where(loaded, X, s.X)  # eqs. (7)-(8) on the fore-aft CoP:
     tcs = s.tau_cop_sagittal
-    s.tau_cop_sagittal = tcs = where(loaded, clamp(tcs + (X_d - X) * dt, c.lim_sagittal), tcs)
+    s.tau_cop_sagittal = tcs = step(loaded, tcs, (X_d - X) * dt, c.lim_sagittal)
     # The pitch that holds the CoM above the CoP path (its ZMP): x_G = k_X sin(theta) from the
     # ankle midpoint, the feet's mass at the ankles.
     k_X = (c.m_lean * cos(delta) + c.mBhB) / c.M
@@ -520,18 +522,19 @@ def double_support(s, o, P: float, F: float, m: MathOps = FLOAT_MATH) -> list[fl
 def single_support(s, o, P: float, m: MathOps = FLOAT_MATH) -> list[float]:
     """The six motor torques [N m] of LIFT, SWING and LAND; advances the stance foot's CoP integrals."""
     cfg, p, g, c = s.cfg, s.p, s.gains, s.const
-    sin, cos, asin, where, clamp = m.sin, m.cos, m.asin, m.where, m.clamp
+    sin, cos, asin, _, _, where, clamp, step, any_, _, pick, _ = m
     dt, rate, k = s.dt, s.rate, s.k
     right = k > 0
     delta, sw, ddelta, ds = o[OBS_DIFF], o[OBS_SWAY], o[OBS_VEL + OBS_DIFF], o[OBS_VEL + OBS_SWAY]
-    a_st, ap_st, a_sw, ap_sw, da_st, da_sw, dap_sw, fo, fi, ro, ri = m.pick(
+    a_st, ap_st, a_sw, ap_sw, da_st, da_sw, dap_sw, fo, fi, ro, ri = pick(
         right, o, _STANCE_RIGHT, _STANCE_LEFT
     )
     r, theta = torso_attitude(o, m)
     dtheta = o[OBS_GYRO + 1]
-    handover = min_jerk(s.t_ss / cfg.t_lift, m)[0]  # 1 from t_lift on
+    lift = min_jerk(s.t_ss / cfg.t_lift, m)  # the lift, and the hand-over from double support
+    handover = lift[0]  # 1 from t_lift on
     handing = handover < 1.0
-    any_handing = m.any(handing)
+    any_handing = any_(handing)
     last = s.tau_ds
 
     # -- frontal, torso roll: the swing sole's height, with the gravity moment about the stance hip --
@@ -540,7 +543,7 @@ def single_support(s, o, P: float, m: MathOps = FLOAT_MATH) -> list[float]:
     rho_uw = k * r
     lam_o, dlam_o = k * (r + sw), k * (o[OBS_GYRO] + ds)
     h_legs = leg_height(p, k, ap_st, delta, m)
-    h_ref, dh_ref = height_reference(s, m)
+    h_ref, dh_ref = height_reference(s, m, lift)
     rho_ref = asin(clamp((h_ref - h_legs) / (2.0 * p.l_B), 0.9))
     drho_ref = dh_ref / (2.0 * p.l_B * cos(rho_ref))
     cr, sr = cos(rho_uw), sin(rho_uw)
@@ -553,7 +556,7 @@ def single_support(s, o, P: float, m: MathOps = FLOAT_MATH) -> list[float]:
 
     # -- frontal, stance ankle roll: eq. (2) form on lambda_o with the lateral CoP --
     tcs1 = s.tau_cop_single  # not NaN; eqs. (7)-(8), outward positive
-    s.tau_cop_single = tcs1 = where(P == P, clamp(tcs1 + k * (s.P_d - P) * dt, c.lim_single), tcs1)
+    s.tau_cop_single = tcs1 = step(P == P, tcs1, k * (s.P_d - P) * dt, c.lim_single)
     # The lean that puts the whole CoM above P_d (outward offset u from the stance ankle), statically.
     u_ref = (k * s.P_d - p.x_f) * c.M
     sin_lam = (u_ref + c.c_roll_hip * cr - c.mBhB * sr) / c.m_lean
@@ -578,14 +581,14 @@ def single_support(s, o, P: float, m: MathOps = FLOAT_MATH) -> list[float]:
     loaded = F_st > 0.05 * c.weight
     X = p.l_x * (fo + fi - ro - ri) / where(loaded, F_st, 1.0)  # eqs. (7)-(8) on the stance foot's CoP:
     tcs = s.tau_cop_sagittal
-    s.tau_cop_sagittal = tcs = where(loaded, clamp(tcs + (s.cop_x - X) * dt, c.lim_sagittal), tcs)
+    s.tau_cop_sagittal = tcs = step(loaded, tcs, (s.cop_x - X) * dt, c.lim_sagittal)
     torso = 0.5 * c.mBhB * sin_th
     dV_dpsi_s = -c.g * (c.A * sin(psi_s) + torso)
     dV_dpsi_w = c.g * (c.B * sin_w - torso)
     tau_psi = tau_phi_law(psi_s - psi_d, dpsi_s, tcs, dV_dpsi_s, g.sagittal)  # Eq. (2) form
 
     # -- sagittal, swing leg: the differential to the touchdown angle, with the swing leg's gravity --
-    x, dx, _ = min_jerk(where(s.phase == LIFT, 0.0, s.t_sw / cfg.t_swing), m)  # 0 in LIFT
+    x, dx, _ = min_jerk(s.t_sw / cfg.t_swing * (s.phase != LIFT), m)  # 0 in LIFT (the clock is >= 0)
     dx = dx / cfg.t_swing * rate
     delta0 = s.delta0
     span = k * s.step_angle - delta0  # k = +1: the left foot swings forward, delta rises
@@ -605,14 +608,14 @@ def single_support(s, o, P: float, m: MathOps = FLOAT_MATH) -> list[float]:
         # Bumpless hand-over from the last double-support torques while the swing foot unloads; the
         # stance ankle roll acts at once (it carries the whole lateral balance when the foot lifts).
         last_d = last[OBS_DIFF]
-        last_ap_st, last_ap_sw, last_ar_sw = m.pick(right, last, _LAST_RIGHT, _LAST_LEFT)
+        last_ap_st, last_ap_sw, last_ar_sw = pick(right, last, _LAST_RIGHT, _LAST_LEFT)
         tau_d = where(handing, last_d + handover * (tau_d - last_d), tau_d)
         tau_ap_st = where(handing, last_ap_st + handover * (tau_ap_st - last_ap_st), tau_ap_st)
         tau_ap_sw = where(handing, last_ap_sw + handover * (tau_ap_sw - last_ap_sw), tau_ap_sw)
         tau_ar_sw = where(handing, last_ar_sw + handover * (tau_ar_sw - last_ar_sw), tau_ar_sw)
     tau = [0.0] * 6
     tau[OBS_DIFF], tau[OBS_SWAY] = tau_d, tau_s
-    tau[OBS_AR_R], tau[OBS_AP_R], tau[OBS_AR_L], tau[OBS_AP_L] = m.pick(
+    tau[OBS_AR_R], tau[OBS_AP_R], tau[OBS_AR_L], tau[OBS_AP_L] = pick(
         right, (tau_ar_st, tau_ap_st, tau_ar_sw, tau_ap_sw), _RIGHT_FIRST, _LEFT_FIRST
     )
     return tau

@@ -86,20 +86,19 @@ class GaitRows:
     ``const``, ``rate`` ...) is the batch's."""
 
     def __init__(self, batch: WalkingGaitBatch, idx: np.ndarray):
-        object.__setattr__(self, "_batch", batch)
-        object.__setattr__(self, "_idx", idx)
+        self.__dict__.update(_batch=batch, _idx=idx)
 
     def __getattr__(self, name: str):
         v = getattr(self._batch, name)
         if type(v) is np.ndarray:
             v = v[self._idx] if v.ndim == 1 else v[self._idx].T
-        object.__setattr__(self, name, v)  # read once
+        self.__dict__[name] = v  # read once
         return v
 
     def __setattr__(self, name: str, value) -> None:
         a = getattr(self._batch, name)
         a[self._idx] = value if a.ndim == 1 else np.array(value).T
-        object.__setattr__(self, name, value)
+        self.__dict__[name] = value
 
 
 class WalkingGaitBatch:

@@ -42,6 +42,8 @@ class MathOps(NamedTuple):
 
     ``pow(x, y)``: the C library's ``pow`` (Python's ``x ** y`` on floats); ``where(c, a, b)``: ``a``
     where ``c`` holds, else ``b`` (both evaluated); ``clamp(x, lim)``: ``x`` limited to ``[-lim, lim]``;
+    ``step(c, x, dx, lim)``: ``clamp(x + dx, lim)`` where ``c`` holds, else ``x`` (an integrator's
+    step with anti-windup, eqs. (7)-(8));
     ``any(c)``, ``all(c)``: whether ``c`` holds anywhere, everywhere; ``pick(c, seq, a, b)``: the items
     ``a(seq)`` where ``c`` holds, else ``b(seq)`` (``a``, ``b``: :func:`operator.itemgetter` of several
     items). ``scalar``: True for floats (a law may take a shortcut that only floats allow).
@@ -54,6 +56,7 @@ class MathOps(NamedTuple):
     pow: Callable
     where: Callable
     clamp: Callable
+    step: Callable
     any: Callable
     all: Callable
     pick: Callable
@@ -68,12 +71,19 @@ def _clamp(x: float, lim: float) -> float:
     return lim if x > lim else -lim if x < -lim else x
 
 
+def _step(c, x: float, dx: float, lim: float) -> float:
+    if not c:
+        return x
+    x += dx
+    return lim if x > lim else -lim if x < -lim else x
+
+
 def _pick(c, seq, a, b) -> tuple:
     return (a if c else b)(seq)
 
 
 FLOAT_MATH = MathOps(
-    math.sin, math.cos, math.asin, math.atan2, math.pow, _where, _clamp, bool, bool, _pick, True
+    math.sin, math.cos, math.asin, math.atan2, math.pow, _where, _clamp, _step, bool, bool, _pick, True
 )
 """The laws on floats: the functions of :mod:`math`, ``if`` for ``where``."""
 
@@ -99,6 +109,7 @@ ARRAY_MATH = MathOps(
     lambda x, y: _pow1(x, y).astype(np.float64),
     np.where,
     _clamp_array,
+    lambda c, x, dx, lim: np.where(c, _clamp_array(x + dx, lim), x),
     lambda c: np.count_nonzero(c) > 0,
     lambda c: np.count_nonzero(c) == c.size,
     _pick_array,
@@ -165,9 +176,10 @@ def cop_lateral(
     an ankle to a sole edge. NaN when the feet carry no load.
     """
     F_all = F_RO + F_RI + F_LI + F_LO  # Eq. (D.3)
-    return (  # Eq. (D.2)
-        F_RO * (p.x_f + p.l_f) + F_RI * (p.x_f - p.l_f) - F_LI * (p.x_f - p.l_f) - F_LO * (p.x_f + p.l_f)
-    ) / m.where(F_all <= 1e-9, math.nan, F_all)
+    outer, inner = p.x_f + p.l_f, p.x_f - p.l_f
+    return (F_RO * outer + F_RI * inner - F_LI * inner - F_LO * outer) / m.where(  # Eq. (D.2)
+        F_all <= 1e-9, math.nan, F_all
+    )
 
 
 # --- the control law ----------------------------------------------------------------------------------

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from operator import mul
 
 import gymnasium as gym
 import numpy as np
@@ -20,10 +21,6 @@ __all__ = ["N_PHASE_FEATURES", "CoPWalkingPolicy"]
 # WalkingGait per row: its NumPy calls cost about the same for 1 or 100 rows (~0.3-0.5 ms a step), a
 # WalkingGait 10-20 us a row; the two cross near 48 rows (`biped-slope bench-speed`, "cop_predict").
 VECTORIZE_FROM = 48
-
-
-def _clip(a: float) -> float:
-    return 1.0 if a > 1.0 else -1.0 if a < -1.0 else a
 
 
 class CoPWalkingPolicy:
@@ -176,7 +173,7 @@ class CoPWalkingPolicy:
 
     def _normalised(self, tau) -> list[float]:
         """Six motor torques [N m] as the normalised action, clipped to [-1, 1]."""
-        return [_clip(t * c) for t, c in zip(tau, self._inv_limit, strict=True)]
+        return [1.0 if a > 1.0 else -1.0 if a < -1.0 else a for a in map(mul, tau, self._inv_limit)]
 
     def phase_features(self) -> np.ndarray:
         """``(n, 3)``: sin(2 pi phase), cos(2 pi phase), phase id, of the last ``predict`` call."""

@@ -5,8 +5,9 @@ import numpy as np
 import pytest
 
 import biped_slope_env  # noqa: F401
-from biped_slope_env.control.gait import LAND, LIFT, SHIFT, START, SWING
+from biped_slope_env.control.gait import LAND, LIFT, SHIFT, START, SWING, min_jerk
 from biped_slope_env.control.gait_batch import GaitRow, WalkingGaitBatch
+from biped_slope_env.control.law import ARRAY_MATH, FLOAT_MATH
 from biped_slope_env.policies.cop_walking import VECTORIZE_FROM, CoPWalkingPolicy
 from biped_slope_env.randomization import DEFAULT_RANGES
 
@@ -83,3 +84,25 @@ def test_bad_input_raises_value_error():
         pi.predict(np.stack([obs] * 3), episode_start=[True, False])
     with pytest.raises(ValueError, match="n must be a positive integer"):
         WalkingGaitBatch(0, 0.01, pi.params)
+
+
+def test_the_laws_give_floats_and_arrays_the_same_bits():
+    """law.FLOAT_MATH and law.ARRAY_MATH: each entry of an array as the float, bit for bit."""
+    x = np.concatenate(
+        [[-1.0, 0.0, 1e-300, 0.5, 1.0 - 1e-16, 1.0, 2.0], np.random.default_rng(0).random(200)]
+    )
+    for a, f in zip(
+        min_jerk(x, ARRAY_MATH), zip(*(min_jerk(v) for v in x.tolist()), strict=True), strict=True
+    ):
+        np.testing.assert_array_equal(np.broadcast_to(a, x.shape), np.array(f))
+    y = np.random.default_rng(1).uniform(-1.5, 1.5, 200)
+    for name in ("sin", "cos"):
+        np.testing.assert_array_equal(getattr(ARRAY_MATH, name)(y), [getattr(FLOAT_MATH, name)(v) for v in y])
+    np.testing.assert_array_equal(ARRAY_MATH.asin(y / 2), [FLOAT_MATH.asin(v / 2) for v in y])
+    np.testing.assert_array_equal(ARRAY_MATH.pow(y, 2.0), [v**2 for v in y])
+    np.testing.assert_array_equal(ARRAY_MATH.clamp(y, 0.9), [FLOAT_MATH.clamp(v, 0.9) for v in y])
+    run = y > 0
+    np.testing.assert_array_equal(
+        ARRAY_MATH.step(run, y, y / 3, 1.0),
+        [FLOAT_MATH.step(c, v, v / 3, 1.0) for c, v in zip(run.tolist(), y.tolist(), strict=True)],
+    )
