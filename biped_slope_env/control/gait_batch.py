@@ -86,7 +86,7 @@ class GaitRows:
     ``const``, ``rate`` ...) is the batch's."""
 
     def __init__(self, batch: WalkingGaitBatch, idx: np.ndarray):
-        self.__dict__.update(_batch=batch, _idx=idx)
+        self.__dict__.update(batch.shared, _batch=batch, _idx=idx)
 
     def __getattr__(self, name: str):
         v = getattr(self._batch, name)
@@ -121,6 +121,22 @@ class WalkingGaitBatch:
         self.rate = 1.0
         self.sway_cop, self.cop_x = cfg.sway_cop, cfg.cop_x
         self.step_angle, self.clearance = cfg.step_angle, cfg.clearance
+        # What every row shares, as the laws read it (GaitRows).
+        self.shared = {
+            name: getattr(self, name)
+            for name in (
+                "dt",
+                "p",
+                "cfg",
+                "gains",
+                "const",
+                "rate",
+                "sway_cop",
+                "cop_x",
+                "step_angle",
+                "clearance",
+            )
+        }
         for name in _STATE:
             setattr(self, name, np.empty(self.n))
         self.phase = np.empty(self.n, dtype=np.int64)
