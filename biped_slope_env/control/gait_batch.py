@@ -180,12 +180,11 @@ class WalkingGaitBatch:
 
     def _update(self, O: np.ndarray) -> np.ndarray:  # noqa: N803
         cfg, dt = self.cfg, self.dt
-        OT = np.ascontiguousarray(O.T)  # noqa: N806 (observation items by rows: OT[i] of every row)
-        f0, f1, f2, f3, f4, f5, f6, f7 = OT[OBS_LOAD : OBS_LOAD + 8]
+        f0, f1, f2, f3, f4, f5, f6, f7 = O.T[OBS_LOAD : OBS_LOAD + 8]  # each item of every row
         F_L = f0 + f1 + f2 + f3
         F = F_L + f4 + f5 + f6 + f7
         P = cop_lateral(f4 + f6, f5 + f7, f1 + f3, f0 + f2, self.p, ARRAY_MATH)  # Eq. (D.2)
-        self.hold_delta = np.where(self.hold_delta != self.hold_delta, OT[OBS_DIFF], self.hold_delta)
+        self.hold_delta = np.where(self.hold_delta != self.hold_delta, O[:, OBS_DIFF], self.hold_delta)
         self.t += dt
         self.t_phase += dt
         self.t_ss += dt
@@ -194,7 +193,7 @@ class WalkingGaitBatch:
         phase = self.phase.copy()
         go = (phase == START) & (self.t_phase >= cfg.t_start)
         if go.any():
-            self._run(start_shift, go, OT)
+            self._run(start_shift, go, O)
         shift = phase == SHIFT
         if shift.any():
             tol = cfg.shift_tolerance
@@ -205,7 +204,7 @@ class WalkingGaitBatch:
             )
             go = shift & (self._held(shift, ok) | (self.t_phase >= cfg.t_shift_max))
             if go.any():
-                self._run(start_single, go, OT)
+                self._run(start_single, go, O)
         if (phase >= LIFT).any():
             F_sw = np.where(self.k > 0, F_L, F - F_L)
             lift = phase == LIFT
@@ -226,21 +225,21 @@ class WalkingGaitBatch:
                 if go.any():
                     self.steps[go] += 1
                     self.k[go] = -self.k[go]
-                    self._run(start_shift, go, OT)
+                    self._run(start_shift, go, O)
         tau = np.empty((self.n, 6))
         double = self.phase <= SHIFT
         idx = np.flatnonzero(double)
         if idx.size:
-            tau[idx] = np.array(double_support(GaitRows(self, idx), OT[:, idx], P[idx], F[idx], ARRAY_MATH)).T
+            tau[idx] = np.array(double_support(GaitRows(self, idx), O[idx].T, P[idx], F[idx], ARRAY_MATH)).T
         idx = np.flatnonzero(~double)
         if idx.size:
-            tau[idx] = np.array(single_support(GaitRows(self, idx), OT[:, idx], P[idx], ARRAY_MATH)).T
+            tau[idx] = np.array(single_support(GaitRows(self, idx), O[idx].T, P[idx], ARRAY_MATH)).T
         return tau
 
-    def _run(self, entry, rows: np.ndarray, OT: np.ndarray) -> None:  # noqa: N803
+    def _run(self, entry, rows: np.ndarray, O: np.ndarray) -> None:  # noqa: N803
         """A phase entry of :mod:`biped_slope_env.control.gait` on the rows of the mask ``rows``."""
         idx = np.flatnonzero(rows)
-        entry(GaitRows(self, idx), OT[:, idx], ARRAY_MATH)
+        entry(GaitRows(self, idx), O[idx].T, ARRAY_MATH)
 
     def _enter(self, rows: np.ndarray, phase: int) -> None:
         self.phase[rows] = phase
