@@ -130,10 +130,16 @@ def test_no_private_access_across_modules(graph):
                     and not (isinstance(c.args[0], ast.Name) and c.args[0].id in ("self", "cls"))
                     for c in ast.walk(node)
                 )
+                own = {  # self.__dict__["_x"]: the instance's own attributes
+                    id(c.slice)
+                    for c in ast.walk(node)
+                    if isinstance(c, ast.Subscript) and ast.unparse(c.value) == "self.__dict__"
+                }
                 names = [
                     c.value
                     for c in ast.walk(node)
                     if isinstance(c, ast.Constant)
+                    and id(c) not in own
                     and isinstance(c.value, str)
                     and c.value.startswith("_")
                     and not c.value.startswith("__")
