@@ -9,31 +9,30 @@ __version__ = "0.1.0"
 
 EPISODE_STEPS = 2000  # 20 s at the default 100 Hz control rate
 
-if "BipedSlope-v0" not in registry:
-    register(
-        id="BipedSlope-v0",
-        entry_point="biped_slope_env.envs:BipedSlopeEnv",
-        vector_entry_point="biped_slope_env.vector.engine:make_biped_slope_vector_env",
-        max_episode_steps=EPISODE_STEPS,
-    )
-# BipedSlope-v0 with a residual action on top of a base controller (biped_slope_env.envs.
-# BipedSlopeResidualEnv): accepts every BipedSlope-v0 keyword argument plus residual_scale and base_policy.
-if "BipedSlopeResidual-v0" not in registry:
-    register(
-        id="BipedSlopeResidual-v0",
-        entry_point="biped_slope_env.envs:BipedSlopeResidualEnv",
-        vector_entry_point="biped_slope_env.vector.engine:make_biped_slope_residual_vector_env",
-        max_episode_steps=EPISODE_STEPS,
-    )
+# The ids: (id, env class in biped_slope_env.envs, vector entry point in biped_slope_env.vector.engine).
+# BipedSlopeResidual-v0 is BipedSlope-v0 with a residual action on top of a base controller (it accepts
+# every BipedSlope-v0 keyword argument plus residual_scale and base_policy); BipedSlopeGait-v0 is
 # BipedSlope-v0 driven by a policy that modulates the paper's walking gait (clock rate, step angle, CoP
-# references, clearance) and adds a torque residual (biped_slope_env.envs.BipedSlopeGaitEnv).
-if "BipedSlopeGait-v0" not in registry:
-    register(
-        id="BipedSlopeGait-v0",
-        entry_point="biped_slope_env.envs:BipedSlopeGaitEnv",
-        vector_entry_point="biped_slope_env.vector.engine:make_biped_slope_gait_vector_env",
-        max_episode_steps=EPISODE_STEPS,
-    )
+# references, clearance) and adds a torque residual.
+_REGISTRATIONS = (
+    ("BipedSlope-v0", "BipedSlopeEnv", "make_biped_slope_vector_env"),
+    ("BipedSlopeResidual-v0", "BipedSlopeResidualEnv", "make_biped_slope_residual_vector_env"),
+    ("BipedSlopeGait-v0", "BipedSlopeGaitEnv", "make_biped_slope_gait_vector_env"),
+)
+
+
+def _register() -> None:
+    for env_id, env_class, vector_env in _REGISTRATIONS:
+        if env_id not in registry:
+            register(
+                id=env_id,
+                entry_point=f"biped_slope_env.envs:{env_class}",
+                vector_entry_point=f"biped_slope_env.vector.engine:{vector_env}",
+                max_episode_steps=EPISODE_STEPS,
+            )
+
+
+_register()
 
 __all__ = [
     "BipedSlopeEnv",

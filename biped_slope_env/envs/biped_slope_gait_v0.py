@@ -7,12 +7,20 @@ from collections.abc import Mapping
 from typing import Any
 
 import numpy as np
-from gymnasium import spaces, utils
+from gymnasium import spaces
 
 from biped_slope_env.control.gait import GaitConfig
 from biped_slope_env.envs.biped_slope_v0 import BipedSlopeEnv
 from biped_slope_env.envs.reward import RewardTerm
-from biped_slope_env.envs.world import GaitWorld, World, check_flag, check_number, check_pair, init_signature
+from biped_slope_env.envs.world import (
+    GaitWorld,
+    World,
+    check_flag,
+    check_number,
+    check_pair,
+    init_signature,
+    pickles_by_keyword,
+)
 from biped_slope_env.model import constants as C
 from biped_slope_env.model import motor
 from biped_slope_env.policies.cop_walking import CoPWalkingPolicy
@@ -178,6 +186,7 @@ class BipedSlopeGaitEnv(BipedSlopeEnv):
         ),
     )
 
+    @pickles_by_keyword
     def __init__(
         self,
         world: World | None = None,
@@ -210,19 +219,6 @@ class BipedSlopeGaitEnv(BipedSlopeEnv):
         tracking_tau_s = check_number("tracking_tau_s", tracking_tau_s, 0.0, 60.0, open_low=True)
         observe_temperature = check_flag("observe_temperature", observe_temperature)
         super().__init__(world, **env_kwargs)
-        utils.EzPickle.__init__(
-            self,
-            world=world,
-            residual_scale=residual_scale,
-            rate_max=rate_max,
-            hip_residual_scale=hip_residual_scale,
-            modulation_filter_hz=modulation_filter_hz,
-            command_speed_range=command_speed_range,
-            tracking_sigma=tracking_sigma,
-            tracking_tau_s=tracking_tau_s,
-            observe_temperature=observe_temperature,
-            **env_kwargs,
-        )
         self.residual_scale = residual_scale
         self._scales = [hip_scale] + [residual_scale] * (C.N_ACTUATORS - 1)
         self.rate_max = float(rate_max)

@@ -5,24 +5,18 @@ from __future__ import annotations
 from collections.abc import Callable, Mapping
 from typing import Any
 
-import numpy as np
-from gymnasium import spaces, utils
-
 from biped_slope_env.envs.biped_slope_v0 import BipedSlopeEnv
-from biped_slope_env.model import constants as C
+from biped_slope_env.envs.world import pickles_by_keyword
 from biped_slope_env.policies.residual import (
     DEFAULT_RESIDUAL_SCALE,
-    PHASE_HIGH,
-    PHASE_LOW,
     BasePolicy,
+    ResidualComposition,
     ResidualCore,
-    check_base_policy,
-    check_residual_scale,
-    resolve_base_policy,
+    check_residual_arguments,
 )
 
 
-class BipedSlopeResidualEnv(BipedSlopeEnv):
+class BipedSlopeResidualEnv(ResidualComposition, BipedSlopeEnv):
     r"""
     ## Description
     `BipedSlope-v0` (same robot, floor, rewards, terminations, randomisation; every keyword argument of
@@ -72,50 +66,22 @@ class BipedSlopeResidualEnv(BipedSlopeEnv):
     * v0: initial version (a `ResidualAction` wrapper registered as an id, an env of its own since).
     """
 
+    @pickles_by_keyword
     def __init__(
         self,
         residual_scale: float = DEFAULT_RESIDUAL_SCALE,
         base_policy: str | BasePolicy | Callable[[Any], BasePolicy] = "cop",
         **env_kwargs: Any,
     ):
-        residual_scale = check_residual_scale(residual_scale)
-        check_base_policy(base_policy)  # before the MuJoCo model is built
+        residual_scale = check_residual_arguments(residual_scale, base_policy)  # before the model is built
         super().__init__(**env_kwargs)
-        utils.EzPickle.__init__(self, residual_scale=residual_scale, base_policy=base_policy, **env_kwargs)
         # The base controller is built on the plain env's spaces (it reads the sensor observation).
-        self.core = ResidualCore(*resolve_base_policy(base_policy, self), residual_scale)
-        inner = self.observation_space
-        self.sensor_observation_space = inner
-        self.observation_space = spaces.Box(
-            np.concatenate([inner.low, PHASE_LOW]), np.concatenate([inner.high, PHASE_HIGH]), dtype=np.float64
-        )
-        self.action_space = spaces.Box(-1.0, 1.0, (C.N_ACTUATORS,), np.float32)
-
-    @property
-    def base(self) -> BasePolicy:
-        """The base controller."""
-        return self.core.base
-
-    @property
-    def residual_scale(self) -> float:
-        return self.core.residual_scale
+        self.core = ResidualCore.of(base_policy, self, residual_scale)
+        self.sensor_observation_space = self.observation_space
+        self.observation_space, self.action_space = ResidualCore.composed_spaces(self.observation_space)
 
     def reset(self, *, seed: int | None = None, options: Mapping[str, Any] | None = None):
-        obs, info = super().reset(seed=seed, options=options)
-        core = self.core
-        core.start(obs)
-        info["base_action"] = np.array(core.base_action)
-        info["phase_features"] = np.array(core.phase)
-        return np.concatenate([obs, core.phase]), info
+        return self.core.reset(*super().reset(seed=seed, options=options))
 
     def step(self, action):
-        core = self.core
-        base_action = core.base_action
-        residual, a = core.compose(action)
-        obs, reward, terminated, truncated, info = super().step(np.array(a))
-        core.observe(obs)
-        info["base_action"] = np.array(base_action)
-        info["residual"] = np.array(residual)
-        info["action"] = np.array(a)
-        info["phase_features"] = np.array(core.phase)
-        return np.concatenate([obs, core.phase]), reward, terminated, truncated, info
+        return self.core.step(super().step, action)

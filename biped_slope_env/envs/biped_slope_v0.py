@@ -21,6 +21,7 @@ from biped_slope_env.envs.world import (
     check_positive,
     check_range,
     init_signature,
+    pickles_by_keyword,
 )
 from biped_slope_env.model import constants as C
 from biped_slope_env.model import motor
@@ -263,6 +264,7 @@ class BipedSlopeEnv(MujocoEnv, utils.EzPickle):
         RewardTerm("ctrl", "ctrl_cost_weight", "w sum(a^2) of the clipped normalised action", cost=True),
     )
 
+    @pickles_by_keyword
     def __init__(
         self,
         world: World | None = None,
@@ -283,23 +285,6 @@ class BipedSlopeEnv(MujocoEnv, utils.EzPickle):
         **world_fields: Any,
     ):
         world = self.WORLD.of(world, **world_fields)  # checks every field (envs.world)
-        utils.EzPickle.__init__(
-            self,
-            world=world,
-            observe_slope=observe_slope,
-            timestep=timestep,
-            frame_skip=frame_skip,
-            max_tilt_deg=max_tilt_deg,
-            min_height=min_height,
-            reset_noise_scale=reset_noise_scale,
-            observe_randomization=observe_randomization,
-            render_mode=render_mode,
-            width=width,
-            height=height,
-            camera_name=camera_name,
-            camera_id=camera_id,
-            default_camera_config=default_camera_config,
-        )
         self.world = world
         self._terrain_kind = world.terrain
         self._ramps = world.terrain == "ramps"

@@ -9,7 +9,7 @@ field is declared once, here, with its default, its unit and its check: the env 
 class names its world in ``WORLD``; :class:`GaitWorld` adds BipedSlopeGait-v0's fields.
 
 :func:`env_kwarg_names` and :func:`added_kwarg_names` list the flat keywords an env accepts, from the
-signatures and the dataclass.
+signatures and the dataclass; :func:`pickles_by_keyword` records an env's call from its signature.
 """
 
 from __future__ import annotations
@@ -24,6 +24,7 @@ from typing import Any
 
 import numpy as np
 from gymnasium import spec as gym_spec
+from gymnasium import utils
 from gymnasium.envs.registration import load_env_creator
 
 from biped_slope_env.model import motor
@@ -263,6 +264,27 @@ def init_signature(init: Callable, world_fields: Iterable[str], world: type[Worl
     return sig.replace(parameters=params + (var if keep_var else []))
 
 
+def pickles_by_keyword(init: Callable) -> Callable:
+    """``init`` (an env's ``__init__``) followed by ``gymnasium.utils.EzPickle.__init__`` with the call's
+    arguments, every one by keyword (a ``**kwargs`` spread into its names): pickle and ``copy.deepcopy``
+    rebuild the env from them. The signature stays the one list of the env's arguments; a subclass's
+    call, recorded after its base's, replaces it."""
+    signature = inspect.signature(init)
+    self_name = next(iter(signature.parameters))
+    var = [p.name for p in signature.parameters.values() if p.kind is inspect.Parameter.VAR_KEYWORD]
+
+    @functools.wraps(init)
+    def __init__(self, *args: Any, **kwargs: Any) -> None:
+        init(self, *args, **kwargs)
+        call = signature.bind(self, *args, **kwargs).arguments
+        del call[self_name]
+        for name in var:
+            call.update(call.pop(name, {}))
+        utils.EzPickle.__init__(self, **call)
+
+    return __init__
+
+
 def env_kwarg_names(env: str | type) -> frozenset[str]:
     """Every flat keyword the env (an id such as "BipedSlope-v0", or its class) accepts: its world's
     fields and the arguments of its class and of the env classes it extends (``world`` itself aside)."""
@@ -307,4 +329,5 @@ __all__ = [
     "check_range",
     "env_kwarg_names",
     "init_signature",
+    "pickles_by_keyword",
 ]

@@ -16,6 +16,7 @@ from typing import Any, Protocol
 
 import gymnasium as gym
 import numpy as np
+from gymnasium import spaces
 
 from biped_slope_env.control.gait import N_PHASE_FEATURES
 from biped_slope_env.model import constants as C
@@ -55,6 +56,14 @@ def check_residual_scale(value: Any) -> float:
     if not math.isfinite(v) or not 0.0 <= v <= 2.0:
         raise ValueError(f"residual_scale must be a finite number in [0, 2], got {v}")
     return v
+
+
+def check_residual_arguments(residual_scale: Any, base_policy: Any) -> float:
+    """The checks of the composition's two arguments, before anything is built: ``residual_scale`` as
+    :func:`check_residual_scale` returns it; ValueError for either (:func:`check_base_policy`)."""
+    residual_scale = check_residual_scale(residual_scale)
+    check_base_policy(base_policy)
+    return residual_scale
 
 
 def resolve_base_policy(
@@ -115,6 +124,11 @@ class ResidualCore:
     The base controller sees each of the env's observations exactly once, in order, as it would running
     on the env directly, so with ``residual_scale = 0`` or ``r = 0`` the trajectory is identical, bit for
     bit, to running the base controller directly on the env.
+
+    ``reset`` and ``step`` are the composed env's Gymnasium calls around the inner env's (the
+    ``BipedSlopeResidual-v0`` env's base class, or the wrapped env): the phase features appended to the
+    observation, ``base_action``, ``residual``, ``action`` and ``phase_features`` added to a copy of its
+    info; ``composed_spaces`` are the composed env's observation and action spaces.
     """
 
     def __init__(self, base: BasePolicy, name: str, residual_scale: float):
@@ -123,6 +137,50 @@ class ResidualCore:
         self.residual_scale = check_residual_scale(residual_scale)
         self.base_action = [0.0] * C.N_ACTUATORS  # Python floats (see compose)
         self.phase = [0.0] * N_PHASE_FEATURES
+
+    @classmethod
+    def of(
+        cls,
+        base_policy: str | BasePolicy | Callable[[gym.Env], BasePolicy],
+        env: gym.Env,
+        residual_scale: float = DEFAULT_RESIDUAL_SCALE,
+    ) -> ResidualCore:
+        """The composition on ``env`` (the plain env's spaces: the base reads its sensor observation),
+        ``base_policy`` as :func:`resolve_base_policy` takes it; ValueError for a bad argument."""
+        residual_scale = check_residual_scale(residual_scale)
+        return cls(*resolve_base_policy(base_policy, env), residual_scale)
+
+    @staticmethod
+    def composed_spaces(inner: spaces.Box) -> tuple[spaces.Box, spaces.Box]:
+        """(observation space, action space) of the composed env over an inner observation space
+        ``inner``: ``inner`` with the 3 phase features appended; the residual, ``Box(-1, 1, (6,))``."""
+        low, high = np.concatenate([inner.low, PHASE_LOW]), np.concatenate([inner.high, PHASE_HIGH])
+        return (
+            spaces.Box(low, high, dtype=np.float64),
+            spaces.Box(-1.0, 1.0, (C.N_ACTUATORS,), np.float32),
+        )
+
+    def reset(self, obs: np.ndarray, info: dict[str, Any]) -> tuple[np.ndarray, dict[str, Any]]:
+        """The composed env's reset from the inner env's ``(obs, info)``: the base starts on ``obs``."""
+        self.start(obs)
+        info = dict(info)
+        info["base_action"] = np.array(self.base_action)
+        info["phase_features"] = np.array(self.phase)
+        return np.concatenate([obs, self.phase]), info
+
+    def step(self, env_step: Callable[[np.ndarray], tuple], residual) -> tuple:
+        """The composed env's step: ``a = compose(residual)`` goes to the inner env's ``env_step(a)``,
+        whose observation the base then sees (:meth:`observe`)."""
+        base_action = self.base_action
+        r, a = self.compose(residual)
+        obs, reward, terminated, truncated, info = env_step(np.array(a))
+        self.observe(obs)
+        info = dict(info)
+        info["base_action"] = np.array(base_action)
+        info["residual"] = np.array(r)
+        info["action"] = np.array(a)
+        info["phase_features"] = np.array(self.phase)
+        return np.concatenate([obs, self.phase]), reward, terminated, truncated, info
 
     def start(self, obs: np.ndarray) -> None:
         self._call_base(obs, episode_start=True)
@@ -164,6 +222,28 @@ class ResidualCore:
         # The base action goes through the same clip the env applies (a no-op for a well-behaved base).
         self.base_action = [_clip1(float(v)) for v in values]
         self.phase = [float(v) for v in p[0]]
+
+
+class ResidualComposition:
+    """What an env composed by a :class:`ResidualCore` ``core`` shows of it (the
+    ``BipedSlopeResidual-v0`` env and the ``ResidualAction`` wrapper): its base and residual gain."""
+
+    core: ResidualCore
+
+    @property
+    def base(self) -> BasePolicy:
+        """The base controller."""
+        return self.core.base
+
+    @property
+    def base_name(self) -> str:
+        """The base controller's name ("cop", "hold", or its class's or factory's name)."""
+        return self.core.base_name
+
+    @property
+    def residual_scale(self) -> float:
+        """The residual's gain, in [0, 2]."""
+        return self.core.residual_scale
 
 
 def _clip1(x: float) -> float:

@@ -16,7 +16,6 @@ from collections.abc import Callable
 from typing import Any
 
 import gymnasium as gym
-import numpy as np
 from gymnasium import spaces
 
 from biped_slope_env.envs import BipedSlopeEnv
@@ -25,14 +24,11 @@ from biped_slope_env.policies.residual import (
     BASE_POLICIES,
     DEFAULT_RESIDUAL_SCALE,
     N_PHASE_FEATURES,
-    PHASE_HIGH,
     PHASE_ID_MAX,
-    PHASE_LOW,
     BasePolicy,
+    ResidualComposition,
     ResidualCore,
-    check_base_policy,
-    check_residual_scale,
-    resolve_base_policy,
+    check_residual_arguments,
 )
 
 __all__ = [
@@ -42,13 +38,11 @@ __all__ = [
     "PHASE_ID_MAX",
     "BasePolicy",
     "ResidualAction",
-    "check_base_policy",
-    "check_residual_scale",
     "make_residual_env",
 ]
 
 
-class ResidualAction(gym.Wrapper):
+class ResidualAction(ResidualComposition, gym.Wrapper):
     r"""Residual action and base-controller phase on top of a BipedSlope env.
 
     ## Protocol
@@ -94,48 +88,15 @@ class ResidualAction(gym.Wrapper):
             raise ValueError(f"env must have a Box action space of shape ({C.N_ACTUATORS},)")
         if not isinstance(env.observation_space, spaces.Box) or len(env.observation_space.shape) != 1:
             raise ValueError("env must have a flat Box observation space")
-        residual_scale = check_residual_scale(residual_scale)
-        self.core = ResidualCore(*resolve_base_policy(base_policy, env), residual_scale)
-        inner = env.observation_space
-        low = np.concatenate([inner.low, PHASE_LOW])
-        high = np.concatenate([inner.high, PHASE_HIGH])
-        self.observation_space = spaces.Box(low, high, dtype=np.float64)
-        self.action_space = spaces.Box(-1.0, 1.0, (C.N_ACTUATORS,), np.float32)
-
-    @property
-    def base(self) -> BasePolicy:
-        return self.core.base
-
-    @property
-    def base_name(self) -> str:
-        return self.core.base_name
-
-    @property
-    def residual_scale(self) -> float:
-        return self.core.residual_scale
+        self.core = ResidualCore.of(base_policy, env, residual_scale)
+        self.observation_space, self.action_space = ResidualCore.composed_spaces(env.observation_space)
 
     # --- Gymnasium API ----------------------------------------------------------------------------
     def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None):
-        obs, info = self.env.reset(seed=seed, options=options)
-        core = self.core
-        core.start(obs)
-        info = dict(info)
-        info["base_action"] = np.array(core.base_action)
-        info["phase_features"] = np.array(core.phase)
-        return np.concatenate([obs, core.phase]), info
+        return self.core.reset(*self.env.reset(seed=seed, options=options))
 
     def step(self, action):
-        core = self.core
-        base_action = core.base_action
-        residual, a = core.compose(action)
-        obs, reward, terminated, truncated, info = self.env.step(np.array(a))
-        core.observe(obs)
-        info = dict(info)
-        info["base_action"] = np.array(base_action)
-        info["residual"] = np.array(residual)
-        info["action"] = np.array(a)
-        info["phase_features"] = np.array(core.phase)
-        return np.concatenate([obs, core.phase]), reward, terminated, truncated, info
+        return self.core.step(self.env.step, action)
 
 
 def make_residual_env(
@@ -143,6 +104,5 @@ def make_residual_env(
 ) -> ResidualAction:
     """Entry point of ``BipedSlopeResidual-v0``: BipedSlope-v0 (any of its kwargs) + ResidualAction."""
 
-    residual_scale = check_residual_scale(residual_scale)
-    check_base_policy(base_policy)
+    residual_scale = check_residual_arguments(residual_scale, base_policy)  # before the model is built
     return ResidualAction(BipedSlopeEnv(**env_kwargs), base_policy=base_policy, residual_scale=residual_scale)
