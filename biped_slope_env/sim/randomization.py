@@ -34,7 +34,7 @@ from __future__ import annotations
 
 import math
 from collections import deque
-from dataclasses import asdict, dataclass, fields
+from dataclasses import asdict, dataclass, field, fields
 from typing import Any
 
 import mujoco
@@ -57,26 +57,6 @@ DEFAULT_RANGES: dict[str, Any] = {
     "push_impulse": (0.0, 0.4),
 }
 
-# Physical bounds of each term, checked at construction.
-_RANGE_BOUNDS = {
-    "friction": (0.05, 3.0),
-    "mass_scale": (0.2, 3.0),
-    "motor_strength": (0.1, 2.0),
-    "joint_damping_scale": (0.0, 5.0),
-    "push_impulse": (0.0, 5.0),
-    "push_time": (0.0, 3600.0),
-}
-_SCALAR_BOUNDS = {
-    "com_offset": (0.0, 0.05),
-    "load_cell_noise": (0.0, 20.0),
-    "load_cell_bias": (0.0, 20.0),
-    "load_cell_lowpass_hz": (0.1, 500.0),
-    "encoder_noise": (0.0, 0.1),
-    "friction_margin": (0.0, 1.0),
-    "push_duration": (0.001, 0.5),
-}
-_INT_RANGE_BOUNDS = {"action_latency": (0, 5), "obs_delay": (0, 5)}
-
 
 def _as_range(name: str, v: Any, lo_b: float, hi_b: float) -> tuple[float, float]:
     try:
@@ -92,6 +72,13 @@ def _as_range(name: str, v: Any, lo_b: float, hi_b: float) -> tuple[float, float
     return lo, hi
 
 
+def _term(kind: str, lo: float, hi: float, default: Any = None) -> Any:
+    """A field of :class:`Randomization`: its default (None: off) and the physical bounds [lo, hi] it is
+    checked against at construction, as a ``kind``: "range" (a pair low <= high), "steps" (a pair of
+    whole control steps) or "scalar" (a number)."""
+    return field(default=default, metadata={"kind": kind, "bounds": (lo, hi)})
+
+
 @dataclass(frozen=True)
 class Randomization:
     """Ranges of the randomised terms; ``None`` = off. See the module docstring for units and defaults.
@@ -101,22 +88,22 @@ class Randomization:
     ``push_duration`` [s] spreads the impulse over that time (a constant force of impulse/duration).
     """
 
-    friction: tuple[float, float] | None = None
-    mass_scale: tuple[float, float] | None = None
-    com_offset: float | None = None
-    motor_strength: tuple[float, float] | None = None
-    joint_damping_scale: tuple[float, float] | None = None
-    load_cell_noise: float | None = None
-    load_cell_bias: float | None = None
-    load_cell_lowpass_hz: float | None = None
-    encoder_noise: float | None = None
-    action_latency: tuple[int, int] | None = None
-    obs_delay: tuple[int, int] | None = None
-    push_impulse: tuple[float, float] | None = None
-    push_time: tuple[float, float] = (2.0, 10.0)
+    friction: tuple[float, float] | None = _term("range", 0.05, 3.0)
+    mass_scale: tuple[float, float] | None = _term("range", 0.2, 3.0)
+    com_offset: float | None = _term("scalar", 0.0, 0.05)
+    motor_strength: tuple[float, float] | None = _term("range", 0.1, 2.0)
+    joint_damping_scale: tuple[float, float] | None = _term("range", 0.0, 5.0)
+    load_cell_noise: float | None = _term("scalar", 0.0, 20.0)
+    load_cell_bias: float | None = _term("scalar", 0.0, 20.0)
+    load_cell_lowpass_hz: float | None = _term("scalar", 0.1, 500.0)
+    encoder_noise: float | None = _term("scalar", 0.0, 0.1)
+    action_latency: tuple[int, int] | None = _term("steps", 0, 5)
+    obs_delay: tuple[int, int] | None = _term("steps", 0, 5)
+    push_impulse: tuple[float, float] | None = _term("range", 0.0, 5.0)
+    push_time: tuple[float, float] = _term("range", 0.0, 3600.0, (2.0, 10.0))
     push_direction: str = "any"
-    push_duration: float = 0.05
-    friction_margin: float = 0.05
+    push_duration: float = _term("scalar", 0.001, 0.5, 0.05)
+    friction_margin: float = _term("scalar", 0.0, 1.0, 0.05)
 
     def __post_init__(self):
         for name in ("push_time", "push_direction", "push_duration", "friction_margin"):
@@ -124,29 +111,26 @@ class Randomization:
                 raise ValueError(
                     f"randomization.{name} cannot be None (it is a setting, not a term to switch off)"
                 )
-        for name, (lo_b, hi_b) in _RANGE_BOUNDS.items():
-            v = getattr(self, name)
-            if v is not None:
-                object.__setattr__(self, name, _as_range(name, v, lo_b, hi_b))
-        for name, (lo_b, hi_b) in _INT_RANGE_BOUNDS.items():
-            v = getattr(self, name)
-            if v is None:
+        for f in fields(self):  # each term against its physical bounds (_term)
+            v, kind = getattr(self, f.name), f.metadata.get("kind")
+            if v is None or kind is None:
+                continue
+            name, (lo_b, hi_b) = f.name, f.metadata["bounds"]
+            if kind == "scalar":
+                try:
+                    x = float(v)
+                except (TypeError, ValueError):
+                    raise ValueError(f"randomization.{name} must be a number or None, got {v!r}") from None
+                if not (math.isfinite(x) and lo_b <= x <= hi_b):
+                    raise ValueError(f"randomization.{name} must lie within [{lo_b}, {hi_b}], got {v!r}")
+                object.__setattr__(self, name, x)
                 continue
             lo, hi = _as_range(name, v, lo_b, hi_b)
-            if lo != int(lo) or hi != int(hi):
-                raise ValueError(f"randomization.{name} must be whole control steps, got {v!r}")
-            object.__setattr__(self, name, (int(lo), int(hi)))
-        for name, (lo_b, hi_b) in _SCALAR_BOUNDS.items():
-            v = getattr(self, name)
-            if v is None:
-                continue
-            try:
-                x = float(v)
-            except (TypeError, ValueError):
-                raise ValueError(f"randomization.{name} must be a number or None, got {v!r}") from None
-            if not (math.isfinite(x) and lo_b <= x <= hi_b):
-                raise ValueError(f"randomization.{name} must lie within [{lo_b}, {hi_b}], got {v!r}")
-            object.__setattr__(self, name, x)
+            if kind == "steps":
+                if lo != int(lo) or hi != int(hi):
+                    raise ValueError(f"randomization.{name} must be whole control steps, got {v!r}")
+                lo, hi = int(lo), int(hi)
+            object.__setattr__(self, name, (lo, hi))
         if self.push_direction not in PUSH_DIRECTIONS:
             raise ValueError(
                 f"randomization.push_direction must be one of {PUSH_DIRECTIONS}, got {self.push_direction!r}"
