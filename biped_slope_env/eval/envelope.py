@@ -26,7 +26,7 @@ from typing import Any
 from biped_slope_env.errors import UsageError
 from biped_slope_env.eval.metrics import default_success_distance
 from biped_slope_env.eval.runner import run_tasks
-from biped_slope_env.eval.stats import wilson_ci
+from biped_slope_env.eval.sections import success_counts
 from biped_slope_env.sim.terrain import FLOOR_AHEAD_M
 
 KINK_AT_M = 0.1  # [m] from the start to the kink: the toes (75 mm ahead of the ankles) stay before it,
@@ -138,16 +138,11 @@ def tasks_at(policy: str, axis: str, value: float, episodes: int, seed: int) -> 
 
 def point(axis: str, value: float, records: Sequence[dict[str, Any]]) -> dict[str, Any]:
     """Summary of one point: successes, falls, Wilson interval, mean speed."""
-    n, k = len(records), sum(r["success"] for r in records)
     speeds = [r["mean_speed_mps"] for r in records if not r["fell"]]
     return {
         "axis": axis,
         "value": value,
-        "episodes": n,
-        "successes": k,
-        "success_rate": k / n,
-        "success_ci": list(wilson_ci(k, n)),
-        "falls": sum(r["fell"] for r in records),
+        **success_counts(records),
         "speed_mps": sum(speeds) / len(speeds) if speeds else None,
     }
 

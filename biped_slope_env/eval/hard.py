@@ -24,12 +24,13 @@ and ``biped-slope benchmark`` run it.
 from __future__ import annotations
 
 from collections.abc import Sequence
-from dataclasses import asdict, dataclass, fields
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 
 from biped_slope_env.errors import UsageError
+from biped_slope_env.eval import sections
 from biped_slope_env.eval.checks import check_run_args
 from biped_slope_env.eval.envelope import AXES, tasks_at
 from biped_slope_env.eval.metrics import default_success_distance
@@ -81,19 +82,14 @@ FULL = Size(episodes=30, seconds=60.0)
 def run_section(
     use: Sequence[tuple[str, str]],
     options: dict[str, Any] | None = None,
-    workers: int = 1,
-    backend: str = "auto",
-    address: str | None = None,
+    where: sections.Execution = sections.ONE_WORKER,
 ) -> dict[str, Any]:
     """Run every cell for ``use`` = [(label, spec)]; the JSON section (meta, episodes, summary).
 
     ``options``: ``episodes``, ``seconds``, ``seed``, ``cells`` (names, default all) over :data:`QUICK`.
     """
-    o = {**asdict(QUICK), "seed": 0, "cells": None, **(options or {})}
-    unknown = sorted(set(o) - {*(f.name for f in fields(Size)), "seed", "cells"})
-    if unknown:
-        raise UsageError(f"unknown hard options {unknown}")
-    check_run_args(o["episodes"], o["seconds"], o["seed"], workers)
+    o = sections.options_over("hard", QUICK, {"seed": 0, "cells": None}, options)
+    check_run_args(o["episodes"], o["seconds"], o["seed"], where.workers)
     if o["episodes"] < 10:
         raise UsageError(f"episodes must be >= 10 per cell, got {o['episodes']}")
     names = [c.name for c in CELLS] if o["cells"] is None else list(o["cells"])
@@ -113,10 +109,8 @@ def run_section(
         tasks,
         seconds,
         default_success_distance(seconds),
-        workers=workers,
         desc="hard",
-        backend=backend,
-        address=address,
+        **where.kwargs(),
     )
     for (cell, label), r in zip(keys, records, strict=True):
         r["policy"], r["cell"] = label, cell
@@ -141,55 +135,46 @@ def summarize(
 ) -> list[dict[str, Any]]:
     """One row per (cell, policy): episodes, successes, falls, mean speed of the successes."""
     out = []
-    for cell in cells:
-        for p in policies:
-            rs = [r for r in records if r["cell"] == cell and r["policy"] == p]
-            if not rs:
-                continue
-            k = sum(r["success"] for r in rs)
-            speeds = [r["mean_speed_mps"] for r in rs if r["success"]]
-            out.append(
-                {
-                    "cell": cell,
-                    "policy": p,
-                    "episodes": len(rs),
-                    "successes": k,
-                    "falls": sum(r["fell"] for r in rs),
-                    "speed_mps": float(np.mean(speeds)) if speeds else None,
-                    "success_rate": k / len(rs),
-                    "success_ci": list(wilson_ci(k, len(rs))),
-                }
-            )
+    for cell, p, rs in sections.groups(records, "cell", cells, policies):
+        k = sum(r["success"] for r in rs)
+        speeds = [r["mean_speed_mps"] for r in rs if r["success"]]
+        out.append(
+            {
+                "cell": cell,
+                "policy": p,
+                "episodes": len(rs),
+                "successes": k,
+                "falls": sum(r["fell"] for r in rs),
+                "speed_mps": float(np.mean(speeds)) if speeds else None,
+                "success_rate": k / len(rs),
+                "success_ci": list(wilson_ci(k, len(rs))),
+            }
+        )
     return out
+
+
+def speed_cell(r: dict[str, Any] | None) -> str:
+    """A summary row as a table cell: :func:`~biped_slope_env.eval.sections.success_cell`, mean speed."""
+    if r is None:
+        return "-"
+    v = "-" if r["speed_mps"] is None else f"{r['speed_mps'] * 100:.2f} cm/s"
+    return f"{sections.success_cell(r)}, {v}"
 
 
 def markdown(section: dict[str, Any]) -> str:
     """Success per cell (rows) and policy (columns): rate [Wilson 95 %] (k/n, falls), speed."""
     m = section["meta"]
-    policies = list(dict.fromkeys(r["policy"] for r in section["summary"]))
-    by = {(r["cell"], r["policy"]): r for r in section["summary"]}
+    policies, by = sections.policy_columns(section["summary"], "cell")
     lines = [
         f"Cells just past the analytic gait's 50 % success points (`docs/results/envelope.md`); "
         f"{m['episodes_per_cell']} episodes of {m['seconds']:g} s per cell and policy (seeds "
         f"{m['seed']}..{m['seed'] + m['episodes_per_cell'] - 1}, the same for every policy); success = no "
         f"fall and >= {m['success_distance_m']:g} m. Success [%] [Wilson 95 %] (successes/episodes, "
         "falls); speed: mean over the successful episodes [cm/s].\n",
-        "| cell | gait's 50 % point | " + " | ".join(f"`{p}`" for p in policies) + " |",
-        "|---|---|" + "---|" * len(policies),
+        *sections.table_head(["cell", "gait's 50 % point"], policies),
     ]
     for c in m["cells"]:
-        row = []
-        for p in policies:
-            r = by.get((c["name"], p))
-            if r is None:
-                row.append("-")
-                continue
-            lo, hi = r["success_ci"]
-            v = "-" if r["speed_mps"] is None else f"{r['speed_mps'] * 100:.2f} cm/s"
-            row.append(
-                f"{100 * r['success_rate']:.0f} [{100 * lo:.0f}, {100 * hi:.0f}] "
-                f"({r['successes']}/{r['episodes']}, {r['falls']} falls), {v}"
-            )
+        row = [speed_cell(by.get((c["name"], p))) for p in policies]
         unit = AXES[c["axis"]].unit
         lines.append(f"| {c['label']} | {c['p50']:g} {unit} | " + " | ".join(row) + " |")
     return "\n".join(lines) + "\n"

@@ -6,8 +6,10 @@ committed results under ``docs/results/`` change only when a job's ``--out`` nam
 
 from __future__ import annotations
 
+import json
 import time
 from pathlib import Path
+from typing import Any
 
 RUNS_DIR = Path("runs")
 
@@ -30,3 +32,11 @@ def output_folder(out: str | Path | None, job: str) -> Path:
     path = Path(out)
     path.mkdir(parents=True, exist_ok=True)
     return path
+
+
+def write_report(folder: Path, stem: str, result: Any, md: str) -> None:
+    """``folder/stem.json`` (``result``) and ``folder/stem.md`` (``md``); prints ``md`` and the files."""
+    (folder / f"{stem}.json").write_text(json.dumps(result, indent=1) + "\n")
+    (folder / f"{stem}.md").write_text(md)
+    print(md)
+    print(f"wrote {folder}/{stem}.json, .md")

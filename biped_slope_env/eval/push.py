@@ -43,7 +43,7 @@ from __future__ import annotations
 import math
 import sys
 from collections.abc import Sequence
-from dataclasses import asdict, dataclass, fields
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
@@ -53,6 +53,7 @@ from biped_slope_env.errors import UsageError
 from biped_slope_env.eval.checks import check_angles
 from biped_slope_env.eval.distributed import parallel_map
 from biped_slope_env.eval.runner import Episode, EpisodeHooks, cached_policy, run_episode
+from biped_slope_env.eval.sections import ONE_WORKER, Execution, options_over
 from biped_slope_env.training.saved_policy import resolve_model_files
 
 WARMUP_S = 2.0
@@ -359,10 +360,8 @@ def chain_task(
 # --- the protocol -----------------------------------------------------------------------------------
 def check_options(opts: dict[str, Any]) -> dict[str, Any]:
     """Validate the protocol's options (UsageError naming the bad one); returns them with defaults."""
-    o = {**asdict(QUICK), "phases": list(PHASES), "directions": list(DIRECTIONS), "seed": 0, **opts}
-    unknown = sorted(set(o) - {*(f.name for f in fields(Size)), "phases", "directions", "seed"})
-    if unknown:
-        raise UsageError(f"unknown push-recovery options {unknown}")
+    defaults = {"phases": list(PHASES), "directions": list(DIRECTIONS), "seed": 0}
+    o = options_over("push-recovery", QUICK, defaults, opts)
     o["slopes"] = check_angles("push slopes", o["slopes"])
     for key, allowed in (("phases", PHASES), ("directions", DIRECTIONS)):
         vals = list(o[key])
@@ -386,9 +385,7 @@ def check_options(opts: dict[str, Any]) -> dict[str, Any]:
 def run_protocol(
     use: Sequence[tuple[str, str]],
     options: dict[str, Any] | None = None,
-    workers: int = 1,
-    backend: str = "auto",
-    address: str | None = None,
+    where: Execution = ONE_WORKER,
 ) -> dict[str, Any]:
     """Run the protocol for ``use`` = [(label, spec)]; returns the JSON section (meta, chains, summary)."""
     from tqdm.auto import tqdm
@@ -402,9 +399,7 @@ def run_protocol(
     def run(fn, args, desc):
         with tqdm(total=len(args), desc=desc, unit="task", file=sys.stderr) as bar:
             try:
-                return parallel_map(
-                    fn, args, workers=workers, address=address, backend=backend, progress=bar.update
-                )
+                return parallel_map(fn, args, **where.kwargs(), progress=bar.update)
             except ImportError as e:
                 raise UsageError(str(e)) from None
 

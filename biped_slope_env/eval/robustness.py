@@ -26,7 +26,7 @@ from __future__ import annotations
 
 import json
 from collections.abc import Sequence
-from dataclasses import asdict, dataclass, fields
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
@@ -36,6 +36,16 @@ from biped_slope_env.eval.checks import check_angles, check_run_args
 from biped_slope_env.eval.metrics import default_success_distance
 from biped_slope_env.eval.report import jsonable
 from biped_slope_env.eval.runner import run_tasks
+from biped_slope_env.eval.sections import (
+    ONE_WORKER,
+    Execution,
+    groups,
+    options_over,
+    policy_columns,
+    success_cell,
+    success_counts,
+    table_head,
+)
 from biped_slope_env.eval.stats import wilson_interval
 from biped_slope_env.sim.randomization import DEFAULT_RANGES, Randomization
 
@@ -79,21 +89,16 @@ def env_kwargs_of(row: str) -> dict[str, Any] | None:
 def run_table(
     use: Sequence[tuple[str, str]],
     options: dict[str, Any] | None = None,
-    workers: int = 1,
-    backend: str = "auto",
-    address: str | None = None,
+    where: Execution = ONE_WORKER,
 ) -> dict[str, Any]:
     """Run the table for ``use`` = [(label, spec)]; returns the JSON section (meta, summary, episodes).
 
     ``options``: ``slopes``, ``seeds``, ``seconds``, ``seed``, ``terms``, ``success_distance`` (defaults
     :data:`QUICK`, seed 0, every term, 1 cm/s x seconds).
     """
-    o = {**asdict(QUICK), "seed": 0, "terms": None, "success_distance": None, **(options or {})}
-    unknown = sorted(set(o) - {*(f.name for f in fields(Size)), "seed", "terms", "success_distance"})
-    if unknown:
-        raise UsageError(f"unknown robustness options {unknown}")
+    o = options_over("robustness", QUICK, {"seed": 0, "terms": None, "success_distance": None}, options)
     o["slopes"] = check_angles("robustness slopes", o["slopes"])
-    check_run_args(o["seeds"], o["seconds"], o["seed"], workers, episodes_name="robustness seeds")
+    check_run_args(o["seeds"], o["seconds"], o["seed"], where.workers, episodes_name="robustness seeds")
     o["seconds"] = float(o["seconds"])
     if o["success_distance"] is None:
         o["success_distance"] = default_success_distance(o["seconds"])
@@ -110,10 +115,8 @@ def run_table(
         tasks,
         o["seconds"],
         o["success_distance"],
-        workers=workers,
         desc="robustness",
-        backend=backend,
-        address=address,
+        **where.kwargs(),
     )
     for (label, row), r in zip(keys, records, strict=True):
         r["policy"], r["variant"] = label, row
@@ -134,38 +137,25 @@ def summarize(
     records: Sequence[dict[str, Any]], policies: Sequence[str], labels: Sequence[str]
 ) -> list[dict[str, Any]]:
     """One row per (variant, policy): success with its Wilson 95 % interval, falls, distance."""
-    out = []
-    for row in labels:
-        for p in policies:
-            rs = [r for r in records if r["policy"] == p and r["variant"] == row]
-            if not rs:
-                continue
-            n, k = len(rs), sum(r["success"] for r in rs)
-            out.append(
-                {
-                    "variant": row,
-                    "policy": p,
-                    "n": n,
-                    "successes": k,
-                    "success_rate": k / n,
-                    "success_ci": list(wilson_interval(k, n)),
-                    "falls": sum(r["fell"] for r in rs),
-                    "friction_insufficient": sum(bool(r.get("friction_insufficient")) for r in rs),
-                    "mean_distance_m": float(np.mean([r["distance_m"] for r in rs])),
-                    "end_reasons": {
-                        e: sum(r["end_reason"] == e for r in rs)
-                        for e in sorted({r["end_reason"] for r in rs})
-                    },
-                }
-            )
-    return out
+    return [
+        {
+            "variant": row,
+            "policy": p,
+            **success_counts(rs, "n", wilson_interval),
+            "friction_insufficient": sum(bool(r.get("friction_insufficient")) for r in rs),
+            "mean_distance_m": float(np.mean([r["distance_m"] for r in rs])),
+            "end_reasons": {
+                e: sum(r["end_reason"] == e for r in rs) for e in sorted({r["end_reason"] for r in rs})
+            },
+        }
+        for row, p, rs in groups(records, "variant", labels, policies)
+    ]
 
 
 def markdown(section: dict[str, Any]) -> str:
     """The table: one row per variant, one column per policy: success % [Wilson 95 %] (k/n), falls."""
     m = section["meta"]
-    policies = list(dict.fromkeys(r["policy"] for r in section["summary"]))
-    by = {(r["variant"], r["policy"]): r for r in section["summary"]}
+    policies, by = policy_columns(section["summary"], "variant")
     slopes = ", ".join(f"{s:g}" for s in m["slopes"])
     lines = [
         f"Success [%] with its Wilson 95 % interval (successes/episodes, falls) with each randomisation "
@@ -173,23 +163,12 @@ def markdown(section: dict[str, Any]) -> str:
         f"Slopes {slopes} deg (cross slope 0) x seeds {m['seed']}..{m['seed'] + m['seeds'] - 1}, "
         f"{m['seconds']:g} s episodes; success = no fall and >= {m['success_distance']:g} m along the "
         "slope. The same seeds, hence the same draws, for every policy.\n",
-        "| randomisation | range | " + " | ".join(f"`{p}`" for p in policies) + " |",
-        "|---|---|" + "---|" * len(policies),
+        *table_head(["randomisation", "range"], policies),
     ]
     for row in m["rows"]:
         rng = m["ranges"].get(row)
         rng_s = "nominal" if row == NOMINAL else "all terms" if row == ALL else f"`{json.dumps(rng)}`"
-        cells = []
-        for p in policies:
-            r = by.get((row, p))
-            if r is None:
-                cells.append("-")
-                continue
-            lo, hi = r["success_ci"]
-            cells.append(
-                f"{100 * r['success_rate']:.0f} [{100 * lo:.0f}, {100 * hi:.0f}] "
-                f"({r['successes']}/{r['n']}, {r['falls']} falls)"
-            )
+        cells = [success_cell(by.get((row, p)), "n") for p in policies]
         lines.append(f"| `{row}` | {rng_s} | " + " | ".join(cells) + " |")
     insufficient = sum(r["friction_insufficient"] for r in section["summary"])
     if insufficient:

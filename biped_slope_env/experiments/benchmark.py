@@ -69,6 +69,7 @@ from biped_slope_env.eval.metrics import DEFINITIONS, default_success_distance
 from biped_slope_env.eval.outputs import output_folder
 from biped_slope_env.eval.report import command_line, markdown_table, versions
 from biped_slope_env.eval.runner import run_tasks
+from biped_slope_env.eval.sections import Execution
 from biped_slope_env.eval.stats import (
     across_seeds,
     paired_speed_ratio,
@@ -533,7 +534,8 @@ def benchmark(
     labels = [label for label, _ in use]
     spec_of = dict(use)
     tasks = [(spec, s, c, seed + i) for _, spec in use for s, c in cells for i in range(grid["seeds"])]
-    run = {"workers": workers, "backend": backend, "address": address}
+    where = Execution(workers, backend, address)
+    run = where.kwargs()
     walls: dict[str, float] = {}
     t0 = time.monotonic()
     records = run_tasks(tasks, grid["seconds"], success_distance, desc="benchmark", **run)
@@ -562,15 +564,15 @@ def benchmark(
     push_section = robust_section = hard_section = None
     if push:
         t0 = time.monotonic()
-        push_section = pr.run_protocol(use, push_opts, **run)
+        push_section = pr.run_protocol(use, push_opts, where)
         walls["push_recovery"] = round(time.monotonic() - t0, 1)
     if robustness:
         t0 = time.monotonic()
-        robust_section = rb.run_table(use, robust_opts, **run)
+        robust_section = rb.run_table(use, robust_opts, where)
         walls["robustness"] = round(time.monotonic() - t0, 1)
     if hard:
         t0 = time.monotonic()
-        hard_section = hd.run_section(use, hard_opts, **run)
+        hard_section = hd.run_section(use, hard_opts, where)
         walls["hard"] = round(time.monotonic() - t0, 1)
     band_rows = bands(records, labels, hard_section, robust_section)
     if hard_section is not None:

@@ -14,7 +14,6 @@ current limit. Writes ``drives.json`` and ``drives.md``.
 
 from __future__ import annotations
 
-import json
 from pathlib import Path
 from typing import Any
 
@@ -24,7 +23,7 @@ import numpy as np
 from biped_slope_env.control.gait import GAITS
 from biped_slope_env.errors import UsageError
 from biped_slope_env.eval import options as opt
-from biped_slope_env.eval.outputs import output_folder
+from biped_slope_env.eval.outputs import output_folder, write_report
 from biped_slope_env.eval.report import command_line, versions
 from biped_slope_env.eval.runner import NO_TIME_LIMIT, Episode, EpisodeHooks, run_episode
 from biped_slope_env.model import constants as C
@@ -109,11 +108,7 @@ def drives(out: str | Path | None = None, seconds: float = 20.0, argv: opt.Argv 
         "axes": {mode: axes_table(mode) for mode in motor.DRIVE_MODES},
         "walking": [walk(m, g, s, seconds) for m in motor.DRIVE_MODES for g in GAITS for s in SLOPES],
     }
-    (folder / "drives.json").write_text(json.dumps(res, indent=1) + "\n")
-    md = markdown(res)
-    (folder / "drives.md").write_text(md)
-    print(md)
-    print(f"wrote {folder}/drives.json, .md")
+    write_report(folder, "drives", res, markdown(res))
     return res
 
 

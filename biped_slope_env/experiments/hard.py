@@ -21,20 +21,16 @@ section (``--no-hard`` leaves it out).
 
 from __future__ import annotations
 
-import json
 from collections.abc import Sequence
-from dataclasses import asdict
 from pathlib import Path
 from typing import Any
 
 from biped_slope_env.eval import options as opt
-from biped_slope_env.eval.checks import check_backend
+from biped_slope_env.eval import sections
 from biped_slope_env.eval.hard import FULL, QUICK, markdown, run_section
-from biped_slope_env.eval.outputs import output_folder
-from biped_slope_env.eval.report import command_line, versions
-from biped_slope_env.training.policies import available_policies
 
 DEFAULT_POLICIES = "cop,cop_fast,residual,residual_rand,fast"
+CHOICE = sections.PolicyChoice(policies=DEFAULT_POLICIES)
 
 
 def plot(section: dict[str, Any], path: str | Path) -> None:
@@ -71,77 +67,53 @@ def plot(section: dict[str, Any], path: str | Path) -> None:
     plt.close(fig)
 
 
+def layout(section: dict[str, Any], meta: dict[str, Any]) -> dict[str, Any]:
+    """hard.json: the section's ``meta`` with the job's, its ``episodes`` and ``summary``."""
+    return {
+        "meta": {**section["meta"], **meta},
+        "episodes": section["episodes"],
+        "summary": section["summary"],
+    }
+
+
+JOB = sections.SectionJob(
+    "hard",
+    "Hard cells",
+    QUICK,
+    FULL,
+    run_section,
+    markdown,
+    meta_from_run=("backend", "workers"),
+    layout=layout,
+    figure=("hard.png", "success per hard cell", plot),
+)
+
+
 def hard(
-    policies: str | None = None,
-    residual: str = "models/residual",
-    scratch: str = "models/scratch",
+    select: sections.Policies = CHOICE,
     full: bool = False,
     out: str | Path | None = None,
     episodes: int | None = None,
     seconds: float | None = None,
     seed: int | None = None,
     cells: Sequence[str] | None = None,
-    workers: int = 2,
-    backend: opt.Backend = "auto",
-    address: str | None = None,
+    where: sections.Runs = sections.LOCAL,
     argv: opt.Argv = None,
 ) -> dict[str, Any]:
-    """The ``hard`` job: resolve the policies, run every cell, write JSON, markdown and PNG.
-
-    The options left None take the size's value (:data:`~biped_slope_env.eval.hard.QUICK`, or
-    :data:`~biped_slope_env.eval.hard.FULL` with ``full``). Prints the table and the files written.
+    """The ``hard`` job (:meth:`~biped_slope_env.eval.sections.SectionJob.run_job`, options left None from
+    :data:`~biped_slope_env.eval.hard.QUICK` or ``FULL``; :func:`plot` beside); returns the JSON written:
+    ``meta``, ``episodes``, ``summary``.
 
     Args:
-        policies: comma-separated: cop, residual, residual_rand, scratch, fast, hold, zero, or model
-            folders (default: cop,residual,residual_rand,fast; a model that is not there is left out)
-        residual: folder of the shipped residual model
-        scratch: folder of the shipped from-scratch model
+        select: the policies (:class:`~biped_slope_env.eval.sections.PolicyChoice`; default
+            :data:`DEFAULT_POLICIES`)
         full: 30 episodes x 60 s per cell (default 10 x 20 s)
         out: folder for hard.json, .md and .png (default: a fresh runs/hard/<time>)
         episodes: episodes (seeds) per cell, >= 10
         seconds: episode length [s]
         seed: first seed (default 0)
         cells: names of the cells to run (default: every one of ``eval.hard.CELLS``)
-        workers: parallel workers (default 2; episodes are independent)
-        backend: where the episodes run: auto = local processes, or Ray when an address is given
-        address: Ray cluster address (default: RAY_ADDRESS; none: this machine)
+        where: where the episodes run (:class:`~biped_slope_env.eval.sections.Execution`)
         argv: the command line, for the record (default: this process's)
-
-    Returns:
-        The JSON written: ``meta``, ``episodes``, ``summary``.
-
-    Raises:
-        UsageError: a bad option (the message names what is allowed).
     """
-    kind = check_backend(backend, workers, address)
-    given = {"episodes": episodes, "seconds": seconds, "seed": seed, "cells": cells}
-    opts = {**asdict(FULL if full else QUICK), **{k: v for k, v in given.items() if v is not None}}
-    use, skipped = available_policies(
-        "hard", DEFAULT_POLICIES if policies is None else policies, residual, scratch
-    )
-    section = run_section(use, opts, workers=workers, backend=backend, address=address)
-    command = command_line(argv)
-    result = {
-        "meta": {
-            **section["meta"],
-            "command": command,
-            "full": full,
-            "policies": dict(use),
-            "skipped": skipped,
-            "backend": kind,
-            "workers": workers,
-            "versions": versions(),
-        },
-        "episodes": section["episodes"],
-        "summary": section["summary"],
-    }
-    out = output_folder(out, "hard")
-    (out / "hard.json").write_text(json.dumps(result, indent=1) + "\n")
-    plot(section, out / "hard.png")
-    skipped_md = "".join(f"- `{k}` left out: {v}\n" for k, v in skipped.items())
-    md = f"# Hard cells{'' if full else ' (quick)'}\n\nCommand: `{command}`\n\n{skipped_md}\n"
-    md += "![success per hard cell](hard.png)\n\n"
-    (out / "hard.md").write_text(md + markdown(section))
-    print(markdown(section))
-    print(f"wrote {out / 'hard.json'}, {out / 'hard.md'}, {out / 'hard.png'}")
-    return result
+    return JOB.run_job(locals())

@@ -12,7 +12,6 @@ its duration (the 0.5-s standing start included); a cell tracks when its mean sp
 
 from __future__ import annotations
 
-import json
 from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
@@ -22,7 +21,7 @@ import numpy as np
 from biped_slope_env.errors import UsageError
 from biped_slope_env.eval import options as opt
 from biped_slope_env.eval.checks import check_angles, check_model_path, check_run_args
-from biped_slope_env.eval.outputs import output_folder
+from biped_slope_env.eval.outputs import output_folder, write_report
 from biped_slope_env.eval.report import command_line, versions
 from biped_slope_env.eval.runner import run_tasks
 from biped_slope_env.training.policies import make_policy
@@ -116,11 +115,7 @@ def tracking(
         "cells": cells,
         "episodes": records,
     }
-    (folder / "tracking.json").write_text(json.dumps(res, indent=1) + "\n")
-    md = markdown(res)
-    (folder / "tracking.md").write_text(md)
-    print(md)
-    print(f"wrote {folder}/tracking.json, .md")
+    write_report(folder, "tracking", res, markdown(res))
     return res
 
 
