@@ -26,11 +26,11 @@ from pathlib import Path
 from typing import Any
 
 from biped_slope_env.eval import options as opt
-from biped_slope_env.eval import sections
+from biped_slope_env.eval import section_job, sections
 from biped_slope_env.eval.hard import FULL, QUICK, markdown, run_section
 
 DEFAULT_POLICIES = "cop,cop_fast,residual,residual_rand,fast"
-CHOICE = sections.PolicyChoice(policies=DEFAULT_POLICIES)
+CHOICE = section_job.PolicyChoice(policies=DEFAULT_POLICIES)
 
 
 def plot(section: dict[str, Any], path: str | Path) -> None:
@@ -76,7 +76,7 @@ def layout(section: dict[str, Any], meta: dict[str, Any]) -> dict[str, Any]:
     }
 
 
-JOB = sections.SectionJob(
+JOB = section_job.SectionJob(
     "hard",
     "Hard cells",
     QUICK,
@@ -90,7 +90,7 @@ JOB = sections.SectionJob(
 
 
 def hard(
-    select: sections.Policies = CHOICE,
+    select: section_job.Policies = CHOICE,
     full: bool = False,
     out: str | Path | None = None,
     episodes: int | None = None,
@@ -100,12 +100,12 @@ def hard(
     where: sections.Runs = sections.LOCAL,
     argv: opt.Argv = None,
 ) -> dict[str, Any]:
-    """The ``hard`` job (:meth:`~biped_slope_env.eval.sections.SectionJob.run_job`, options left None from
+    """The ``hard`` job (:meth:`~biped_slope_env.eval.section_job.SectionJob.run_job`, options left None from
     :data:`~biped_slope_env.eval.hard.QUICK` or ``FULL``; :func:`plot` beside); returns the JSON written:
     ``meta``, ``episodes``, ``summary``.
 
     Args:
-        select: the policies (:class:`~biped_slope_env.eval.sections.PolicyChoice`; default
+        select: the policies (:class:`~biped_slope_env.eval.section_job.PolicyChoice`; default
             :data:`DEFAULT_POLICIES`)
         full: 30 episodes x 60 s per cell (default 10 x 20 s)
         out: folder for hard.json, .md and .png (default: a fresh runs/hard/<time>)

@@ -20,18 +20,18 @@ from typing import Annotated, Any, Literal
 import tyro
 
 from biped_slope_env.eval import options as opt
-from biped_slope_env.eval import sections
+from biped_slope_env.eval import section_job, sections
 from biped_slope_env.eval.push import FULL, QUICK, markdown, run_protocol
 
 Phase = Literal["double_support", "early_single", "late_single"]
 Direction = Literal["left", "right", "forward", "backward"]
-JOB = sections.SectionJob(
+JOB = section_job.SectionJob(
     "push-recovery", "Push recovery", QUICK, FULL, run_protocol, markdown, meta_from_run=()
 )
 
 
 def push_recovery(
-    select: sections.Policies = sections.DEFAULT_CHOICE,
+    select: section_job.Policies = section_job.DEFAULT_CHOICE,
     full: bool = False,
     out: str | Path | None = None,
     slopes: Sequence[float] | None = None,
@@ -44,12 +44,12 @@ def push_recovery(
     where: sections.Runs = sections.LOCAL,
     argv: opt.Argv = None,
 ) -> dict[str, Any]:
-    """The ``push-recovery`` job (:meth:`~biped_slope_env.eval.sections.SectionJob.run_job`, options left None
-    from :data:`~biped_slope_env.eval.push.QUICK` or ``FULL``); returns the JSON written: ``meta`` and the
-    ``push_recovery`` section.
+    """The ``push-recovery`` job (:meth:`~biped_slope_env.eval.section_job.SectionJob.run_job`, options
+    left None from :data:`~biped_slope_env.eval.push.QUICK` or ``FULL``); returns the JSON written:
+    ``meta`` and the ``push_recovery`` section.
 
     Args:
-        select: the policies (:class:`~biped_slope_env.eval.sections.PolicyChoice`)
+        select: the policies (:class:`~biped_slope_env.eval.section_job.PolicyChoice`)
         full: slopes -5, 0, 5 and 8 halvings (default: flat, 5)
         out: folder for JSON and markdown (default: a fresh runs/push_recovery/<time>)
         slopes: slopes along the walk [deg]

@@ -16,14 +16,14 @@ from pathlib import Path
 from typing import Any
 
 from biped_slope_env.eval import options as opt
-from biped_slope_env.eval import sections
+from biped_slope_env.eval import section_job, sections
 from biped_slope_env.eval.robustness import FULL, QUICK, markdown, run_table
 
-JOB = sections.SectionJob("robustness", "Robustness to randomisation", QUICK, FULL, run_table, markdown)
+JOB = section_job.SectionJob("robustness", "Robustness to randomisation", QUICK, FULL, run_table, markdown)
 
 
 def robustness(
-    select: sections.Policies = sections.DEFAULT_CHOICE,
+    select: section_job.Policies = section_job.DEFAULT_CHOICE,
     full: bool = False,
     out: str | Path | None = None,
     terms: Sequence[str] | None = None,
@@ -35,12 +35,12 @@ def robustness(
     where: sections.Runs = sections.LOCAL,
     argv: opt.Argv = None,
 ) -> dict[str, Any]:
-    """The ``robustness`` job (:meth:`~biped_slope_env.eval.sections.SectionJob.run_job`, options left None
+    """The ``robustness`` job (:meth:`~biped_slope_env.eval.section_job.SectionJob.run_job`, options left None
     from :data:`~biped_slope_env.eval.robustness.QUICK` or ``FULL``); returns the JSON written: ``meta``
     and the ``robustness`` section.
 
     Args:
-        select: the policies (:class:`~biped_slope_env.eval.sections.PolicyChoice`)
+        select: the policies (:class:`~biped_slope_env.eval.section_job.PolicyChoice`)
         full: 5 slopes x 8 seeds x 20 s (default 3 x 2 x 12 s)
         out: folder for JSON and markdown (default: a fresh runs/robustness/<time>)
         terms: randomisation terms (default: every one)
