@@ -328,7 +328,9 @@ class BipedSlopeGaitEnv(BipedSlopeEnv):
         info["phase_features"] = np.array(self._phase)
         return self._observation(obs), info
 
-    def step(self, action):
+    def before_physics(self, action) -> None:
+        """:meth:`BipedSlopeEnv.step`'s first phase: the modulations into the gait, its command plus the
+        scaled residual into ``ctrl``."""
         if self._sensor_obs is None:
             raise RuntimeError("call reset() before step()")
         u = checked_vector(action, "action", ACTION_DIM)
@@ -345,10 +347,16 @@ class BipedSlopeGaitEnv(BipedSlopeEnv):
         else:
             mod = self._modulate(m)
             base_action, _ = base.predict(self._sensor_obs, episode_start=_RUNNING, deterministic=True)
-        gait = self.gait
         b = base_action.tolist()
         a = [_clip1(r * k + x) for r, k, x in zip(residual, self._scales, b, strict=True)]
-        obs, reward, terminated, truncated, info = super().step(np.array(a))
+        self._pending = (residual, m, mod, start, base_action, a)
+        super().before_physics(np.array(a))
+
+    def after_physics(self):
+        """:meth:`BipedSlopeEnv.step`'s last phase, then the gait's phase and this step's info."""
+        obs, reward, terminated, truncated, info = super().after_physics()
+        residual, m, mod, start, base_action, a = self._pending
+        base, gait = self.base, self.gait
         if self._command_range is not None:
             info["command_speed_mps"] = self._command
             info["speed_mps"] = self._speed

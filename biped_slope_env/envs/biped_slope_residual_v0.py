@@ -83,5 +83,11 @@ class BipedSlopeResidualEnv(ResidualComposition, BipedSlopeEnv):
     def reset(self, *, seed: int | None = None, options: Mapping[str, Any] | None = None):
         return self.core.reset(*super().reset(seed=seed, options=options))
 
-    def step(self, action):
-        return self.core.step(super().step, action)
+    def before_physics(self, action) -> None:
+        """:meth:`BipedSlopeEnv.step`'s first phase on the composed action ``a_base + scale r``."""
+        self._pending = self.core.before(action)
+        super().before_physics(self._pending[2])
+
+    def after_physics(self):
+        """:meth:`BipedSlopeEnv.step`'s last phase, then the base sees the observation."""
+        return self.core.after(super().after_physics(), self._pending)

@@ -396,6 +396,7 @@ class BipedSlopeEnv(MujocoEnv, utils.EzPickle):
         self._reward_groups = compile_terms(self, world)
         self._d_prev = 0.0
         self._ctrl_list = [0.0] * self.model.nu
+        self._taken: tuple | None = None  # a step result handed over by the vector engine (take_step)
         self._termination_reason: str | None = None
 
     # --- properties -------------------------------------------------------------------------------
@@ -484,6 +485,26 @@ class BipedSlopeEnv(MujocoEnv, utils.EzPickle):
         return obs, info
 
     def step(self, action):
+        """One control step, in three phases: :meth:`before_physics` (the action into ``ctrl``),
+        :meth:`physics` (``frame_skip`` MuJoCo steps) and :meth:`after_physics` (sensors, checks, reward,
+        info, observation). The vector engine (:mod:`biped_slope_env.vector`) runs the same phases, the
+        physics of all its envs in GIL-free blocks, then hands each env its result (:meth:`take_step`) and
+        calls its ``step`` through its wrappers: a single env and a vector env take one path."""
+        if self._taken is not None:  # this step's phases ran in the vector engine
+            result, self._taken = self._taken, None
+            return result
+        self.before_physics(action)
+        self.physics()
+        return self.after_physics()
+
+    def take_step(self, result: tuple) -> None:
+        """The result of this step's phases, run by the vector engine: the next :meth:`step` returns it
+        (the action it gets is the one the phases ran on)."""
+        self._taken = result
+
+    def before_physics(self, action) -> None:
+        """The first phase of :meth:`step`: the checked, clipped action into ``MjData.ctrl``, and the
+        randomisation's action latency and push if on."""
         # The hot path of every user (measured by `biped-slope bench-speed`): the MjData views are bound
         # once (self._views) and read once per step with tolist(), so that the small per-step arithmetic
         # runs on Python floats. Actions that are not a float array of shape (6,) go through
@@ -499,8 +520,20 @@ class BipedSlopeEnv(MujocoEnv, utils.EzPickle):
         # bad state.
         self._ctrl_list = ctrl.tolist()
         self._d_prev = self._distance
-        self._step_mujoco_simulation(ctrl, self.frame_skip)
+        self._apply_ctrl(ctrl)
 
+    def physics(self) -> None:
+        """The second phase of :meth:`step`: ``frame_skip`` physics steps (``mj_step`` releases the GIL;
+        with ``drive="current"`` the supply's voltage limit at every physics step, sim.drive)."""
+        if self._current_drive:
+            drive_sim.step(self.model, self.data, self.drive, self.frame_skip)
+        else:
+            mujoco.mj_step(self.model, self.data, nstep=self.frame_skip)
+
+    def after_physics(self):
+        """The last phase of :meth:`step`: sensors, heat, checks, reward, info and observation; returns
+        ``step``'s ``(obs, reward, terminated, truncated, info)``."""
+        views = self._views
         sensors, xpos = views.sensordata.tolist(), views.xpos.tolist()
         windings = self._thermal.step(
             [f * c for f, c in zip(views.actuator_force.tolist(), self._amps_per_force, strict=True)]
@@ -771,14 +804,18 @@ class BipedSlopeEnv(MujocoEnv, utils.EzPickle):
             raise ValueError(f"action must be finite (no NaN or inf), got {action}")
         return _clip(action, self._ctrl_low, self._ctrl_high, out=self._ctrl)
 
-    def _step_mujoco_simulation(self, ctrl, n_frames):
-        # MujocoEnv.do_simulation's hook, the one way step() runs the physics: the (clipped) action into
-        # MjData.ctrl, the randomisation's action latency and push if on, then n_frames physics steps.
-        # The sensors (accelerometer, touch) are computed inside mj_step; no extra rnePostConstraint.
+    def _apply_ctrl(self, ctrl) -> None:
+        # The (clipped) action into MjData.ctrl, then the randomisation's action latency and push if on.
         if ctrl is not self._views.ctrl:
             self._views.ctrl[:] = ctrl
         if self._perturbed:
             self._perturb(ctrl)
+
+    def _step_mujoco_simulation(self, ctrl, n_frames):
+        # MujocoEnv.do_simulation's hook: the action into ctrl (_apply_ctrl), then n_frames physics
+        # steps. The sensors (accelerometer, touch) are computed inside mj_step; no extra
+        # rnePostConstraint.
+        self._apply_ctrl(ctrl)
         if self._current_drive:  # the supply's voltage limit at every physics step (sim.drive)
             drive_sim.step(self.model, self.data, self.drive, n_frames)
             return

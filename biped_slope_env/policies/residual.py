@@ -171,14 +171,26 @@ class ResidualCore:
     def step(self, env_step: Callable[[np.ndarray], tuple], residual) -> tuple:
         """The composed env's step: ``a = compose(residual)`` goes to the inner env's ``env_step(a)``,
         whose observation the base then sees (:meth:`observe`)."""
+        pending = self.before(residual)
+        return self.after(env_step(pending[2]), pending)
+
+    def before(self, residual) -> tuple[list[float], list[float], np.ndarray]:
+        """The first half of :meth:`step`: (base action, residual, composed action ``a``) of this step;
+        ``a`` (an array) is what the inner env steps with."""
         base_action = self.base_action
         r, a = self.compose(residual)
-        obs, reward, terminated, truncated, info = env_step(np.array(a))
+        return base_action, r, np.array(a)
+
+    def after(self, inner: tuple, pending: tuple[list[float], list[float], np.ndarray]) -> tuple:
+        """The second half of :meth:`step`: the inner env's step result ``inner`` and :meth:`before`'s
+        ``pending`` to the composed env's (the base sees the new observation)."""
+        obs, reward, terminated, truncated, info = inner
+        base_action, r, a = pending
         self.observe(obs)
         info = dict(info)
         info["base_action"] = np.array(base_action)
         info["residual"] = np.array(r)
-        info["action"] = np.array(a)
+        info["action"] = a.copy()
         info["phase_features"] = np.array(self.phase)
         return np.concatenate([obs, self.phase]), reward, terminated, truncated, info
 

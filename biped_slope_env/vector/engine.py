@@ -1,13 +1,17 @@
 """N envs in one process, their physics stepped by a pool of threads.
 
 ``mujoco.mj_step`` releases the GIL, so threads that each step their own envs run the physics on
-several cores at once, without the pickling and process wake-ups of a process per env. Each thread
-steps a contiguous block of the envs (every env's ``step`` runs ``mj_step(model, data,
-nstep=frame_skip)`` on its own MjData); while one thread is inside ``mj_step`` another runs the Python
-side of its envs (observation, reward, termination, the residual env's base controller). The calling
-thread steps the first block itself. Every env is the ordinary single env, stepped exactly as it would
-be alone, so env ``i`` seeded ``s`` gives bit-identical observations and rewards to a single env
-seeded ``s`` with the same actions (``tests/vector/test_vector.py``).
+several cores at once, without the pickling and process wake-ups of a process per env. A BipedSlope env's
+``step`` is three phases (``before_physics``: the action into ``ctrl``; ``physics``: ``mj_step(model,
+data, nstep=frame_skip)``; ``after_physics``: sensors, checks, reward, info, observation), and the engine
+runs them apart (:class:`PhasedSteps`): every env's first phase in the calling thread, then each
+thread steps the physics of its contiguous block of envs with no env Python between the ``mj_step``
+calls, then every env's last phase, whose result the env's own ``step`` returns through its wrappers
+(time limit, statistics, curricula). Envs under a wrapper that changes the action (:func:`phased`) are
+stepped whole instead, each block's ``env.step`` calls in its thread. Either way every env is the
+ordinary single env, stepped exactly as it would be alone, so env ``i`` seeded ``s`` gives
+bit-identical observations and rewards to a single env seeded ``s`` with the same actions
+(``tests/vector/``).
 
 - :class:`ThreadedVecEnv`: SB3's ``DummyVecEnv`` (auto-reset with ``terminal_observation`` and
   ``TimeLimit.truncated`` in the info, seeding ``seed(s)`` -> env ``i`` gets ``s + i``, options,
@@ -38,6 +42,7 @@ import gymnasium as gym
 import numpy as np
 from gymnasium.vector import AutoresetMode, SyncVectorEnv
 from gymnasium.vector.utils import concatenate, iterate
+from gymnasium.wrappers import OrderEnforcing, PassiveEnvChecker, RecordEpisodeStatistics, TimeLimit
 from stable_baselines3.common.vec_env import DummyVecEnv
 from stable_baselines3.common.vec_env.base_vec_env import VecEnvStepReturn
 
@@ -103,10 +108,89 @@ class EnvThreads:
             for f in futures:
                 f.result()  # re-raises an env's exception here
 
+    def run_blocks(self, fn: Callable[[range], None]) -> None:
+        """Runs ``fn(block)`` for every block of env indices, each block in its own thread."""
+        if self._pool is None:
+            fn(self.blocks[0])
+            return
+        futures = [self._pool.submit(fn, b) for b in self.blocks[1:]]
+        try:
+            fn(self.blocks[0])
+        finally:
+            for f in futures:
+                f.result()
+
     def close(self) -> None:
         if self._pool is not None:
             self._pool.shutdown(wait=True)
             self._pool = None
+
+
+# Wrappers that pass the action down unchanged and only act on what the env's step returns (or on
+# reset): an env under them can be stepped by phases.
+PHASE_WRAPPERS = (TimeLimit, OrderEnforcing, PassiveEnvChecker, RecordEpisodeStatistics)
+
+
+def phased(envs: Sequence[gym.Env]) -> list[Any] | None:
+    """The envs' cores (``env.unwrapped``) when every env can be stepped by phases, else None.
+
+    An env can when its core has the three phases of a BipedSlope env's ``step``
+    (``before_physics``, ``physics``, ``after_physics``) and every wrapper above it passes the action
+    down unchanged: :data:`PHASE_WRAPPERS`, or a wrapper class with ``passes_action = True`` (the
+    curricula of :mod:`biped_slope_env.wrappers`).
+    """
+    cores = []
+    for env in envs:
+        layer = env
+        while isinstance(layer, gym.Wrapper):
+            if not (type(layer) in PHASE_WRAPPERS or getattr(type(layer), "passes_action", False)):
+                return None
+            layer = layer.env
+        if not all(hasattr(layer, m) for m in ("before_physics", "physics", "after_physics", "take_step")):
+            return None
+        cores.append(layer)
+    return cores
+
+
+class PhasedSteps:
+    """One control step of N envs in three phases (:func:`phased`): every env's ``before_physics`` in
+    the calling thread; the physics of each block of envs in its own thread, with no env Python between
+    the ``mj_step`` calls (``mj_step`` releases the GIL); then every env's ``after_physics``, whose
+    result its core hands to the env's own ``step`` (``take_step``), called through its wrappers as
+    usual (time limit, statistics, curriculum). Each env runs exactly the code of its own ``step``, in
+    the same order, so env ``i`` is bit-identical to the single env (``tests/vector``)."""
+
+    def __init__(self, envs: Sequence[gym.Env], cores: Sequence[Any], threads: EnvThreads):
+        self.envs, self.cores, self.threads = list(envs), list(cores), threads
+        self._physics = functools.partial(_block_physics, self.cores)
+
+    def step(self, actions: Sequence[Any], active: Sequence[bool] | None = None) -> list[tuple | None]:
+        """``(obs, reward, terminated, truncated, info)`` of every env (None where ``active`` is false:
+        that env does not step)."""
+        cores = self.cores
+        stepping = [i for i in range(len(cores)) if active is None or active[i]]
+        a = np.asarray(actions)
+        if a.dtype.kind == "f" and not np.isfinite(a).all():  # the env's own error, before any env steps
+            for i in np.flatnonzero(~np.isfinite(a.reshape(len(a), -1)).all(axis=1)):
+                if i in stepping:
+                    cores[i].before_physics(actions[i])
+        for i in stepping:
+            cores[i].before_physics(actions[i])
+        if active is None:
+            self.threads.run_blocks(self._physics)
+        else:
+            self.threads.run_blocks(functools.partial(_block_physics, cores, only=set(stepping)))
+        out: list[tuple | None] = [None] * len(cores)
+        for i in stepping:
+            cores[i].take_step(cores[i].after_physics())
+            out[i] = self.envs[i].step(actions[i])  # through the wrappers, to the result just taken
+        return out
+
+
+def _block_physics(cores: Sequence[Any], block: range, only: set[int] | None = None) -> None:
+    for i in block:
+        if only is None or i in only:
+            cores[i].physics()
 
 
 class ThreadedVecEnv(DummyVecEnv):
@@ -116,13 +200,17 @@ class ThreadedVecEnv(DummyVecEnv):
     independent of the others (its own MjData), which holds for any env made by ``gym.make``.
     """
 
-    def __init__(self, env_fns: Sequence[Callable[[], gym.Env]], n_threads: int | None = None):
+    def __init__(
+        self, env_fns: Sequence[Callable[[], gym.Env]], n_threads: int | None = None, phases: bool = True
+    ):
         env_fns = list(env_fns)
         self.threads = EnvThreads(len(env_fns), n_threads)
         super().__init__(env_fns)
         # The rewards as the envs return them (float64, as SubprocVecEnv stacks them; DummyVecEnv rounds
         # them to float32): a run on it is the same run as on SubprocVecEnv.
         self.buf_rews = np.zeros(self.num_envs, dtype=np.float64)
+        cores = phased(self.envs) if phases else None
+        self.phases = None if cores is None else PhasedSteps(self.envs, cores, self.threads)
 
     @property
     def n_threads(self) -> int:
@@ -140,6 +228,17 @@ class ThreadedVecEnv(DummyVecEnv):
     def step_wait(self) -> VecEnvStepReturn:
         envs, actions, infos = self.envs, self.actions, [{}] * self.num_envs
         rews, dones = self.buf_rews, self.buf_dones
+        if self.phases is not None:  # the envs' phases, the physics in GIL-free blocks
+            for i, (obs, rews[i], terminated, truncated, info) in enumerate(self.phases.step(actions)):
+                dones[i] = done = terminated or truncated
+                info["TimeLimit.truncated"] = truncated and not terminated
+                if done:
+                    info["terminal_observation"] = obs
+                    obs, self.reset_infos[i] = envs[i].reset()
+                self._save_obs(i, obs)
+                infos[i] = info
+            self.buf_infos = infos
+            return self._obs_from_buf(), np.copy(rews), np.copy(dones), list(infos)
 
         def step(i: int) -> None:  # DummyVecEnv.step_wait's loop body, env i
             env = envs[i]
@@ -187,6 +286,8 @@ class BipedSlopeVecEnv(ThreadedVecEnv):
     keyword argument of the id: slopes, randomisation, ``residual_scale`` ...; ``max_episode_steps``
     defaults to the registration's). ``seed``: env ``i``'s first reset is seeded ``seed + i`` (SB3's
     ``VecEnv.seed``). ``n_threads``: threads stepping the physics, default the usable cores.
+    ``phases``: step by phases (:class:`PhasedSteps`, the default), or each env's whole ``step`` in a
+    thread.
     """
 
     def __init__(
@@ -196,13 +297,15 @@ class BipedSlopeVecEnv(ThreadedVecEnv):
         seed: int | None = None,
         n_threads: int | None = None,
         max_episode_steps: int | None = None,
+        phases: bool = True,
         **env_kwargs: Any,
     ):
         if max_episode_steps is not None:
             _check_int("max_episode_steps", max_episode_steps, 1)
         if seed is not None:
             _check_int("seed", seed, 0)
-        super().__init__(_env_fns(env_id, num_envs, max_episode_steps, env_kwargs), n_threads=n_threads)
+        fns = _env_fns(env_id, num_envs, max_episode_steps, env_kwargs)
+        super().__init__(fns, n_threads=n_threads, phases=phases)
         self.env_id = env_id
         if seed is not None:
             self.seed(seed)
@@ -214,10 +317,18 @@ class ThreadedSyncVectorEnv(SyncVectorEnv):
     ``ThreadedSyncVectorEnv(env_fns, n_threads=None, **sync_vector_env_kwargs)``.
     """
 
-    def __init__(self, env_fns: Sequence[Callable[[], gym.Env]], n_threads: int | None = None, **kwargs: Any):
+    def __init__(
+        self,
+        env_fns: Sequence[Callable[[], gym.Env]],
+        n_threads: int | None = None,
+        phases: bool = True,
+        **kwargs: Any,
+    ):
         env_fns = list(env_fns)
         self.threads = EnvThreads(len(env_fns), n_threads)
         super().__init__(env_fns, **kwargs)
+        cores = phased(self.envs) if phases else None
+        self.phases = None if cores is None else PhasedSteps(self.envs, cores, self.threads)
 
     def step(self, actions):
         mode = self.autoreset_mode
@@ -249,7 +360,24 @@ class ThreadedSyncVectorEnv(SyncVectorEnv):
                 final[i] = (obs[i], env_infos[i])
                 obs[i], env_infos[i] = env.reset()
 
-        self.threads.run(step)
+        if self.phases is None:
+            self.threads.run(step)
+        else:  # the envs' phases, the physics in GIL-free blocks; resets as step() does them
+            if mode == AutoresetMode.DISABLED and self._autoreset_envs.any():
+                i = int(np.flatnonzero(self._autoreset_envs)[0])
+                raise RuntimeError(f"env {i} is done: reset it before stepping (autoreset mode DISABLED)")
+            resetting = mode == AutoresetMode.NEXT_STEP and self._autoreset_envs
+            active = None if not np.any(resetting) else ~resetting
+            results = self.phases.step(actions, active)
+            for i in range(self.num_envs):
+                if results[i] is None:  # NEXT_STEP: this env resets instead
+                    obs[i], env_infos[i] = self.envs[i].reset()
+                    rews[i], terms[i], truncs[i] = 0.0, False, False
+                    continue
+                obs[i], rews[i], terms[i], truncs[i], env_infos[i] = results[i]
+                if mode == AutoresetMode.SAME_STEP and (terms[i] or truncs[i]):
+                    final[i] = (obs[i], env_infos[i])
+                    obs[i], env_infos[i] = self.envs[i].reset()
         infos: dict[str, Any] = {}
         for i in range(self.num_envs):  # merged in env order, as SyncVectorEnv does
             if final[i] is not None:

@@ -26,6 +26,8 @@ class SlopeCurriculum(gym.Wrapper):
     generator, seeded by the same reset seed), passing only the cross slope.
     """
 
+    passes_action = True  # the action goes down unchanged (the vector engine may step by phases)
+
     def __init__(
         self,
         env: gym.Env,
@@ -87,6 +89,8 @@ class CommandCurriculum(gym.Wrapper):
     generator, seeded by ``reset(seed=...)``. ``curriculum_level`` is the env's level, and
     ``episode_level`` that of the running episode; ``set_curriculum_level(k)`` restores a level (resume).
     """
+
+    passes_action = True  # the action goes down unchanged (the vector engine may step by phases)
 
     def __init__(
         self,

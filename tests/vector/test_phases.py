@@ -1,0 +1,112 @@
+"""The engine's three-phase step: every env's Python before and after, the physics of all envs in GIL-free
+blocks; on for the engine's own envs, off (whole env.step per thread) for any other wrapper."""
+
+from __future__ import annotations
+
+import functools
+
+import gymnasium as gym
+import numpy as np
+import pytest
+from gymnasium.vector import SyncVectorEnv
+from gymnasium.wrappers import ClipAction
+
+import biped_slope_env  # noqa: F401
+from biped_slope_env.training.ppo import build_env
+from biped_slope_env.vector import BipedSlopeVecEnv, ThreadedSyncVectorEnv, ThreadedVecEnv, make_vector_env
+from biped_slope_env.vector.engine import phased
+
+IDS = ["BipedSlope-v0", "BipedSlopeResidual-v0", "BipedSlopeGait-v0"]
+DIM = {"BipedSlope-v0": 6, "BipedSlopeResidual-v0": 6, "BipedSlopeGait-v0": 11}
+
+
+def _run(venv, actions):
+    out = [venv.reset()]
+    for a in actions:
+        o, r, d, infos = venv.step(a)
+        out += [o, r, d, [sorted(i) for i in infos]]
+    venv.close()
+    return out
+
+
+@pytest.mark.parametrize("env_id", IDS)
+def test_the_engines_envs_step_by_phases_the_same_run(env_id):
+    fn = functools.partial(gym.make, env_id, max_episode_steps=25, disable_env_checker=True)
+    actions = np.random.default_rng(0).uniform(-1, 1, (60, 4, DIM[env_id]))
+    runs = []
+    for phases in (True, False):
+        venv = ThreadedVecEnv([fn] * 4, n_threads=2, phases=phases)
+        assert (venv.phases is not None) is phases
+        venv.seed(3)
+        runs.append(_run(venv, actions))
+    for x, y in zip(*runs, strict=True):
+        assert all(map(np.array_equal, x, y)) if isinstance(x, list) else np.array_equal(x, y)
+
+
+def test_wrappers_that_change_the_action_step_whole_envs():
+    clip = ClipAction(gym.make("BipedSlope-v0"))
+    assert phased([gym.make("BipedSlope-v0")]) is not None and phased([clip]) is None
+    assert ThreadedVecEnv([lambda: ClipAction(gym.make("BipedSlope-v0"))]).phases is None
+    assert BipedSlopeVecEnv(2).phases is not None
+    assert make_vector_env("BipedSlopeResidual-v0", num_envs=2).phases is not None
+
+
+def test_training_envs_step_by_phases_the_same_run():
+    """The training chain (curriculum, episode statistics) on phases: the same run, the same episodes."""
+    fn = functools.partial(
+        build_env, "BipedSlopeGait-v0", {"command_speed_range": (0.02, 0.06)}, 20, None,
+        {"levels": 3, "slope_start_deg": 2.0, "slope_max_deg": 5.0, "cross_max_deg": 0.0,
+         "command_min_mps": 0.02, "command_start_mps": 0.03, "command_max_mps": 0.06},
+    )  # fmt: skip
+    actions = np.random.default_rng(1).uniform(-1, 1, (50, 3, 11))
+    runs = []
+    for phases in (True, False):
+        venv = ThreadedVecEnv([fn] * 3, n_threads=2, phases=phases)
+        assert (venv.phases is not None) is phases
+        venv.seed(0)
+        out = [venv.reset()]
+        for a in actions:
+            o, r, d, infos = venv.step(a)
+            out += [o, r, d, [(i.get("curriculum_level"), i.get("episode", {}).get("r")) for i in infos]]
+        venv.close()
+        runs.append(out)
+    assert any(x[1] is not None for step in runs[0][4::4] for x in step)  # episodes ended
+    for x, y in zip(*runs, strict=True):
+        assert x == y if isinstance(x, list) else np.array_equal(x, y)
+
+
+def test_the_time_limit_is_the_wrappers():
+    venv = BipedSlopeVecEnv(2, seed=0, max_episode_steps=7, n_threads=2)
+    venv.reset()
+    for k in range(1, 15):
+        _, _, done, infos = venv.step(np.zeros((2, 6)))
+        assert list(done) == [k % 7 == 0] * 2
+        if k % 7 == 0:
+            assert all(i["TimeLimit.truncated"] for i in infos)
+    venv.close()
+
+
+def test_a_bad_action_raises_before_any_env_steps():
+    venv = BipedSlopeVecEnv(3, seed=0, n_threads=2)
+    ref = BipedSlopeVecEnv(3, seed=0, n_threads=2)
+    venv.reset(), ref.reset()
+    bad = np.zeros((3, 6))
+    bad[2, 1] = np.nan
+    with pytest.raises(ValueError, match="finite"):
+        venv.step(bad)
+    a = np.full((3, 6), 0.1)
+    assert np.array_equal(venv.step(a)[0], ref.step(a)[0])  # nothing had moved
+    venv.close(), ref.close()
+
+
+def test_gymnasium_engine_resets_through_a_mask():
+    fn = functools.partial(gym.make, "BipedSlope-v0", max_episode_steps=5)
+    runs = []
+    for venv in (ThreadedSyncVectorEnv([fn] * 2, n_threads=2), SyncVectorEnv([fn] * 2)):
+        venv.reset(seed=[1, 2])
+        out = [venv.step(np.zeros((2, 6)))[2:4] for _ in range(3)]
+        venv.reset(options={"reset_mask": np.array([True, False])})
+        out += [venv.step(np.zeros((2, 6)))[2:4] for _ in range(8)]
+        runs.append(np.array(out))
+        venv.close()
+    assert np.array_equal(*runs) and runs[0][:, 1].any()  # the same time limits, which were reached
