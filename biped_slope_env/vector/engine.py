@@ -4,8 +4,8 @@
 several cores at once, without the pickling and process wake-ups of a process per env. A BipedSlope env's
 ``step`` is three phases (``before_physics``: the action into ``ctrl``; ``physics``: ``mj_step(model,
 data, nstep=frame_skip)``; ``after_physics``: sensors, checks, reward, info, observation), and the engine
-runs them apart (:class:`PhasedSteps`): every env's first phase in the calling thread, then each
-thread steps the physics of its contiguous block of envs with no env Python between the ``mj_step``
+runs them apart (:class:`PhasedSteps`): each thread takes its contiguous block of envs, runs every
+env's first phase, then the physics of the whole block with no env Python between the ``mj_step``
 calls, then every env's last phase, whose result the env's own ``step`` returns through its wrappers
 (time limit, statistics, curricula). Envs under a wrapper that changes the action (:func:`phased`) are
 stepped whole instead, each block's ``env.step`` calls in its thread. Either way every env is the
@@ -153,16 +153,16 @@ def phased(envs: Sequence[gym.Env]) -> list[Any] | None:
 
 
 class PhasedSteps:
-    """One control step of N envs in three phases (:func:`phased`): every env's ``before_physics`` in
-    the calling thread; the physics of each block of envs in its own thread, with no env Python between
-    the ``mj_step`` calls (``mj_step`` releases the GIL); then every env's ``after_physics``, whose
-    result its core hands to the env's own ``step`` (``take_step``), called through its wrappers as
-    usual (time limit, statistics, curriculum). Each env runs exactly the code of its own ``step``, in
-    the same order, so env ``i`` is bit-identical to the single env (``tests/vector``)."""
+    """One control step of N envs in three phases (:func:`phased`). Each thread takes its block of envs:
+    every env's ``before_physics``, then the physics of the whole block with no env Python between the
+    ``mj_step`` calls (``mj_step`` releases the GIL, so the other threads run meanwhile), then every
+    env's ``after_physics``, whose result its core hands to the env's own ``step`` (``take_step``),
+    called through its wrappers as usual (time limit, statistics, curriculum). Each env runs exactly the
+    code of its own ``step``, in the same order, so env ``i`` is bit-identical to the single env
+    (``tests/vector``)."""
 
     def __init__(self, envs: Sequence[gym.Env], cores: Sequence[Any], threads: EnvThreads):
         self.envs, self.cores, self.threads = list(envs), list(cores), threads
-        self._physics = functools.partial(_block_physics, self.cores)
 
     def step(self, actions: Sequence[Any], active: Sequence[bool] | None = None) -> list[tuple | None]:
         """``(obs, reward, terminated, truncated, info)`` of every env (None where ``active`` is false:
@@ -174,23 +174,20 @@ class PhasedSteps:
             for i in np.flatnonzero(~np.isfinite(a.reshape(len(a), -1)).all(axis=1)):
                 if i in stepping:
                     cores[i].before_physics(actions[i])
-        for i in stepping:
-            cores[i].before_physics(actions[i])
-        if active is None:
-            self.threads.run_blocks(self._physics)
-        else:
-            self.threads.run_blocks(functools.partial(_block_physics, cores, only=set(stepping)))
         out: list[tuple | None] = [None] * len(cores)
-        for i in stepping:
-            cores[i].take_step(cores[i].after_physics())
-            out[i] = self.envs[i].step(actions[i])  # through the wrappers, to the result just taken
+
+        def block(indices: range) -> None:  # this thread's block of envs
+            mine = [i for i in indices if active is None or active[i]]
+            for i in mine:
+                cores[i].before_physics(actions[i])
+            for i in mine:  # no env Python between the mj_step calls
+                cores[i].physics()
+            for i in mine:
+                cores[i].take_step(cores[i].after_physics())
+                out[i] = self.envs[i].step(actions[i])  # through the wrappers, to the result taken
+
+        self.threads.run_blocks(block)
         return out
-
-
-def _block_physics(cores: Sequence[Any], block: range, only: set[int] | None = None) -> None:
-    for i in block:
-        if only is None or i in only:
-            cores[i].physics()
 
 
 class ThreadedVecEnv(DummyVecEnv):
