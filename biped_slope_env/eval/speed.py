@@ -321,9 +321,11 @@ def measure_vector(
     n_envs: int = VECTOR_ENVS,
     n_threads: int | None = None,
     batched_cop: bool = False,
+    phases: bool = True,
     **env_kwargs: Any,
 ) -> dict[str, Any]:
-    """Env steps/s of ``BipedSlopeVecEnv(n_envs, env_id)`` against the physical limit.
+    """Env steps/s of ``BipedSlopeVecEnv(n_envs, env_id)`` against the physical limit (``phases``: the
+    engine's three-phase step, or each env's whole ``step`` per thread).
 
     The limit is ``cores x raw single-thread control steps/s`` (``mj_step(nstep=frame_skip)``), the raw
     rate measured after each timed block on copies of the envs' states at its end (each stepped
@@ -332,7 +334,9 @@ def measure_vector(
     (``episode_start`` from the dones). Medians over blocks of ``BLOCK`` vector steps.
     """
 
-    venv = BipedSlopeVecEnv(n_envs, env_id=env_id, seed=SEED, n_threads=n_threads, **env_kwargs)
+    venv = BipedSlopeVecEnv(
+        n_envs, env_id=env_id, seed=SEED, n_threads=n_threads, phases=phases, **env_kwargs
+    )
     try:
         obs = venv.reset()
         zero = np.zeros((n_envs, *venv.action_space.shape), dtype=venv.action_space.dtype)
@@ -378,6 +382,7 @@ def measure_vector(
         "env_kwargs": env_kwargs,
         "n_envs": n_envs,
         "n_threads": threads,
+        "phases": phases,
         "actions": "CoPWalkingPolicy.predict, batched" if batched_cop else "zero",
         "cores": cores,
         "frame_skip": frame_skip,

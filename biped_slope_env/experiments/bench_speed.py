@@ -19,7 +19,8 @@ One run measures, on this machine and in this process (the measurements: :mod:`b
   steps/s`` (``measure_vector``). Cases: zero action; the CoP gait in the loop
   (``BipedSlopeResidual-v0`` at zero residual: the gait runs in each env's step, in the env's thread,
   bit for bit the gait on ``BipedSlope-v0``); the CoP gait as one batched ``CoPWalkingPolicy.predict``
-  on all the observations in the calling thread; zero action on one thread (the thread scaling).
+  on all the observations in the calling thread; zero action on one thread (the thread scaling); zero
+  action with each env's whole ``step`` per thread instead of the engine's phases.
 - **Batched controller** (``cop_predict``): us per ``CoPWalkingPolicy.predict`` call on ``n`` rows of
   walking observations, vectorised over the rows against one ``WalkingGait`` per row.
 - **Workers** (``workers``): total env steps/s of SB3's ``SubprocVecEnv`` and Gymnasium's
@@ -59,6 +60,7 @@ VECTOR_CASES: dict[str, dict[str, Any]] = {
     "cop_gait_in_env": {"env_id": "BipedSlopeResidual-v0", "residual_scale": 0.0},
     "cop_gait_batched_predict": {"batched_cop": True},
     "zero_action_one_thread": {"n_threads": 1},
+    "zero_action_whole_steps": {"phases": False},
 }
 TARGETS = {
     "fraction_in_physics_with_cop_walking": 0.85,
