@@ -136,14 +136,14 @@ def phased(envs: Sequence[gym.Env]) -> list[Any] | None:
 
     An env can when its core has the three phases of a BipedSlope env's ``step``
     (``before_physics``, ``physics``, ``after_physics``) and every wrapper above it passes the action
-    down unchanged: :data:`PHASE_WRAPPERS`, or a wrapper class with ``passes_action = True`` (the
-    curricula of :mod:`biped_slope_env.wrappers`).
+    down unchanged: :data:`PHASE_WRAPPERS` and their subclasses (e.g. rl-zoo3's ``PatchedTimeLimit``),
+    or a wrapper class with ``passes_action = True`` (the curricula of :mod:`biped_slope_env.wrappers`).
     """
     cores = []
     for env in envs:
         layer = env
         while isinstance(layer, gym.Wrapper):
-            if not (type(layer) in PHASE_WRAPPERS or getattr(type(layer), "passes_action", False)):
+            if not (isinstance(layer, PHASE_WRAPPERS) or getattr(type(layer), "passes_action", False)):
                 return None
             layer = layer.env
         if not all(hasattr(layer, m) for m in ("before_physics", "physics", "after_physics", "take_step")):
