@@ -20,6 +20,7 @@ import resource
 import statistics
 import sys
 import tempfile
+import threading
 import time
 from collections.abc import Callable
 from pathlib import Path
@@ -499,3 +500,37 @@ def measure_ppo(
         "collect_env_steps_per_s": done / timer.collect if timer.collect > 0 else math.nan,
         "update_s_per_rollout": (wall - timer.collect) / rollouts,
     }
+
+
+def measure_bare_physics(seconds: float, n_data: int = VECTOR_ENVS) -> dict[str, Any]:
+    """The ceiling of any engine: control steps/s of bare ``mj_step(nstep=frame_skip)`` on ``n_data``
+    MjData of the standing robot, stepped in one thread, then split over one thread per usable core
+    (no env Python at all), and the ratio: the physics' own thread scaling on this machine."""
+    model = mujoco.MjModel.from_xml_path(C.SCENE_XML)
+    datas = []
+    for _ in range(n_data):
+        d = mujoco.MjData(model)
+        mujoco.mj_resetDataKeyframe(model, d, 0)
+        datas.append(d)
+    frame_skip, cores = 10, usable_cores()
+
+    def run(block: list, steps: int) -> None:
+        for _ in range(steps):
+            for d in block:
+                mujoco.mj_step(model, d, nstep=frame_skip)
+
+    def rate(n_threads: int, steps: int) -> float:
+        blocks = [datas[i::n_threads] for i in range(n_threads)]
+        threads = [threading.Thread(target=run, args=(b, steps)) for b in blocks]
+        t0 = time.perf_counter()
+        for t in threads:
+            t.start()
+        for t in threads:
+            t.join()
+        return n_data * steps / (time.perf_counter() - t0)
+
+    one = many = 0.0
+    t_end = time.perf_counter() + seconds
+    while one == 0.0 or time.perf_counter() < t_end:  # best of rounds, each thread count in turn
+        one, many = max(one, rate(1, RAW_STEPS)), max(many, rate(cores, RAW_STEPS))
+    return {"n_data": n_data, "threads": cores, "one_thread": one, "all_threads": many, "scaling": many / one}

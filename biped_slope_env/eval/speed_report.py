@@ -138,7 +138,7 @@ def to_markdown(res: dict[str, Any], ramps_slope_deg: tuple[float, float]) -> st
     cases = {  # the env id and its kwargs in the column "env"
         name: {**r, "env": r["env_id"] + (f" {r['env_kwargs']}" if r["env_kwargs"] else "")} if _ran(r) else r
         for name, r in vec.items()
-        if name != "thread_scaling"
+        if name not in ("thread_scaling", "bare_physics")
     }
     lines += [
         "",
@@ -152,6 +152,15 @@ def to_markdown(res: dict[str, Any], ramps_slope_deg: tuple[float, float]) -> st
         lines += [
             "",
             f"Thread scaling (zero action, all threads over one): {_fmt(vec['thread_scaling'], 2)}.",
+        ]
+    bare = vec.get("bare_physics")
+    if isinstance(bare, dict):
+        lines += [
+            "",
+            f"The ceiling, bare `mj_step` on {bare['n_data']} MjData with no env Python: "
+            f"{_fmt(bare['one_thread'], 0)} control steps/s on one thread, {_fmt(bare['all_threads'], 0)} on "
+            f"{bare['threads']} (scaling {_fmt(bare['scaling'], 2)}; a fraction of the limit of "
+            f"{_fmt(bare['scaling'] / bare['threads'], 2)} at best).",
         ]
     if _ran(cop):
         lines += [

@@ -20,7 +20,8 @@ One run measures, on this machine and in this process (the measurements: :mod:`b
   (``BipedSlopeResidual-v0`` at zero residual: the gait runs in each env's step, in the env's thread,
   bit for bit the gait on ``BipedSlope-v0``); the CoP gait as one batched ``CoPWalkingPolicy.predict``
   on all the observations in the calling thread; zero action on one thread (the thread scaling); zero
-  action with each env's whole ``step`` per thread instead of the engine's phases.
+  action with each env's whole ``step`` per thread instead of the engine's phases. Beside them, the
+  ceiling: bare ``mj_step`` on 16 MjData in one thread and in one thread per core (``bare_physics``).
 - **Batched controller** (``cop_predict``): us per ``CoPWalkingPolicy.predict`` call on ``n`` rows of
   walking observations, vectorised over the rows against one ``WalkingGait`` per row.
 - **Workers** (``workers``): total env steps/s of SB3's ``SubprocVecEnv`` and Gymnasium's
@@ -109,6 +110,7 @@ def _vector(seconds: float) -> dict[str, Any]:
     zero, one = out["zero_action"], out["zero_action_one_thread"]
     if _ran(zero, one):
         out["thread_scaling"] = zero["env_steps_per_s"] / one["env_steps_per_s"]
+    out["bare_physics"] = speed.or_not_available(speed.measure_bare_physics, seconds)
     return out
 
 
