@@ -94,19 +94,13 @@ class EnvThreads:
         )
 
     def run(self, fn: Callable[[int], None]) -> None:
+        """Runs ``fn(i)`` for every env index, each block of indices in its own thread."""
+
         def block(indices: range) -> None:
             for i in indices:
                 fn(i)
 
-        if self._pool is None:
-            block(self.blocks[0])
-            return
-        futures = [self._pool.submit(block, b) for b in self.blocks[1:]]
-        try:
-            block(self.blocks[0])
-        finally:
-            for f in futures:
-                f.result()  # re-raises an env's exception here
+        self.run_blocks(block)
 
     def run_blocks(self, fn: Callable[[range], None]) -> None:
         """Runs ``fn(block)`` for every block of env indices, each block in its own thread."""
@@ -118,7 +112,7 @@ class EnvThreads:
             fn(self.blocks[0])
         finally:
             for f in futures:
-                f.result()
+                f.result()  # re-raises an env's exception here
 
     def close(self) -> None:
         if self._pool is not None:
