@@ -33,6 +33,7 @@ JOBS: dict[str, tuple[str, str]] = {
     "tracking": ("tracking:tracking", "how well a commanded-speed model tracks 1x, 2x and its top command"),
     "gait-search": ("gait_search:gait_search", "the fastest GaitConfig that never falls and stays cool"),
     "hard": ("hard:hard", "every policy in the cells just past the analytic gait's envelope"),
+    "compare": ("compare:compare", "re-run a committed benchmark's episodes: identical records, deviations"),
     "soak": ("soak:soak", "a long run with random resets: steps/s and memory over time (not CI)"),
     "sweep": ("sweep:sweep", "seeds x hyperparameters of a training config, as Ray tasks; one table"),
     "bench-speed": ("bench_speed:bench_speed", "the loops against raw mj_step and Walker2d-v5, workers, PPO"),

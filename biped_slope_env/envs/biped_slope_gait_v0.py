@@ -25,6 +25,7 @@ from biped_slope_env.model import constants as C
 from biped_slope_env.model import motor
 from biped_slope_env.policies.cop_walking import CoPWalkingPolicy
 from biped_slope_env.policies.residual import (
+    DEFAULT_RESIDUAL_SCALE,
     PHASE_HIGH,
     PHASE_LOW,
     check_residual_scale,
@@ -147,7 +148,7 @@ class BipedSlopeGaitEnv(BipedSlopeEnv):
     ## Arguments
     | Argument                 | Default | Meaning                                                       |
     |--------------------------|---------|---------------------------------------------------------------|
-    | `residual_scale`         | 0.5     | gain of the torque residual on the drive commands, in [0, 2]  |
+    | `residual_scale`         | 0.12    | gain of the torque residual on the drive commands, in [0, 2]  |
     | `rate_max`               | 2.5     | the clock rate spans [1/rate_max, rate_max], in [1, 4]        |
     | `hip_residual_scale`     | None    | the hip differential's residual gain (None: residual_scale)   |
     | `modulation_filter_hz`   | None    | low-pass corner of the modulations [Hz], (0, 50]; None: off   |
@@ -191,7 +192,7 @@ class BipedSlopeGaitEnv(BipedSlopeEnv):
         self,
         world: World | None = None,
         *,
-        residual_scale: float = 0.5,
+        residual_scale: float = DEFAULT_RESIDUAL_SCALE,
         rate_max: float = DEFAULT_RATE_MAX,
         hip_residual_scale: float | None = None,
         modulation_filter_hz: float | None = None,

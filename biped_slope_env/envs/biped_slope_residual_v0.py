@@ -57,7 +57,8 @@ class BipedSlopeResidualEnv(ResidualComposition, BipedSlopeEnv):
     ## Arguments
     | Argument         | Default | Meaning                                                          |
     |------------------|---------|------------------------------------------------------------------|
-    | `residual_scale` | 0.3     | gain of the residual on the drive commands, in [0, 2]            |
+    | `residual_scale` | 0.12    | gain of the residual on the drive commands, in [0, 2]; the shipped |
+    |                  |         | models' (half the peak torque at stall)                          |
     | `base_policy`    | "cop"   | "cop" (CoPWalkingPolicy), "hold" (HoldPolicy), a policy object   |
     |                  |         | with predict() and phase_features(), or a callable env -> policy |
     | `**env_kwargs`   |         | every `BipedSlopeEnv` argument                                   |

@@ -26,6 +26,7 @@ from biped_slope_env.envs.world import (
 from biped_slope_env.model import constants as C
 from biped_slope_env.model import motor
 from biped_slope_env.sim import drive as drive_sim
+from biped_slope_env.sim import fixed_order
 from biped_slope_env.sim.accessors import BipedIndex, cop_xy, dot3, slope_rotation
 from biped_slope_env.sim.ramps import RampFloor, ramps_model
 from biped_slope_env.sim.randomization import (
@@ -194,8 +195,10 @@ class BipedSlopeEnv(MujocoEnv, utils.EzPickle):
     `truncate_on_overheat=True` when a motor winding passes the data sheet's 125 deg C ("overheated").
 
     ## Info
-    `slope_deg`, `cross_slope_deg`, `cop` (measured CoP from the load cells, eq. (D.2) in 2-D,
-    `[x_forward, y_left]` in m in the slope frame at the ankle midpoint; NaN without load), `distance`
+    Every value is finite. `slope_deg`, `cross_slope_deg`, `cop` (measured CoP from the load cells,
+    eq. (D.2) in 2-D, `[x_forward, y_left]` in m in the slope frame at the ankle midpoint; `[0, 0]`, the
+    ankle midpoint, when the cells carry no load, e.g. in flight), `cop_valid` (False exactly then: the
+    CoP is undefined, eq. (D.3)'s total force being zero), `distance`
     (m along the slope), the reward terms, `termination_reason`, `truncation_reason`, `push_active`,
     `winding_temp_c` (the six motors' winding temperatures [deg C], actuator order: the maxon RE25's
     two-node thermal model of `biped_slope_env.model.motor`, from `ambient_temp_c` at every reset, driven by
@@ -581,10 +584,12 @@ class BipedSlopeEnv(MujocoEnv, utils.EzPickle):
         reset: bool = False,
     ) -> dict[str, Any]:
         """The info of a step (``terms``: the reward's) or of a reset (``reset=True``: the episode's draw)."""
+        cop_valid = cop[0] == cop[0]  # NaN (no load on the cells) is the one value unequal to itself
         info = {
             "slope_deg": self._slope_deg,
             "cross_slope_deg": self._cross_slope_deg,
-            "cop": np.array(cop),
+            "cop": np.array(cop) if cop_valid else np.zeros(2),
+            "cop_valid": cop_valid,
             "distance": self._distance,
             **(terms or {}),
             "termination_reason": termination_reason,
@@ -636,7 +641,7 @@ class BipedSlopeEnv(MujocoEnv, utils.EzPickle):
         if not (math.isfinite(duration) and 0 < duration <= 1.0):
             raise ValueError(f"push duration must lie in (0, 1] s, got {duration}")
         n = max(1, round(duration / self._dt))
-        self._push_force = self._r_slope @ j / (n * self._dt)
+        self._push_force = fixed_order.matmul(self._r_slope, j) / (n * self._dt)
         self._push_at, self._push_n = self._k, n
         self._perturbed = True
 
@@ -672,7 +677,8 @@ class BipedSlopeEnv(MujocoEnv, utils.EzPickle):
         self._sample = s
         if math.isfinite(s.push_time):
             self._push_n = max(1, round(cfg.push_duration / self._dt))
-            self._push_force = slope_rotation(slope, cross) @ s.push_impulse / (self._push_n * self._dt)
+            force = fixed_order.matmul(slope_rotation(slope, cross), s.push_impulse)
+            self._push_force = force / (self._push_n * self._dt)
             self._push_at = round(s.push_time / self._dt)
         self._perturbed = s.action_latency > 0 or self._push_at >= 0
 

@@ -10,7 +10,7 @@ it. Every policy runs the same seeds in every cell. Success, as everywhere: no f
 ==========  ========  =======
 size        episodes  seconds
 ==========  ========  =======
-``QUICK``   10        20
+``QUICK``   20        20
 ``FULL``    30        60
 ==========  ========  =======
 
@@ -75,7 +75,7 @@ class Size:
     seconds: float
 
 
-QUICK = Size(episodes=10, seconds=20.0)
+QUICK = Size(episodes=20, seconds=20.0)
 FULL = Size(episodes=30, seconds=60.0)
 
 

@@ -33,6 +33,7 @@ import numpy as np
 
 from biped_slope_env.model import constants as C
 from biped_slope_env.model import motor
+from biped_slope_env.sim import fixed_order
 
 SUCCESS_SPEED = 0.01  # [m/s]: 0.6 m in 60 s, the success criterion of the walking baseline
 
@@ -176,8 +177,8 @@ class EpisodeMeter:
         data = self.base.data
         self.r = self.base.slope_frame.copy()
         self.yaw0 = self._yaw()
-        self.q_prev = self.A @ data.qpos
-        self.v_prev = self.A_vel @ data.qvel
+        self.q_prev = fixed_order.matmul(self.A, data.qpos)
+        self.v_prev = fixed_order.matmul(self.A_vel, data.qvel)
         self.work_pos = 0.0
         self.work_abs = 0.0
         self.saturated = 0
@@ -189,7 +190,7 @@ class EpisodeMeter:
 
     def _yaw(self) -> float:
         x_body = self.base.data.xmat[self.index.torso].reshape(3, 3)[:, 0]
-        x = self.r.T @ x_body
+        x = fixed_order.matmul(self.r.T, x_body)
         return math.atan2(x[1], x[0])
 
     def step(self, info: dict[str, Any]) -> None:
@@ -197,7 +198,7 @@ class EpisodeMeter:
         self.steps += 1
         if np.any(np.abs(data.actuator_force) >= self.force_limit):
             self.saturated += 1
-        q, v = self.A @ data.qpos, self.A_vel @ data.qvel
+        q, v = fixed_order.matmul(self.A, data.qpos), fixed_order.matmul(self.A_vel, data.qvel)
         # Work of each drive over the step, in actuator units (length gear x q, force F): within the
         # current limit F = g u + beta v (the envelope's affine law, u held over the step), so
         # W = g u dL + beta int v^2 dt with v linear over the step; at the limit F is constant, W = F dL;
@@ -220,15 +221,16 @@ class EpisodeMeter:
         if windings is not None:
             self.winding_max = max(self.winding_max, float(np.max(windings)))
             self.winding_end = [float(t) for t in windings]
-        cop = np.asarray(info["cop"], dtype=float)
-        if np.isfinite(cop).all():
+        if info["cop_valid"]:
+            cop = np.asarray(info["cop"], dtype=float)
             f = data.sensordata[C.OBS_LOAD_CELLS]
             per_foot = f.reshape(2, 4).sum(axis=1)
             feet = per_foot > self.loaded
             if feet.any():
                 sites = self.index.load_cell_sites.reshape(2, 4)[feet].ravel()
                 # In the frame info["cop"] is in: the slope's (on ramps, the segment's under the ankles).
-                pts = (data.site_xpos[sites] - self.index.ankle_midpoint(data)) @ self.base.slope_frame[:, :2]
+                rel = data.site_xpos[sites] - self.index.ankle_midpoint(data)
+                pts = fixed_order.matmul(rel, self.base.slope_frame[:, :2])
                 margin = support_margin(cop, pts)
                 if math.isfinite(margin):
                     self.margins.append(margin)

@@ -29,6 +29,7 @@ from biped_slope_env.eval.metrics import MIN_COT_DISTANCE, EpisodeMeter
 from biped_slope_env.eval.report import jsonable
 from biped_slope_env.model import motor
 from biped_slope_env.policies.registry import NAMED_POLICIES
+from biped_slope_env.sim import fixed_order
 from biped_slope_env.training.policies import make_policy, policy_key
 from biped_slope_env.vector.engine import EnvThreads, usable_cores
 
@@ -194,7 +195,7 @@ class Episode:
             "success": end_reason == "time_limit" and meter.steps == steps and distance >= success_distance,
             "heading_drift_deg": meter.heading_drift_deg(),
             "cop_margin_min_m": float(margins.min()) if len(margins) else None,
-            "cop_margin_mean_m": float(margins.mean()) if len(margins) else None,
+            "cop_margin_mean_m": fixed_order.mean(meter.margins) if len(margins) else None,
             "cop_margin_p05_m": float(np.percentile(margins, 5)) if len(margins) else None,
             "positive_work_j": meter.work_pos,
             "cost_of_transport": meter.work_pos / weight_distance if cot_ok else None,

@@ -10,7 +10,7 @@ writes the files.
 ==========  ========  =======
 size        episodes  seconds
 ==========  ========  =======
-default     10        20
+default     20        20
 ``--full``  30        60
 ==========  ========  =======
 

@@ -86,7 +86,6 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
-import scipy.linalg
 
 # maxon RE25, 20 W, 24 V winding (order no. 118752), catalogue data sheet.
 K_T = 23.5e-3  # torque constant [N m / A]
@@ -301,6 +300,36 @@ class ThermalParameters:
         return math.sqrt(p / (self.resistance * (1.0 + self.alpha * (self.t_max - self.t_reference))))
 
 
+def discretize_2x2(a: np.ndarray, b: np.ndarray, dt: float) -> tuple[tuple[float, ...], tuple[float, float]]:
+    """Zero-order-hold discretisation of dx/dt = A x + b P for a 2 x 2 ``a`` with real, distinct
+    eigenvalues (an RC network's): ``A_d = exp(A dt)`` row-major and ``B_d = int_0^dt exp(A s) ds b``.
+
+    In closed form on Python floats, so that the constants are the same bits on every CPU
+    (``scipy.linalg.expm`` and ``numpy.linalg.solve`` run on BLAS/LAPACK kernels chosen by the
+    processor, whose last bits differ from one CPU model to another). Sylvester's formula for a
+    function f of A with eigenvalues l1 != l2, ``f(A) = (f(l1) (A - l2 I) - f(l2) (A - l1 I)) / (l1 - l2)``,
+    with ``f(l) = expm1(l dt)`` for ``A_d - I`` and ``f(l) = expm1(l dt) / l`` for the integral.
+    """
+    (a11, a12), (a21, a22) = np.asarray(a, dtype=float).tolist()
+    b1, b2 = np.asarray(b, dtype=float).tolist()
+    half_trace, det = 0.5 * (a11 + a22), a11 * a22 - a12 * a21
+    disc = half_trace * half_trace - det
+    if not disc > 0.0 or det == 0.0:
+        raise ValueError(f"the thermal system needs real, distinct, non-zero eigenvalues; got A = {a!r}")
+    root = math.sqrt(disc)
+    l1, l2 = half_trace + root, half_trace - root
+
+    def sylvester(f1: float, f2: float) -> tuple[float, float, float, float]:
+        c1, c2 = f1 / (l1 - l2), f2 / (l1 - l2)
+        off = c1 - c2
+        return c1 * (a11 - l2) - c2 * (a11 - l1), off * a12, off * a21, c1 * (a22 - l2) - c2 * (a22 - l1)
+
+    e1, e2 = math.expm1(l1 * dt), math.expm1(l2 * dt)
+    m11, m12, m21, m22 = sylvester(e1, e2)  # A_d - I
+    f11, f12, f21, f22 = sylvester(e1 / l1, e2 / l2)  # int_0^dt exp(A s) ds
+    return (1.0 + m11, m12, m21, 1.0 + m22), (f11 * b1 + f12 * b2, f21 * b1 + f22 * b2)
+
+
 class WindingThermalModel:
     """Winding and housing temperatures of ``n`` motors, stepped at ``dt`` [s] (module docstring).
 
@@ -316,11 +345,7 @@ class WindingThermalModel:
             raise ValueError(f"dt must be a finite number > 0 s, got {dt!r}")
         self.params = p = params or ThermalParameters()
         self.n, self.dt = n, float(dt)
-        a, b = p.system()
-        a_d = scipy.linalg.expm(a * dt)
-        b_d = np.linalg.solve(a, (a_d - np.eye(2)) @ b)
-        (self._a11, self._a12), (self._a21, self._a22) = a_d.tolist()
-        self._b1, self._b2 = b_d.tolist()
+        (self._a11, self._a12, self._a21, self._a22), (self._b1, self._b2) = discretize_2x2(*p.system(), dt)
         self._k = p.resistance
         self._alpha, self._t_ref, self._ambient = p.alpha, p.t_reference, p.ambient
         self.reset()

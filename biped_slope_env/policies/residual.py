@@ -24,7 +24,8 @@ from biped_slope_env.policies.registry import ANALYTIC_POLICIES
 
 PHASE_ID_MAX = 16.0  # phase ids are small non-negative integers (the walking gait has 5)
 BASE_POLICIES = ("cop", "hold")
-DEFAULT_RESIDUAL_SCALE = 0.3
+# The shipped models' authority: 0.12 of the full voltage, half the peak torque at stall (24 V drive).
+DEFAULT_RESIDUAL_SCALE = 0.12
 PHASE_LOW = np.array([-1.0, -1.0, 0.0])
 PHASE_HIGH = np.array([1.0, 1.0, PHASE_ID_MAX])
 

@@ -146,12 +146,16 @@ class RampTerrain:
         self.x = np.empty(n + 1)
         self.z = np.empty(n + 1)
         self.x[0], self.z[0] = x0, math.tan(self.slopes[0]) * x0
-        self.x[1:] = x0 + np.cumsum(self.lengths * np.cos(self.slopes))
-        self.z[1:] = self.z[0] + np.cumsum(self.lengths * np.sin(self.slopes))
+        # The C library's cos, sin and atan entry by entry: NumPy's are dispatched by CPU feature (AVX2,
+        # AVX-512), each path rounding differently in the last bit.
+        cos_s = np.array([math.cos(a) for a in self.slopes.tolist()])
+        sin_s = np.array([math.sin(a) for a in self.slopes.tolist()])
+        self.x[1:] = x0 + np.cumsum(self.lengths * cos_s)
+        self.z[1:] = self.z[0] + np.cumsum(self.lengths * sin_s)
         self.s = np.concatenate([[0.0], np.cumsum(self.lengths)])  # arc length at x_i
         self.x_end = x0 + FLOOR_AHEAD_M
         self._kinks = self.x[1:n].tolist()
-        self.cross_slopes = np.arctan(self.g_y * np.cos(self.slopes))  # c_i [rad]
+        self.cross_slopes = np.array([math.atan(self.g_y * c) for c in cos_s.tolist()])  # c_i [rad]
         self.frames = np.array(
             [slope_rotation(s, c) for s, c in zip(self.slopes, self.cross_slopes, strict=True)]
         )

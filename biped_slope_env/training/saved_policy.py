@@ -22,6 +22,7 @@ import numpy as np
 
 from biped_slope_env.errors import UsageError
 from biped_slope_env.training.checkpoint import latest_checkpoint
+from biped_slope_env.training.fixed_forward import FixedOrderActor
 
 MODEL_FILE = "model.zip"
 VECNORMALIZE_FILE = "vecnormalize.pkl"
@@ -102,6 +103,10 @@ class SavedPolicy:
             raise ModelFileError(
                 f"{str(self.model_path)!r} is not a loadable SB3 PPO model ({type(e).__name__}: {e})"
             ) from None
+        try:  # the deterministic forward that does not depend on the CPU's vector units
+            self.actor: FixedOrderActor | None = FixedOrderActor(self.model.policy)
+        except ValueError:  # another network: torch's forward
+            self.actor = None
         self.vec_normalize = None
         if self.vecnormalize_path is not None:
             try:
@@ -121,7 +126,11 @@ class SavedPolicy:
     def predict(self, observation, state=None, episode_start=None, deterministic: bool = True):
         """The action of one observation ``(obs_dim,)`` or of each row of ``(n, obs_dim)``.
 
-        A row's action does not depend on how rows are batched: the network runs on blocks of exactly
+        The deterministic action is :class:`~biped_slope_env.training.fixed_forward.FixedOrderActor`'s:
+        the network in float64 as a fixed sequence of exactly rounded operations, the same bits on every
+        CPU and for every batching (torch's float32 forward picks its kernels by CPU). The stochastic one
+        is SB3's, on torch: there a row's action still does not depend on how rows are batched, since
+        the network runs on blocks of exactly
         :data:`PREDICT_BLOCK` rows (zero rows pad the last), since a batched matrix product rounds
         differently for different batch sizes (a lone episode and the same episode in a batch of 8
         would otherwise part in the last bits, and walking amplifies that). The policy keeps no state
@@ -130,6 +139,9 @@ class SavedPolicy:
         if self.vec_normalize is not None and self.vec_normalize.norm_obs:
             obs = self.vec_normalize.normalize_obs(obs)
         rows = np.atleast_2d(obs)
+        if deterministic and self.actor is not None:  # the same bits on every CPU (training.fixed_forward)
+            actions = self.actor(rows)
+            return (actions[0] if obs.ndim == 1 else actions), state
         n = rows.shape[0]
         pad = -n % PREDICT_BLOCK
         if pad:

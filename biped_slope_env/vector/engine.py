@@ -21,8 +21,9 @@ bit-identical observations and rewards to a single env seeded ``s`` with the sam
   as on ``SubprocVecEnv``; a ``VecMonitor`` on top sums them into its float32 returns from float64, so
   its episode returns can differ from ``DummyVecEnv``'s in the last digits, and
   ``VecNormalize.get_original_reward()`` is float64. A wrong number of actions raises ``ValueError``
-  before any env steps (``DummyVecEnv`` raises ``IndexError`` for too few after stepping the first
-  envs, and drops extra ones).
+  and a scalar (or any non-sequence) ``TypeError``, as ``SyncVectorEnv`` does, before any env steps
+  (``DummyVecEnv`` raises ``IndexError`` for too few after stepping the first envs, and drops extra
+  ones).
 - :class:`BipedSlopeVecEnv`: a ``ThreadedVecEnv`` of ``BipedSlope-v0`` or ``BipedSlopeResidual-v0``.
 - :class:`ThreadedSyncVectorEnv`: Gymnasium's ``SyncVectorEnv`` (its autoreset modes) on the same
   threads; :func:`make_vector_env` is the ``vector_entry_point`` of both ids, so
@@ -208,11 +209,16 @@ class ThreadedVecEnv(DummyVecEnv):
         return self.threads.n_threads
 
     def step_async(self, actions: np.ndarray) -> None:
-        n = len(actions) if hasattr(actions, "__len__") else None
+        if not hasattr(actions, "__len__") or getattr(actions, "ndim", 1) == 0:  # as SyncVectorEnv
+            raise TypeError(
+                f"actions must be a sequence of one action per env, shape ({self.num_envs}, "
+                f"*{self.action_space.shape}); got {type(actions).__name__} {actions!r}"
+            )
+        n = len(actions)
         if n != self.num_envs:
             raise ValueError(
-                f"got {'no sequence of' if n is None else n} actions for {self.num_envs} envs: step needs "
-                f"one action per env, shape ({self.num_envs}, *{self.action_space.shape})"
+                f"got {n} actions for {self.num_envs} envs: step needs one action per env, shape "
+                f"({self.num_envs}, *{self.action_space.shape})"
             )
         self.actions = actions
 
@@ -325,7 +331,12 @@ class ThreadedSyncVectorEnv(SyncVectorEnv):
         mode = self.autoreset_mode
         try:
             actions = list(iterate(self.action_space, actions))
-        except (TypeError, ValueError, IndexError, KeyError) as e:
+        except TypeError as e:  # a scalar or other non-iterable: what SyncVectorEnv raises
+            raise TypeError(
+                f"actions must be a batch of {self.num_envs} actions (batched action space "
+                f"{self.action_space}); got {type(actions).__name__}: {e}"
+            ) from None
+        except (ValueError, IndexError, KeyError) as e:
             raise ValueError(
                 f"actions do not fit the batched action space {self.action_space}: {e}"
             ) from None

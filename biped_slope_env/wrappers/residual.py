@@ -74,7 +74,7 @@ class ResidualAction(ResidualComposition, gym.Wrapper):
     |------------------|---------|------------------------------------------------------------------|
     | `base_policy`    | "cop"   | "cop" (CoPWalkingPolicy), "hold" (HoldPolicy), a policy object   |
     |                  |         | with predict() and phase_features(), or a callable env -> policy |
-    | `residual_scale` | 0.3     | gain of the residual on the normalised torques, in [0, 2]        |
+    | `residual_scale` | 0.12    | gain of the residual on the normalised torques, in [0, 2]        |
     """
 
     def __init__(

@@ -147,3 +147,29 @@ def test_overheating_truncates_when_asked():
 def test_bad_thermal_kwargs_raise(kwargs, match):
     with pytest.raises(ValueError, match=match):
         BipedSlopeEnv(**kwargs)
+
+
+@pytest.mark.parametrize("dt", [0.001, 0.01, 1.0])
+def test_closed_form_discretisation_matches_a_50_digit_reference(dt):
+    # The constants are computed on floats (no BLAS/LAPACK, whose kernels differ by CPU); against mpmath's
+    # expm at 50 digits they are within 1e-15 (A_d) and 1e-11 (B_d, whose housing entry is O(dt^2)).
+    import mpmath as mp
+
+    from biped_slope_env.model.motor import ThermalParameters, discretize_2x2
+
+    mp.mp.dps = 50
+    a, b = ThermalParameters().system()
+    ad_ref = mp.expm(mp.matrix(a.tolist()) * dt)
+    bd_ref = mp.inverse(mp.matrix(a.tolist())) * (ad_ref - mp.eye(2)) * mp.matrix(b.tolist())
+    ad, bd = discretize_2x2(a, b, dt)
+    ad_ref = np.array([float(ad_ref[i, j]) for i in range(2) for j in range(2)])
+    bd_ref = np.array([float(bd_ref[0]), float(bd_ref[1])])
+    assert np.allclose(ad, ad_ref, rtol=1e-15, atol=0)
+    assert np.allclose(bd, bd_ref, rtol=1e-11, atol=0)
+
+
+def test_discretisation_refuses_a_system_without_real_distinct_eigenvalues():
+    from biped_slope_env.model.motor import discretize_2x2
+
+    with pytest.raises(ValueError, match="real, distinct, non-zero eigenvalues"):
+        discretize_2x2(np.array([[0.0, 1.0], [-1.0, 0.0]]), np.array([1.0, 0.0]), 0.01)

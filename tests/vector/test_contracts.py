@@ -101,3 +101,28 @@ def test_rewards_are_the_envs_float64_where_dummy_vec_env_rounds_them():
     np.testing.assert_array_equal(r_ours.astype(np.float32), r_ref)
     ours.close()
     ref.close()
+
+
+@pytest.mark.parametrize("env_id", ["BipedSlope-v0", "BipedSlopeResidual-v0", "BipedSlopeGait-v0"])
+@pytest.mark.parametrize("n_threads", [1, 2])
+@pytest.mark.parametrize("action", [0, 0.5, np.float32(0.0), np.array(0.0)])
+def test_a_scalar_action_is_a_type_error_as_in_sync_vector_env(env_id, n_threads, action):
+    # Gymnasium's own SyncVectorEnv raises TypeError here (it iterates the batch); so do both engines,
+    # before any env steps, and the gym.make_vec path is the same engine.
+    ref = gym.vector.SyncVectorEnv([lambda: gym.make(env_id)] * 2)
+    ref.reset(seed=0)
+    with pytest.raises(TypeError):
+        ref.step(action)
+    ref.close()
+    gv = gym.make_vec(env_id, num_envs=2, vectorization_mode="vector_entry_point", n_threads=n_threads)
+    gv.reset(seed=0)
+    with pytest.raises(TypeError, match="batch of 2 actions"):
+        gv.step(action)
+    assert [_steps(e) for e in gv.unwrapped.envs] == [0, 0]
+    gv.close()
+    sb3 = BipedSlopeVecEnv(2, env_id=env_id, seed=0, n_threads=n_threads)
+    sb3.reset()
+    with pytest.raises(TypeError, match="one action per env"):
+        sb3.step(action)
+    assert [_steps(e) for e in sb3.envs] == [0, 0]
+    sb3.close()
