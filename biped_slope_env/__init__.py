@@ -2,7 +2,7 @@
 
 from gymnasium.envs.registration import register, registry
 
-from biped_slope_env.envs import BipedSlopeEnv, BipedSlopeGaitEnv, BipedSlopeResidualEnv
+from biped_slope_env.envs import BipedSlopeEnv, BipedSlopeGaitEnv, BipedSlopeLocoEnv, BipedSlopeResidualEnv
 from biped_slope_env.policies.cop_walking import CoPWalkingPolicy
 
 __version__ = "0.2.0"
@@ -13,11 +13,13 @@ EPISODE_STEPS = 2000  # 20 s at the default 100 Hz control rate
 # BipedSlopeResidual-v0 is BipedSlope-v0 with a residual action on top of a base controller (it accepts
 # every BipedSlope-v0 keyword argument plus residual_scale and base_policy); BipedSlopeGait-v0 is
 # BipedSlope-v0 driven by a policy that modulates the paper's walking gait (clock rate, step angle, CoP
-# references, clearance) and adds a torque residual.
+# references, clearance) and adds a torque residual; BipedSlopeLoco-v0 is the clock-driven locomotion task
+# (joint targets through a servo, a gait clock, a commanded speed) with no analytic gait underneath.
 _REGISTRATIONS = (
     ("BipedSlope-v0", "BipedSlopeEnv", "make_biped_slope_vector_env"),
     ("BipedSlopeResidual-v0", "BipedSlopeResidualEnv", "make_biped_slope_residual_vector_env"),
     ("BipedSlopeGait-v0", "BipedSlopeGaitEnv", "make_biped_slope_gait_vector_env"),
+    ("BipedSlopeLoco-v0", "BipedSlopeLocoEnv", "make_biped_slope_loco_vector_env"),
 )
 
 
@@ -37,6 +39,7 @@ _register()
 __all__ = [
     "BipedSlopeEnv",
     "BipedSlopeGaitEnv",
+    "BipedSlopeLocoEnv",
     "BipedSlopeResidualEnv",
     "CoPWalkingPolicy",
     "EPISODE_STEPS",

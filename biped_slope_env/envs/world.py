@@ -246,6 +246,32 @@ class GaitWorld(World):
     """Range of the motors' start temperature [deg C] within [-40, 120]; None: the ambient."""
 
 
+@dataclass(frozen=True)
+class LocoWorld(GaitWorld):
+    """BipedSlopeLoco-v0's world: GaitWorld's fields with the locomotion task's reward weights as their
+    defaults (the task's reward is its own terms: no progress term, no control cost), and its two terms.
+    Evaluation resets every World and GaitWorld field to those classes' defaults; the reward weights only
+    shape training."""
+
+    # --- reward weights, redefaulted (BipedSlopeLoco-v0's reward; the other envs keep theirs) -------
+    forward_reward_weight: float = _field(0.0, check_positive)
+    """Weight of the progress term [1/(m/s)]: off, the tracking term asks for the speed."""
+    ctrl_cost_weight: float = _field(0.0, check_positive)
+    """Weight of the squared normalised action [-]: off, the overload term charges torque."""
+    tracking_reward_weight: float = _field(1.0, _weight)
+    """Weight of the speed-tracking term [-]."""
+    termination_penalty: float = _field(20.0, _weight)
+    """Cost of a fall, paid once [-] (40 steps of the alive bonus)."""
+    overload_cost_weight: float = _field(0.1, _weight)
+    """Weight of the torque-over-continuous-rating cost [-]."""
+
+    # --- reward weights, the locomotion task's own ------------------------------------------------
+    swing_load_weight: float = _field(0.5, _weight)
+    """Weight of the swing foot's share of the load [-] (the clock's periodic foot term)."""
+    action_rate_weight: float = _field(0.02, _weight)
+    """Weight of the squared change of the action between steps [-]."""
+
+
 # --- the keywords of an env -------------------------------------------------------------------------
 def init_signature(init: Callable, world_fields: Iterable[str], world: type[World], keep_var: bool):
     """``init``'s signature with ``world_fields`` spelled out as keyword-only parameters (defaults
@@ -320,6 +346,7 @@ __all__ = [
     "MAX_SLOPE_DEG",
     "TERRAINS",
     "GaitWorld",
+    "LocoWorld",
     "World",
     "added_kwarg_names",
     "check_flag",

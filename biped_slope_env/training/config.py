@@ -32,6 +32,9 @@ from biped_slope_env.errors import UsageError
 # Observation groups a privileged critic may see alone (policy_kwargs.critic_only; BipedSlopeGait-v0's
 # observation_groups()).
 CRITIC_ONLY_GROUPS = ("slope", "randomization", "temperature")
+# The envs with a commanded speed (command_speed_range) and observation groups: the per-env curriculum and
+# a privileged critic need one.
+COMMAND_ENV_IDS = ("BipedSlopeGait-v0", "BipedSlopeLoco-v0")
 # Env kwargs that make no sense in a training config (rendering of the workers).
 FORBIDDEN_ENV_KWARGS = ("render_mode", "width", "height", "camera_name", "camera_id", "default_camera_config")
 
@@ -125,7 +128,9 @@ class TrainConfig:
     """A training run: the env, the PPO policy and hyperparameters, the budget and seeds, the
     checkpointing and the curriculum. ``TrainConfig.load(path, overrides)`` reads it from YAML."""
 
-    env_id: Literal["BipedSlope-v0", "BipedSlopeResidual-v0", "BipedSlopeGait-v0"] = "BipedSlopeResidual-v0"
+    env_id: Literal["BipedSlope-v0", "BipedSlopeResidual-v0", "BipedSlopeGait-v0", "BipedSlopeLoco-v0"] = (
+        "BipedSlopeResidual-v0"
+    )
     env_kwargs: dict = _field(factory=dict, check="env_kwargs")  # checked by building the env
     max_episode_steps: int | None = _field(None, lo=1)  # None: the registration's (2000 steps = 20 s)
     policy: Literal["MlpPolicy"] = "MlpPolicy"
@@ -411,10 +416,11 @@ def validate(cfg: Mapping[str, Any]) -> dict[str, Any]:
                 f"config key 'curriculum.{a}': {cur[a]} is larger than curriculum.{b} = {cur[b]}"
             )
     if cur["enabled"] and cur["mode"] == "per_env":
-        if out["env_id"] != "BipedSlopeGait-v0" or out["env_kwargs"].get("command_speed_range") is None:
+        has_command = out["env_id"] == "BipedSlopeLoco-v0" or out["env_kwargs"].get("command_speed_range")
+        if out["env_id"] not in COMMAND_ENV_IDS or not has_command:
             raise ConfigError(
-                "config key 'curriculum.mode': per_env needs env_id BipedSlopeGait-v0 with "
-                "env_kwargs.command_speed_range (its levels span the commanded speed)"
+                "config key 'curriculum.mode': per_env needs env_id BipedSlopeLoco-v0, or BipedSlopeGait-v0 "
+                "with env_kwargs.command_speed_range (its levels span the commanded speed)"
             )
         lo, start, top = cur["command_min_mps"], cur["command_start_mps"], cur["command_max_mps"]
         if not lo <= start <= top:
@@ -424,8 +430,8 @@ def validate(cfg: Mapping[str, Any]) -> dict[str, Any]:
             )
         if cur["demote_ratio"] > cur["promote_ratio"]:
             raise ConfigError("config key 'curriculum.demote_ratio' must be <= curriculum.promote_ratio")
-    if out["policy_kwargs"].get("critic_only") and out["env_id"] != "BipedSlopeGait-v0":
-        raise ConfigError("config key 'policy_kwargs.critic_only' needs env_id BipedSlopeGait-v0")
+    if out["policy_kwargs"].get("critic_only") and out["env_id"] not in COMMAND_ENV_IDS:
+        raise ConfigError(f"config key 'policy_kwargs.critic_only' needs an env_id of {list(COMMAND_ENV_IDS)}")
     if out["device"] == "cuda":
         import torch
 

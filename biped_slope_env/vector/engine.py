@@ -46,7 +46,7 @@ from gymnasium.wrappers import OrderEnforcing, PassiveEnvChecker, RecordEpisodeS
 from stable_baselines3.common.vec_env import DummyVecEnv
 from stable_baselines3.common.vec_env.base_vec_env import VecEnvStepReturn
 
-ENV_IDS = ("BipedSlope-v0", "BipedSlopeResidual-v0", "BipedSlopeGait-v0")
+ENV_IDS = ("BipedSlope-v0", "BipedSlopeResidual-v0", "BipedSlopeGait-v0", "BipedSlopeLoco-v0")
 
 
 def usable_cores() -> int:
@@ -411,3 +411,4 @@ def make_vector_env(
 make_biped_slope_vector_env = functools.partial(make_vector_env, "BipedSlope-v0")
 make_biped_slope_residual_vector_env = functools.partial(make_vector_env, "BipedSlopeResidual-v0")
 make_biped_slope_gait_vector_env = functools.partial(make_vector_env, "BipedSlopeGait-v0")
+make_biped_slope_loco_vector_env = functools.partial(make_vector_env, "BipedSlopeLoco-v0")

@@ -1,0 +1,419 @@
+"""BipedSlopeLoco-v0: the field's clock-driven locomotion task (joint targets, a gait clock, a commanded
+speed) on BipedSlope-v0's robot, floor and drives."""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping
+from typing import Any
+
+import mujoco
+import numpy as np
+from gymnasium import spaces
+
+from biped_slope_env.control.servo import ServoGains, pd_command
+from biped_slope_env.envs.biped_slope_gait_v0 import (
+    MAX_COMMAND_MPS,
+    TEMP_HIGH_C,
+    TEMP_LOW_C,
+    TORQUE_CONTINUOUS,
+    BipedSlopeGaitEnv,
+)
+from biped_slope_env.envs.biped_slope_v0 import BipedSlopeEnv
+from biped_slope_env.envs.reward import RewardTerm
+from biped_slope_env.envs.world import (
+    LocoWorld,
+    World,
+    check_flag,
+    check_number,
+    check_pair,
+    init_signature,
+    pickles_by_keyword,
+)
+from biped_slope_env.model import constants as C
+from biped_slope_env.policies.residual import checked_vector
+from biped_slope_env.sim.randomization import PRIVILEGED_DIM
+
+PD_RATES = ("physics", "control")
+RESET_OPTIONS = frozenset({"command_speed_mps"})
+MAX_ACTION_SCALE = 1.0  # [rad]: targets within +-1 rad of the standing pose (the joint ranges are ~0.5-1)
+MAX_CLOCK_HZ = 5.0  # the clock's largest frequency at any command [Hz]
+_LEFT_LOAD = slice(C.OBS_LOAD_CELLS.start, C.OBS_LOAD_CELLS.start + 4)
+_RIGHT_LOAD = slice(C.OBS_LOAD_CELLS.start + 4, C.OBS_LOAD_CELLS.stop)
+
+
+class BipedSlopeLocoEnv(BipedSlopeEnv):
+    r"""
+    ## Description
+    `BipedSlope-v0`'s robot, floor, drives, terminations, randomisation and pushes (every keyword
+    argument of `BipedSlopeEnv`) as the field's velocity-tracking locomotion task (legged_gym, MuJoCo
+    Playground's joystick tasks, Siekmann et al. 2021): the policy sets joint-angle targets around the
+    standing pose, a PD servo tracks them through the drive model, a gait clock whose frequency the
+    command sets tells the policy which foot should swing, and the reward tracks a commanded walking
+    speed. No analytic gait runs underneath: the gait is learned.
+
+    ## Action Space
+    `Box(-1, 1, (6,), float32)`, `BipedSlope-v0`'s actuator order: the joint targets
+
+    `q* = q_stand + action_scale * clip(a, -1, 1)` [rad]
+
+    on the six motor-axis angles (the encoders' coordinates), q_stand the pose the robot stands in at
+    reset (legs vertical, feet flat on the slope). The servo (`biped_slope_env.control.servo`) turns them
+    into the drive command `u = clip(servo_kp (q* - q) - servo_kd qdot, -1, 1)`, which goes through the
+    drive model exactly as `BipedSlope-v0`'s action does (torque-speed envelope, current limit, heat,
+    the randomisation's motor strength and latency). With `pd_rate="physics"` (the default) the servo
+    runs at every physics step (1 kHz) on the drive's own axis angle and rate (MuJoCo's actuator length
+    and velocity of the step before: one physics step of lag), as a servo drive does; the randomisation's
+    action latency delays the action (the targets). With `pd_rate="control"` it runs once per control
+    step on the observed encoders (their noise, filter and delay included), and the latency delays u.
+    A zero action holds the standing pose. NaN, inf, a non-numeric value or a wrong shape raise
+    `ValueError`.
+
+    ## Observation Space
+    `BipedSlope-v0`'s observation (30 sensors, then the slope (2) and the randomisation draw (44) with
+    `observe_slope` / `observe_randomization`, both on by default for a privileged critic), then
+
+    | Part              | Size | Value                                                         | Unit |
+    |-------------------|------|---------------------------------------------------------------|------|
+    | `clock`           | 2    | sin, cos of 2 pi phase; phase in [0, 1), the left foot's swing in [0, 0.5) | - |
+    | `previous_action` | 6    | the last action, clipped (zeros after reset)                  | -    |
+    | `command`         | 1    | the commanded speed v_cmd                                     | m/s  |
+    | `temperature`     | 6    | winding temperatures (only with `observe_temperature`)        | deg C |
+
+    `observation_groups()` names each part's index range (for `training.asymmetric`: by default the
+    critic alone sees "slope", "randomization" and "temperature").
+
+    ## Gait clock and command
+    Each episode draws v_cmd uniformly from `command_speed_range` [m/s] (0: stepping in place);
+    `reset(options={"command_speed_mps": v})` sets it (v in [0, 0.5]). The clock's phase advances by
+    `f dt` each step with `f = clock_hz + clock_hz_per_mps * v_cmd` [Hz] (faster steps at higher speed, as
+    the probe of this recipe found best: 1.5-2.5 Hz for 7.5-25 cm/s), from 0 at reset.
+    The measured speed v is the progress along the slope, low-passed with time constant `tracking_tau_s`
+    (`info["speed_mps"]`).
+
+    ## Rewards
+    `BipedSlope-v0`'s terms (`reward_forward`, `reward_healthy`, `reward_ctrl`; by default only the alive
+    bonus is on) plus
+
+    | Term (`info`)         | Value                                                                   |
+    |-----------------------|-------------------------------------------------------------------------|
+    | `reward_tracking`     | `tracking_reward_weight * exp(-(v - v_cmd)^2 / s^2)`, `s = max(tracking_sigma_rel v_cmd, tracking_sigma_floor_mps)` |
+    | `reward_swing_load`   | `swing_load_weight * F_swing / (F_L + F_R)`: the load share of the foot the clock swings (cost) |
+    | `reward_action_rate`  | `action_rate_weight * sum((a_t - a_{t-1})^2)` (cost)                    |
+    | `reward_overload`     | `overload_cost_weight * sum(max(0, abs(tau) / tau_c - 1)^2)` (cost)      |
+    | `reward_termination`  | `termination_penalty` on the step that ends in a fall (cost)           |
+
+    `reward = forward + healthy + tracking - ctrl - swing_load - action_rate - overload - termination`.
+    F_L, F_R are the sums of each sole's four load cells (the true forces, not the noisy observation;
+    the share is 0 without load); tau_c is each drive's continuous torque (`TORQUE_CONTINUOUS`), so the
+    overload term charges torque the windings cannot carry for long. The tracking width scales with the
+    command, so that every command is tracked to the same relative error. The weights are the fields of
+    `LocoWorld` (`biped_slope_env.envs.world`), each a keyword; every term is computed each step and
+    reported in `info`.
+
+    ## Starting State
+    As `BipedSlope-v0`; with `housing_temp_range_c=(lo, hi)` each motor's housing and winding start at a
+    temperature drawn uniformly from it.
+
+    ## Episode End
+    As `BipedSlope-v0`.
+
+    ## Info
+    `BipedSlope-v0`'s info, with `cop` finite (zeros without load; `cop_valid` False then), plus
+    `command_speed_mps`, `speed_mps`, `clock_phase` (the phase during the step), `clock_hz`,
+    `target` (6, q* [rad]), `action` (6, the drive command u of the step's last physics step),
+    `swing_load_share` (F_swing / (F_L + F_R) this step).
+
+    ## Arguments
+    | Argument                   | Default    | Meaning                                                  |
+    |----------------------------|------------|----------------------------------------------------------|
+    | `action_scale`             | 0.25       | joint-target range around the standing pose [rad], (0, 1] |
+    | `servo_kp`                 | 1.5        | K_p of the servo [1/rad of normalised command]           |
+    | `servo_kd`                 | 0.0        | K_d of the servo [s/rad], on top of the back-EMF damping |
+    | `pd_rate`                  | "physics"  | the servo's rate: "physics" (1 kHz) or "control" (100 Hz) |
+    | `command_speed_range`      | (0, 0.2)   | range of the commanded speed [m/s] within [0, 0.5]       |
+    | `clock_hz`                 | 1.25       | the clock's frequency at v_cmd = 0 [Hz]                   |
+    | `clock_hz_per_mps`         | 5.0        | its rise with the command [Hz per m/s]                   |
+    | `tracking_sigma_rel`       | 0.4        | tracking width relative to v_cmd [-]                     |
+    | `tracking_sigma_floor_mps` | 0.02       | its smallest value [m/s]                                 |
+    | `tracking_tau_s`           | 0.1        | time constant of the measured speed's low-pass [s]       |
+    | `observe_slope`            | True       | the slope in the observation (for the critic)            |
+    | `observe_randomization`    | True       | the randomisation draw in the observation (critic)       |
+    | `observe_temperature`      | True       | the winding temperatures in the observation (critic)     |
+    | `world`                    | None       | a `LocoWorld`: the world and every reward weight         |
+    | `**env_kwargs`             |            | every `BipedSlopeEnv` argument and `LocoWorld` field     |
+
+    ## Version History
+    * v0: initial version.
+    """
+
+    WORLD = LocoWorld
+    REWARD_TERMS = (  # added to BipedSlope-v0's (envs.reward), each computed every step
+        RewardTerm("tracking", "tracking_reward_weight", "w exp(-(v - v_cmd)^2 / s^2), v the low-passed speed"),
+        RewardTerm("swing_load", "swing_load_weight", "w F_swing / (F_L + F_R), the clock's swing foot", cost=True),
+        RewardTerm("action_rate", "action_rate_weight", "w sum((a_t - a_{t-1})^2)", cost=True),
+        RewardTerm(
+            "overload",
+            "overload_cost_weight",
+            "w sum(max(0, |tau| / tau_c - 1)^2), tau_c the continuous torque",
+            cost=True,
+        ),
+        RewardTerm("termination", "termination_penalty", "w on the step of a fall", cost=True),
+    )
+
+    @pickles_by_keyword
+    def __init__(
+        self,
+        world: World | None = None,
+        *,
+        action_scale: float = 0.25,
+        servo_kp: float = 1.5,
+        servo_kd: float = 0.0,
+        pd_rate: str = "physics",
+        command_speed_range: tuple[float, float] = (0.0, 0.2),
+        clock_hz: float = 1.25,
+        clock_hz_per_mps: float = 5.0,
+        tracking_sigma_rel: float = 0.4,
+        tracking_sigma_floor_mps: float = 0.02,
+        tracking_tau_s: float = 0.1,
+        observe_slope: bool = True,
+        observe_randomization: bool = True,
+        observe_temperature: bool = True,
+        **env_kwargs: Any,
+    ):
+        self.action_scale = check_number("action_scale", action_scale, 0.0, MAX_ACTION_SCALE, open_low=True)
+        self.servo = ServoGains(kp=servo_kp, kd=servo_kd)
+        if pd_rate not in PD_RATES:
+            raise ValueError(f"pd_rate must be one of {list(PD_RATES)}, got {pd_rate!r}")
+        self.pd_rate = pd_rate
+        self._command_range = check_pair("command_speed_range", command_speed_range, 0.0, MAX_COMMAND_MPS)
+        self.clock_hz = check_number("clock_hz", clock_hz, 0.0, MAX_CLOCK_HZ, open_low=True)
+        self.clock_hz_per_mps = check_number("clock_hz_per_mps", clock_hz_per_mps, 0.0, 100.0)
+        if self._clock_freq(self._command_range[1]) > MAX_CLOCK_HZ:
+            raise ValueError(
+                f"the clock at the top command, clock_hz + clock_hz_per_mps * {self._command_range[1]}, must "
+                f"be <= {MAX_CLOCK_HZ} Hz"
+            )
+        self._sigma_rel = check_number("tracking_sigma_rel", tracking_sigma_rel, 0.0, 10.0, open_low=True)
+        self._sigma_floor = check_number(
+            "tracking_sigma_floor_mps", tracking_sigma_floor_mps, 0.0, MAX_COMMAND_MPS, open_low=True
+        )
+        tracking_tau_s = check_number("tracking_tau_s", tracking_tau_s, 0.0, 60.0, open_low=True)
+        self._observe_temp = check_flag("observe_temperature", observe_temperature)
+        fields = LocoWorld.field_names()
+        world = LocoWorld.of(world, **{k: env_kwargs.pop(k) for k in list(env_kwargs) if k in fields})
+        super().__init__(
+            world, observe_slope=observe_slope, observe_randomization=observe_randomization, **env_kwargs
+        )
+        dt = self.dt
+        self._speed_alpha = 1.0 - math.exp(-dt / tracking_tau_s)
+        self._inv_tau_c = (1.0 / TORQUE_CONTINUOUS).tolist()  # reward_overload's (BipedSlopeGaitEnv's)
+        self._housing_range = world.housing_temp_range_c
+        self._physics_pd = pd_rate == "physics"
+
+        inner = self.observation_space
+        n_inner = inner.shape[0]
+        groups = {"sensors": (0, C.OBS_SENSOR_DIM)}
+        at = C.OBS_SENSOR_DIM
+        if self._observe_slope:
+            groups["slope"] = (at, at + 2)
+            at += 2
+        if self._observe_rand:
+            groups["randomization"] = (at, at + PRIVILEGED_DIM)
+            at += PRIVILEGED_DIM
+        low = [inner.low, -np.ones(2 + C.N_ACTUATORS), [0.0]]
+        high = [inner.high, np.ones(2 + C.N_ACTUATORS), [MAX_COMMAND_MPS]]
+        groups["clock"] = (n_inner, n_inner + 2)
+        groups["previous_action"] = (n_inner + 2, n_inner + 2 + C.N_ACTUATORS)
+        at = n_inner + 2 + C.N_ACTUATORS
+        groups["command"] = (at, at + 1)
+        at += 1
+        if self._observe_temp:
+            low.append(np.full(C.N_ACTUATORS, TEMP_LOW_C))
+            high.append(np.full(C.N_ACTUATORS, TEMP_HIGH_C))
+            groups["temperature"] = (at, at + C.N_ACTUATORS)
+        self._groups = groups
+        self.sensor_observation_space = inner
+        self.observation_space = spaces.Box(np.concatenate(low), np.concatenate(high), dtype=np.float64)
+        self.action_space = spaces.Box(-1.0, 1.0, (C.N_ACTUATORS,), np.float32)
+
+        self._sensor_obs: np.ndarray | None = None
+        self._q_stand = [0.0] * C.N_ACTUATORS
+        self._target = [0.0] * C.N_ACTUATORS
+        self._act = [0.0] * C.N_ACTUATORS
+        self._prev_act = [0.0] * C.N_ACTUATORS
+        self._command = self._command_range[0]
+        self._sigma_track = self._tracking_sigma(self._command)
+        self._freq = self._clock_freq(self._command)
+        self._phase = 0.0
+        self._speed = 0.0
+        self._swing_share = 0.0
+
+    # --- the command and the clock ----------------------------------------------------------------
+    command_speed_mps = BipedSlopeGaitEnv.command_speed_mps
+    command_speed_range = BipedSlopeGaitEnv.command_speed_range
+
+    def _clock_freq(self, v: float) -> float:
+        return self.clock_hz + self.clock_hz_per_mps * v
+
+    def _tracking_sigma(self, v: float) -> float:
+        s = max(self._sigma_rel * v, self._sigma_floor)
+        return s * s
+
+    @property
+    def clock_phase(self) -> float:
+        """The gait clock's phase in [0, 1) for the next step (the left foot swings in [0, 0.5))."""
+        return self._phase
+
+    def observation_groups(self) -> dict[str, tuple[int, int]]:
+        """Index range ``[start, stop)`` of each part of the observation, by name: "sensors", "slope",
+        "randomization", "clock", "previous_action", "command", "temperature" (those present)."""
+        return dict(self._groups)
+
+    def zero_action(self) -> np.ndarray:
+        """The action that holds the standing pose."""
+        return np.zeros(C.N_ACTUATORS, dtype=np.float32)
+
+    def _observation(self, obs: np.ndarray) -> np.ndarray:
+        angle = 2.0 * math.pi * self._phase
+        parts = [obs, [math.sin(angle), math.cos(angle)], self._prev_act, [self._command]]
+        if self._observe_temp:
+            parts.append([min(max(t, TEMP_LOW_C), TEMP_HIGH_C) for t in self._thermal.winding])
+        return np.concatenate(parts)
+
+    # --- Gymnasium API ----------------------------------------------------------------------------
+    def reset(self, *, seed: int | None = None, options: Mapping[str, Any] | None = None):
+        options = dict(options or {})
+        own = {k: options.pop(k) for k in RESET_OPTIONS if k in options}
+        obs, info = super().reset(seed=seed, options=options)
+        if "command_speed_mps" in own:
+            v = check_number("reset option command_speed_mps", own["command_speed_mps"], 0.0, MAX_COMMAND_MPS)
+        else:
+            lo, hi = self._command_range
+            v = float(self.np_random.uniform(lo, hi)) if lo < hi else lo
+        self._command = v
+        self._sigma_track = self._tracking_sigma(v)
+        self._freq = self._clock_freq(v)
+        if self._housing_range is not None:
+            lo, hi = self._housing_range
+            start = self.np_random.uniform(lo, hi, size=C.N_ACTUATORS).tolist()
+            self._thermal.reset(winding=start, housing=start)
+            info["winding_temp_c"] = np.array(start)
+        # The drives' own axis angles and rates (the servo's, at the physics rate): views of MjData.
+        self._axis_q, self._axis_qd = self.data.actuator_length, self.data.actuator_velocity
+        self._q_stand = self._axis_q.tolist()
+        self._target = list(self._q_stand)
+        self._act = [0.0] * C.N_ACTUATORS
+        self._prev_act = [0.0] * C.N_ACTUATORS
+        self._phase = 0.0
+        self._speed = 0.0
+        self._swing_share = 0.0
+        self._sensor_obs = obs
+        info.update(self._clock_info())
+        _finite_cop(info)
+        return self._observation(obs), info
+
+    def before_physics(self, action) -> None:
+        """:meth:`BipedSlopeEnv.step`'s first phase: the targets; with ``pd_rate="control"`` the servo's
+        command from the observed encoders into ``ctrl``, with "physics" the action itself (the servo
+        runs in :meth:`physics`, on the action after the randomisation's latency)."""
+        if self._sensor_obs is None:
+            raise RuntimeError("call reset() before step()")
+        a = checked_vector(action, "action", C.N_ACTUATORS)
+        self._prev_act, self._act = self._act, a
+        s = self.action_scale
+        self._target = [q + s * x for q, x in zip(self._q_stand, a, strict=True)]
+        if self._physics_pd:
+            super().before_physics(np.array(a))
+            return
+        obs = self._sensor_obs
+        q, qd = obs[C.OBS_ENCODER_POS].tolist(), obs[C.OBS_ENCODER_VEL].tolist()
+        super().before_physics(np.array(pd_command(self._target, q, qd, self.servo)))
+
+    def physics(self) -> None:
+        """:meth:`BipedSlopeEnv.step`'s second phase; with ``pd_rate="physics"`` the servo before every
+        physics step, on the action in ``ctrl`` (after the latency), bounded by the current drive's
+        supply limit where that drive is on."""
+        if not self._physics_pd:
+            super().physics()
+            return
+        model, data, ctrl = self.model, self.data, self._views.ctrl
+        s = self.action_scale
+        target = [q + s * x for q, x in zip(self._q_stand, ctrl.tolist(), strict=True)]
+        gains, q, qd = self.servo, self._axis_q, self._axis_qd
+        current = self.drive if self._current_drive else None
+        for _ in range(self.frame_skip):
+            u = pd_command(target, q.tolist(), qd.tolist(), gains)
+            if current is not None:
+                lo, hi = current.command_limits(qd.tolist())
+                u = [min(max(x, a), b) for x, a, b in zip(u, lo, hi, strict=True)]
+            ctrl[:] = u
+            mujoco.mj_step(model, data)
+
+    def after_physics(self):
+        """:meth:`BipedSlopeEnv.step`'s last phase, then the clock and this step's info."""
+        obs, reward, terminated, truncated, info = super().after_physics()
+        info.update(self._clock_info())
+        info["target"] = np.array(self._target)
+        info["action"] = self._views.ctrl.copy()
+        info["swing_load_share"] = self._swing_share
+        _finite_cop(info)
+        self._phase = (self._phase + self._freq * self._dt) % 1.0
+        self._sensor_obs = obs
+        return self._observation(obs), reward, terminated, truncated, info
+
+    def _clock_info(self) -> dict[str, float]:
+        return {
+            "command_speed_mps": self._command,
+            "speed_mps": self._speed,
+            "clock_phase": self._phase,
+            "clock_hz": self._freq,
+        }
+
+    # --- reward terms -----------------------------------------------------------------------------
+    def _get_rew(self) -> tuple[float, dict[str, float]]:
+        """BipedSlope-v0's, after the measured speed and the swing foot's load share have taken this step."""
+        v = (self._distance - self._d_prev) / self._dt
+        self._speed += self._speed_alpha * (v - self._speed)
+        loads = self._views.sensordata
+        left = max(float(loads[_LEFT_LOAD].sum()), 0.0)
+        right = max(float(loads[_RIGHT_LOAD].sum()), 0.0)
+        total = left + right
+        swing = left if self._phase < 0.5 else right  # the left foot swings in the first half
+        self._swing_share = swing / total if total > 0.0 else 0.0
+        return super()._get_rew()
+
+    reward_tracking = BipedSlopeGaitEnv.reward_tracking
+    reward_overload = BipedSlopeGaitEnv.reward_overload
+    reward_termination = BipedSlopeGaitEnv.reward_termination
+
+    def reward_swing_load(self, w: float) -> float:
+        """The clock's periodic foot term: w F_swing / (F_L + F_R), the swing foot's share of the load."""
+        return w * self._swing_share
+
+    def reward_action_rate(self, w: float) -> float:
+        """Action rate: w sum((a_t - a_{t-1})^2) of the clipped actions."""
+        total = 0.0
+        for a, b in zip(self._act, self._prev_act, strict=True):
+            total += (a - b) * (a - b)
+        return w * total
+
+
+def _finite_cop(info: dict[str, Any]) -> None:
+    """``info["cop"]`` finite: zeros where no foot carries load, with ``cop_valid`` False."""
+    cop = info.get("cop")
+    valid = cop is not None and bool(np.isfinite(cop).all())
+    info["cop_valid"] = valid
+    if cop is not None and not valid:
+        info["cop"] = np.nan_to_num(np.asarray(cop, dtype=np.float64), nan=0.0, posinf=0.0, neginf=0.0)
+
+
+# The signature lists the fields LocoWorld adds to World or gives another default, with its defaults
+# (World's others pass on in **env_kwargs).
+_LOCO_FIELDS = tuple(
+    n for n, d in LocoWorld.defaults().items() if n not in World.defaults() or World.defaults()[n] != d
+)
+BipedSlopeLocoEnv.__init__.__signature__ = init_signature(
+    BipedSlopeLocoEnv.__init__, _LOCO_FIELDS, LocoWorld, keep_var=True
+)
+__all__ = ["PD_RATES", "BipedSlopeLocoEnv"]
