@@ -1,0 +1,300 @@
+"""BipedSlopeLoco-v0: spaces, finite values, the gait clock, the servo law, a zero action holding the
+standing pose, every reward term in info and adding up, seeding, the vector engine, and the shipped
+config's interface being the env's defaults."""
+
+from __future__ import annotations
+
+import inspect
+import math
+from pathlib import Path
+
+import gymnasium as gym
+import numpy as np
+import pytest
+import yaml
+from gymnasium.utils.env_checker import check_env
+from stable_baselines3.common.vec_env import DummyVecEnv
+
+import biped_slope_env  # noqa: F401
+from biped_slope_env.control.servo import ServoGains, pd_command
+from biped_slope_env.envs import BipedSlopeLocoEnv
+from biped_slope_env.envs.reward import reward_terms
+from biped_slope_env.envs.world import LocoWorld
+from biped_slope_env.model import constants as C
+from biped_slope_env.vector.engine import ThreadedVecEnv
+from biped_slope_env.wrappers.curriculum import CommandCurriculum
+
+ID = "BipedSlopeLoco-v0"
+CONFIG = Path(__file__).resolve().parents[2] / "configs" / "ppo_loco.yaml"
+TERMS = [t.key for t in reward_terms(BipedSlopeLocoEnv)]
+
+
+def _finite(x) -> bool:
+    """Every number in x (through dicts, lists, arrays) finite; strings, None and bools pass."""
+    if isinstance(x, dict):
+        return all(_finite(v) for v in x.values())
+    if isinstance(x, list | tuple):
+        return all(map(_finite, x))
+    if isinstance(x, np.ndarray):
+        return x.dtype == object and all(map(_finite, x.ravel())) or bool(np.isfinite(x).all())
+    if isinstance(x, bool | np.bool_) or x is None or isinstance(x, str):
+        return True
+    return math.isfinite(float(x))
+
+
+def test_spaces_and_observation_groups():
+    env = gym.make(ID)
+    assert env.action_space.shape == (C.N_ACTUATORS,)
+    groups = env.unwrapped.observation_groups()
+    assert list(groups) == [
+        "sensors",
+        "slope",
+        "randomization",
+        "clock",
+        "previous_action",
+        "command",
+        "temperature",
+    ]
+    at = 0
+    for lo, hi in groups.values():  # contiguous, in order, covering the observation
+        assert lo == at and hi > lo
+        at = hi
+    assert at == env.observation_space.shape[0]
+    obs, _ = env.reset(seed=0)
+    assert env.observation_space.contains(obs)
+    plain = gym.make(ID, observe_slope=False, observe_randomization=False, observe_temperature=False)
+    assert plain.observation_space.shape == (C.OBS_SENSOR_DIM + 2 + C.N_ACTUATORS + 1,)
+
+
+def test_gymnasium_env_checker():
+    check_env(gym.make(ID).unwrapped, skip_render_check=True)
+
+
+@pytest.mark.parametrize("pd_rate", ["physics", "control"])
+def test_every_value_finite_under_random_actions_and_randomisation(pd_rate):
+    env = gym.make(ID, pd_rate=pd_rate, randomization="default", max_episode_steps=150)
+    rng = np.random.default_rng(0)
+    for seed in range(2):
+        obs, info = env.reset(seed=seed)
+        assert _finite(obs) and _finite(info)
+        done = False
+        while not done:
+            obs, r, term, trunc, info = env.step(rng.uniform(-1, 1, 6).astype(np.float32))
+            assert _finite(obs) and _finite(r) and _finite(info), info
+            assert env.observation_space.contains(obs)
+            done = term or trunc
+
+
+def test_clock_frequency_follows_the_command_and_is_observed():
+    env = gym.make(ID, clock_hz=1.0, clock_hz_per_mps=5.0)
+    lo, hi = env.unwrapped.observation_groups()["clock"]
+    for v in (0.0, 0.1, 0.2):
+        obs, info = env.reset(seed=0, options={"command_speed_mps": v})
+        f = 1.0 + 5.0 * v
+        assert info["clock_hz"] == pytest.approx(f) and info["command_speed_mps"] == v
+        assert obs[lo:hi] == pytest.approx([0.0, 1.0])
+        c = env.unwrapped.observation_groups()["command"][0]
+        assert obs[c] == v
+        for k in range(1, 40):
+            obs, _, _, _, info = env.step(np.zeros(6))
+            phase = (k * f * env.unwrapped.dt) % 1.0
+            assert env.unwrapped.clock_phase == pytest.approx(phase, abs=1e-9)
+            assert info["clock_phase"] == pytest.approx(((k - 1) * f * env.unwrapped.dt) % 1.0, abs=1e-9)
+            assert obs[lo:hi] == pytest.approx([math.sin(2 * math.pi * phase), math.cos(2 * math.pi * phase)])
+
+
+def test_command_drawn_from_its_range():
+    env = gym.make(ID, command_speed_range=(0.05, 0.15))
+    drawn = {env.reset(seed=s)[1]["command_speed_mps"] for s in range(10)}
+    assert len(drawn) == 10 and all(0.05 <= v <= 0.15 for v in drawn)
+    with pytest.raises(ValueError, match="command_speed_mps"):
+        env.reset(seed=0, options={"command_speed_mps": 0.9})
+
+
+def test_pd_law_closed_form():
+    g = ServoGains(kp=2.0, kd=0.5)
+    u = pd_command([0.1, 0.0, 1.0], [0.0, 0.0, 0.0], [0.0, 1.0, 0.0], g)
+    assert u == pytest.approx([0.2, -0.5, 1.0])  # the last one saturates at 1
+    with pytest.raises(ValueError, match="kp"):
+        ServoGains(kp=0.0)
+    with pytest.raises(ValueError, match="kd"):
+        ServoGains(kd=-1.0)
+
+
+def test_control_rate_servo_command_is_the_pd_of_the_observed_encoders():
+    env = gym.make(ID, pd_rate="control", servo_kp=2.0, servo_kd=0.1, action_scale=0.2)
+    obs, _ = env.reset(seed=0)
+    base = env.unwrapped
+    q_stand = obs[C.OBS_ENCODER_POS].copy()
+    a = np.array([0.5, -0.3, 0.2, 0.0, -1.0, 0.7], dtype=np.float32)
+    for _ in range(5):
+        q, qd = obs[C.OBS_ENCODER_POS], obs[C.OBS_ENCODER_VEL]
+        expect = np.clip(2.0 * (q_stand + 0.2 * a.astype(np.float64) - q) - 0.1 * qd, -1, 1)
+        obs, _, _, _, info = env.step(a)
+        assert info["action"] == pytest.approx(expect, abs=1e-12)
+        assert info["target"] == pytest.approx(q_stand + 0.2 * a.astype(np.float64), abs=1e-12)
+        assert base.data.ctrl == pytest.approx(expect, abs=1e-12)
+
+
+def test_physics_rate_servo_tracks_a_target():
+    env = gym.make(ID, pd_rate="physics")
+    obs, _ = env.reset(seed=0, options={"slope_deg": 0.0})
+    q_stand = obs[C.OBS_ENCODER_POS].copy()
+    a = np.zeros(6, dtype=np.float32)
+    a[2] = 0.4  # the left ankle pitch 0.1 rad toe down (the feet on the floor close the chain: the
+    # right ankle follows; the other joints hold)
+    for _ in range(100):
+        obs, _, term, _, info = env.step(a)
+        assert not term
+    target = q_stand + 0.25 * a
+    assert info["target"] == pytest.approx(target)
+    q = env.unwrapped.data.actuator_length
+    assert abs(q[2] - target[2]) < 0.01
+
+
+@pytest.mark.parametrize("pd_rate", ["physics", "control"])
+@pytest.mark.parametrize("slope", [0.0, 8.0])
+def test_zero_action_holds_the_start_pose(pd_rate, slope):
+    env = gym.make(ID, pd_rate=pd_rate)
+    obs, info = env.reset(seed=1, options={"slope_deg": slope, "cross_slope_deg": 3.0})
+    q0 = obs[C.OBS_ENCODER_POS].copy()
+    for _ in range(300):
+        obs, _, term, trunc, info = env.step(np.zeros(6))
+        assert not (term or trunc)
+    assert np.abs(obs[C.OBS_ENCODER_POS] - q0).max() < 0.02
+    assert abs(info["distance"]) < 0.01
+
+
+def test_every_reward_term_in_info_and_the_terms_add_up():
+    env = gym.make(ID, forward_reward_weight=1.0, ctrl_cost_weight=0.1)
+    env.reset(seed=0)
+    rng = np.random.default_rng(1)
+    costs = {t.key for t in reward_terms(BipedSlopeLocoEnv) if t.cost}
+    assert set(TERMS) >= {
+        "reward_tracking",
+        "reward_swing_load",
+        "reward_action_rate",
+        "reward_overload",
+        "reward_termination",
+    }
+    for _ in range(50):
+        _, r, term, _, info = env.step(rng.uniform(-1, 1, 6).astype(np.float32))
+        for key in TERMS:
+            assert key in info
+        total = sum(-info[k] if k in costs else info[k] for k in TERMS)
+        assert r == pytest.approx(total, abs=1e-9)
+        if term:
+            break
+    doc = BipedSlopeLocoEnv.__doc__
+    assert all(f"`{k}`" in doc for k in TERMS)
+
+
+def test_reward_terms_values():
+    env = gym.make(ID, action_rate_weight=0.5, swing_load_weight=2.0, tracking_reward_weight=3.0)
+    env.reset(seed=0, options={"command_speed_mps": 0.0})
+    a1 = np.array([0.1, 0, 0, 0, 0, 0], dtype=np.float32)
+    _, _, _, _, info = env.step(a1)
+    assert info["reward_action_rate"] == pytest.approx(0.5 * 0.1**2, rel=1e-6)
+    # Standing on both feet, the swing foot carries about half the load.
+    assert 0.3 < info["swing_load_share"] < 0.7
+    assert info["reward_swing_load"] == pytest.approx(2.0 * info["swing_load_share"])
+    # At v_cmd = 0 and a still robot the tracking term is near its top.
+    assert 0.9 * 3.0 < info["reward_tracking"] <= 3.0
+    assert info["reward_termination"] == 0.0
+
+
+def test_a_fall_pays_the_termination_penalty():
+    env = gym.make(ID, max_tilt_deg=2.0, termination_penalty=7.0)
+    env.reset(seed=0)
+    a = np.array([0, 1, 0, 1, 0, 1], dtype=np.float32)  # sway hard: the hip structure tilts
+    for _ in range(200):
+        _, _, term, _, info = env.step(a)
+        if term:
+            break
+    assert term and info["reward_termination"] == 7.0
+
+
+def test_world_defaults_are_the_task_reward():
+    w = gym.make(ID).unwrapped.world
+    assert isinstance(w, LocoWorld)
+    assert w.forward_reward_weight == 0.0 and w.tracking_reward_weight == 1.0
+    assert gym.make("BipedSlope-v0").unwrapped.world.forward_reward_weight == 50.0  # others unchanged
+
+
+def test_seeding_is_deterministic():
+    def run(seed):
+        env = gym.make(ID, randomization="default")
+        obs, info = env.reset(seed=seed)
+        out = [obs]
+        rng = np.random.default_rng(5)
+        for _ in range(60):
+            obs, r, term, trunc, _ = env.step(rng.uniform(-1, 1, 6).astype(np.float32))
+            out += [obs, np.array([r])]
+            if term or trunc:
+                break
+        return np.concatenate(out)
+
+    a, b = run(3), run(3)
+    assert np.array_equal(a, b)
+    assert not np.array_equal(a[: len(run(4))], run(4)[: len(a)])
+
+
+def test_bad_arguments_raise():
+    for kw in (
+        {"pd_rate": "fast"},
+        {"action_scale": 0.0},
+        {"command_speed_range": (0.2, 0.1)},
+        {"clock_hz": 0.0},
+        {"servo_kp": -1.0},
+    ):
+        with pytest.raises(ValueError):
+            gym.make(ID, **kw)
+    env = gym.make(ID)
+    env.reset(seed=0)
+    with pytest.raises(ValueError):
+        env.step(np.full(6, np.nan))
+    with pytest.raises(ValueError, match="dimension"):
+        env.step(np.zeros(5))
+
+
+def test_threaded_vector_env_matches_single_envs():
+    def make():
+        return gym.make(ID, max_episode_steps=30, randomization="default")
+
+    rng = np.random.default_rng(2)
+    actions = rng.uniform(-1, 1, (70, 2, 6)).astype(np.float32)
+    out = []
+    for venv in (DummyVecEnv([make, make]), ThreadedVecEnv([make, make], n_threads=2)):
+        venv.seed(11)
+        rows = [venv.reset()]
+        for a in actions:
+            obs, r, done, _ = venv.step(a)
+            rows += [obs, r.astype(np.float32)[:, None], done[:, None]]  # DummyVecEnv's rewards are float32
+        out.append(np.concatenate(rows, axis=1))
+        venv.close()
+    assert np.array_equal(out[0], out[1])
+
+
+def test_per_env_curriculum_drives_its_command():
+    env = CommandCurriculum(gym.make(ID), command_min_mps=0.0, command_start_mps=0.1, command_max_mps=0.2)
+    _, info = env.reset(seed=0)
+    assert 0.0 <= info["command_speed_mps"] <= 0.1 and "curriculum_level" in info
+
+
+def test_shipped_config_interface_is_the_env_default():
+    """Every env kwarg of configs/ppo_loco.yaml below its "interface" line is the env's default, so a model
+    trained on it runs in a plain gym.make(ID)."""
+    text = CONFIG.read_text()
+    cfg = yaml.safe_load(text)
+    interface = text.split("# interface")[1].split("max_episode_steps")[0]
+    keys = [line.split(":")[0].strip() for line in interface.splitlines()[1:] if ":" in line]
+    assert keys, "no interface keys found"
+    params = inspect.signature(BipedSlopeLocoEnv.__init__).parameters
+    for k in keys:
+        default = params[k].default
+        value = cfg["env_kwargs"][k]
+        assert (tuple(value) if isinstance(value, list) else value) == default, k
+    trained = gym.make(ID, **cfg["env_kwargs"])
+    plain = gym.make(ID)
+    assert trained.observation_space == plain.observation_space
+    assert trained.action_space == plain.action_space
