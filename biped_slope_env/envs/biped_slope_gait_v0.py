@@ -11,6 +11,12 @@ from gymnasium import spaces
 
 from biped_slope_env.control.gait import GaitConfig
 from biped_slope_env.envs.biped_slope_v0 import BipedSlopeEnv
+from biped_slope_env.envs.observation import (
+    extended_observation,
+    observed_temperatures,
+    start_temperatures,
+    temperature_part,
+)
 from biped_slope_env.envs.reward import RewardTerm
 from biped_slope_env.envs.world import (
     GaitWorld,
@@ -30,7 +36,6 @@ from biped_slope_env.policies.residual import (
     check_residual_scale,
     checked_vector,
 )
-from biped_slope_env.sim.randomization import PRIVILEGED_DIM
 
 # The gait parameters the policy modulates, in action order after the 6 torque residuals: how each
 # normalised action m in [-1, 1] maps to the value (the config's value at m = 0).
@@ -45,7 +50,6 @@ SWAY_COP_SPAN = 0.5  # sway_cop * (1 + 0.5 m)
 # The largest commanded speed accepted [m/s]: a bound on the task's argument, not a cap on the robot
 # (the analytic gait walks about 3 cm/s; nothing caps how fast the policy may actually walk).
 MAX_COMMAND_MPS = 0.5
-TEMP_LOW_C, TEMP_HIGH_C = -40.0, 250.0  # bounds of the observed winding temperatures [deg C]
 RESET_OPTIONS = frozenset({"command_speed_mps"})
 # The continuous torque rating of each drive at the joint (T_c N eta, maxon RE25 data sheet), actuator
 # order: the over-rating penalty's reference (its current is the winding's continuous current).
@@ -61,6 +65,17 @@ def modulation_values(m: list[float], cfg: GaitConfig, log_rate_max: float) -> d
         "clearance": cfg.clearance * (1.0 + CLEARANCE_SPAN * m[3]),
         "sway_cop": cfg.sway_cop * (1.0 + SWAY_COP_SPAN * m[4]),
     }
+
+
+def reset_command(
+    own: Mapping[str, Any], command_range: tuple[float, float], rng: np.random.Generator
+) -> float:
+    """An episode's commanded speed [m/s]: the reset option ``command_speed_mps`` if given (checked), else
+    drawn uniformly from ``command_range`` with the env's ``rng``."""
+    if "command_speed_mps" in own:
+        return check_number("reset option command_speed_mps", own["command_speed_mps"], 0.0, MAX_COMMAND_MPS)
+    lo, hi = command_range
+    return float(rng.uniform(lo, hi)) if lo < hi else lo
 
 
 class BipedSlopeGaitEnv(BipedSlopeEnv):
@@ -236,31 +251,17 @@ class BipedSlopeGaitEnv(BipedSlopeEnv):
         # The analytic gait, built on the plain env's spaces (it reads the 30 sensor values).
         self.base = CoPWalkingPolicy(self)
         self.sensor_observation_space = inner = self.observation_space
-        n_inner = inner.shape[0]
-        low = [inner.low, PHASE_LOW, -np.ones(N_MODULATIONS)]
-        high = [inner.high, PHASE_HIGH, np.ones(N_MODULATIONS)]
-        groups = {"sensors": (0, C.OBS_SENSOR_DIM)}
-        at = C.OBS_SENSOR_DIM
-        if self._observe_slope:
-            groups["slope"] = (at, at + 2)
-            at += 2
-        if self._observe_rand:
-            groups["randomization"] = (at, at + PRIVILEGED_DIM)
-            at += PRIVILEGED_DIM
-        groups["phase"] = (n_inner, n_inner + 3)
-        groups["modulation"] = (n_inner + 3, n_inner + 3 + N_MODULATIONS)
-        at = n_inner + 3 + N_MODULATIONS
+        parts = [
+            ("phase", PHASE_LOW, PHASE_HIGH),
+            ("modulation", -np.ones(N_MODULATIONS), np.ones(N_MODULATIONS)),
+        ]
         if command_speed_range is not None:
-            low.append([0.0])
-            high.append([MAX_COMMAND_MPS])
-            groups["command"] = (at, at + 1)
-            at += 1
+            parts.append(("command", [0.0], [MAX_COMMAND_MPS]))
         if self._observe_temp:
-            low.append(np.full(C.N_ACTUATORS, TEMP_LOW_C))
-            high.append(np.full(C.N_ACTUATORS, TEMP_HIGH_C))
-            groups["temperature"] = (at, at + C.N_ACTUATORS)
-        self._groups = groups
-        self.observation_space = spaces.Box(np.concatenate(low), np.concatenate(high), dtype=np.float64)
+            parts.append(temperature_part())
+        self.observation_space, self._groups = extended_observation(
+            inner, self._observe_slope, self._observe_rand, parts
+        )
         self.action_space = spaces.Box(-1.0, 1.0, (ACTION_DIM,), np.float32)
         self._sensor_obs: np.ndarray | None = None
         self._episode_start = True
@@ -295,7 +296,7 @@ class BipedSlopeGaitEnv(BipedSlopeEnv):
         if self._command_range is not None:
             parts.append([self._command])
         if self._observe_temp:
-            parts.append(_clip_list(self._thermal.winding, TEMP_LOW_C, TEMP_HIGH_C))
+            parts.append(observed_temperatures(self._thermal.winding))
         return np.concatenate(parts)
 
     def reset(self, *, seed: int | None = None, options: Mapping[str, Any] | None = None):
@@ -305,20 +306,10 @@ class BipedSlopeGaitEnv(BipedSlopeEnv):
             raise ValueError("reset option command_speed_mps needs an env built with a command_speed_range")
         obs, info = super().reset(seed=seed, options=options)
         if self._command_range is not None:
-            if "command_speed_mps" in own:
-                self._command = check_number(
-                    "reset option command_speed_mps", own["command_speed_mps"], 0.0, MAX_COMMAND_MPS
-                )
-            else:
-                lo, hi = self._command_range
-                self._command = float(self.np_random.uniform(lo, hi)) if lo < hi else lo
+            self._command = reset_command(own, self._command_range, self.np_random)
             info["command_speed_mps"] = self._command
             info["speed_mps"] = 0.0
-        if self._housing_range is not None:
-            lo, hi = self._housing_range
-            start = self.np_random.uniform(lo, hi, size=C.N_ACTUATORS).tolist()
-            self._thermal.reset(winding=start, housing=start)
-            info["winding_temp_c"] = np.array(start)
+        start_temperatures(self._thermal, self.np_random, self._housing_range, info)
         self._sensor_obs = obs
         self._episode_start = True
         self._phase = [0.0, 1.0, 0.0]  # START, phase 0
@@ -423,10 +414,6 @@ def _clip1(x: float) -> float:
     return 1.0 if x > 1.0 else -1.0 if x < -1.0 else x
 
 
-def _clip_list(values: list[float], lo: float, hi: float) -> list[float]:
-    return [min(max(v, lo), hi) for v in values]
-
-
 _START, _RUNNING = np.array([True]), np.array([False])
 # The signature lists GaitWorld's own fields as keywords (the base env's, World's, pass on in **env_kwargs).
 BipedSlopeGaitEnv.__init__.__signature__ = init_signature(
@@ -439,4 +426,5 @@ __all__ = [
     "TORQUE_CONTINUOUS",
     "BipedSlopeGaitEnv",
     "modulation_values",
+    "reset_command",
 ]

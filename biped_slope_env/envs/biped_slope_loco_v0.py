@@ -14,12 +14,17 @@ from gymnasium import spaces
 from biped_slope_env.control.servo import ServoGains, pd_command
 from biped_slope_env.envs.biped_slope_gait_v0 import (
     MAX_COMMAND_MPS,
-    TEMP_HIGH_C,
-    TEMP_LOW_C,
     TORQUE_CONTINUOUS,
     BipedSlopeGaitEnv,
+    reset_command,
 )
 from biped_slope_env.envs.biped_slope_v0 import BipedSlopeEnv
+from biped_slope_env.envs.observation import (
+    extended_observation,
+    observed_temperatures,
+    start_temperatures,
+    temperature_part,
+)
 from biped_slope_env.envs.reward import RewardTerm
 from biped_slope_env.envs.world import (
     LocoWorld,
@@ -32,7 +37,6 @@ from biped_slope_env.envs.world import (
 )
 from biped_slope_env.model import constants as C
 from biped_slope_env.policies.residual import checked_vector
-from biped_slope_env.sim.randomization import PRIVILEGED_DIM
 
 PD_RATES = ("physics", "control")
 RESET_OPTIONS = frozenset({"command_speed_mps"})
@@ -73,12 +77,12 @@ class BipedSlopeLocoEnv(BipedSlopeEnv):
     `BipedSlope-v0`'s observation (30 sensors, then the slope (2) and the randomisation draw (44) with
     `observe_slope` / `observe_randomization`, both on by default for a privileged critic), then
 
-    | Part              | Size | Value                                                         | Unit |
-    |-------------------|------|---------------------------------------------------------------|------|
-    | `clock`           | 2    | sin, cos of 2 pi phase; phase in [0, 1), the left foot's swing in [0, 0.5) | - |
-    | `previous_action` | 6    | the last action, clipped (zeros after reset)                  | -    |
-    | `command`         | 1    | the commanded speed v_cmd                                     | m/s  |
-    | `temperature`     | 6    | winding temperatures (only with `observe_temperature`)        | deg C |
+    | Part              | Size | Value                                                  | Unit  |
+    |-------------------|------|--------------------------------------------------------|-------|
+    | `clock`           | 2    | sin, cos of 2 pi phase (phase in [0, 1); module text)  | -     |
+    | `previous_action` | 6    | the last action, clipped (zeros after reset)           | -     |
+    | `command`         | 1    | the commanded speed v_cmd                              | m/s   |
+    | `temperature`     | 6    | winding temperatures (only with `observe_temperature`) | deg C |
 
     `observation_groups()` names each part's index range (for `training.asymmetric`: by default the
     critic alone sees "slope", "randomization" and "temperature").
@@ -95,14 +99,16 @@ class BipedSlopeLocoEnv(BipedSlopeEnv):
     `BipedSlope-v0`'s terms (`reward_forward`, `reward_healthy`, `reward_ctrl`; by default only the alive
     bonus is on) plus
 
-    | Term (`info`)         | Value                                                                   |
-    |-----------------------|-------------------------------------------------------------------------|
-    | `reward_tracking`     | `tracking_reward_weight * exp(-(v - v_cmd)^2 / s^2)`, `s = max(tracking_sigma_rel v_cmd, tracking_sigma_floor_mps)` |
-    | `reward_swing_load`   | `swing_load_weight * F_swing / (F_L + F_R)`: the load share of the foot the clock swings (cost) |
-    | `reward_action_rate`  | `action_rate_weight * sum((a_t - a_{t-1})^2)` (cost)                    |
-    | `reward_overload`     | `overload_cost_weight * sum(max(0, abs(tau) / tau_c - 1)^2)` (cost)      |
-    | `reward_termination`  | `termination_penalty` on the step that ends in a fall (cost)           |
+    | Term (`info`)        | Value                                                              |
+    |----------------------|--------------------------------------------------------------------|
+    | `reward_tracking`    | `tracking_reward_weight * exp(-(v - v_cmd)^2 / s^2)`               |
+    | `reward_swing_load`  | `swing_load_weight * F_swing / (F_L + F_R)` (cost)                 |
+    | `reward_action_rate` | `action_rate_weight * sum((a_t - a_{t-1})^2)` (cost)               |
+    | `reward_overload`    | `overload_cost_weight * sum(max(0, abs(tau) / tau_c - 1)^2)` (cost) |
+    | `reward_termination` | `termination_penalty` on the step that ends in a fall (cost)      |
 
+    with `s = max(tracking_sigma_rel v_cmd, tracking_sigma_floor_mps)` and F_swing the load on the foot
+    the clock swings (the left one while the phase is in [0, 0.5), the right one after).
     `reward = forward + healthy + tracking - ctrl - swing_load - action_rate - overload - termination`.
     F_L, F_R are the sums of each sole's four load cells (the true forces, not the noisy observation;
     the share is 0 without load); tau_c is each drive's continuous torque (`TORQUE_CONTINUOUS`), so the
@@ -149,8 +155,12 @@ class BipedSlopeLocoEnv(BipedSlopeEnv):
 
     WORLD = LocoWorld
     REWARD_TERMS = (  # added to BipedSlope-v0's (envs.reward), each computed every step
-        RewardTerm("tracking", "tracking_reward_weight", "w exp(-(v - v_cmd)^2 / s^2), v the low-passed speed"),
-        RewardTerm("swing_load", "swing_load_weight", "w F_swing / (F_L + F_R), the clock's swing foot", cost=True),
+        RewardTerm(
+            "tracking", "tracking_reward_weight", "w exp(-(v - v_cmd)^2 / s^2), v the low-passed speed"
+        ),
+        RewardTerm(
+            "swing_load", "swing_load_weight", "w F_swing / (F_L + F_R), the clock's swing foot", cost=True
+        ),
         RewardTerm("action_rate", "action_rate_weight", "w sum((a_t - a_{t-1})^2)", cost=True),
         RewardTerm(
             "overload",
@@ -211,30 +221,18 @@ class BipedSlopeLocoEnv(BipedSlopeEnv):
         self._housing_range = world.housing_temp_range_c
         self._physics_pd = pd_rate == "physics"
 
-        inner = self.observation_space
-        n_inner = inner.shape[0]
-        groups = {"sensors": (0, C.OBS_SENSOR_DIM)}
-        at = C.OBS_SENSOR_DIM
-        if self._observe_slope:
-            groups["slope"] = (at, at + 2)
-            at += 2
-        if self._observe_rand:
-            groups["randomization"] = (at, at + PRIVILEGED_DIM)
-            at += PRIVILEGED_DIM
-        low = [inner.low, -np.ones(2 + C.N_ACTUATORS), [0.0]]
-        high = [inner.high, np.ones(2 + C.N_ACTUATORS), [MAX_COMMAND_MPS]]
-        groups["clock"] = (n_inner, n_inner + 2)
-        groups["previous_action"] = (n_inner + 2, n_inner + 2 + C.N_ACTUATORS)
-        at = n_inner + 2 + C.N_ACTUATORS
-        groups["command"] = (at, at + 1)
-        at += 1
+        self.sensor_observation_space = inner = self.observation_space
+        n_act = C.N_ACTUATORS
+        parts = [
+            ("clock", -np.ones(2), np.ones(2)),
+            ("previous_action", -np.ones(n_act), np.ones(n_act)),
+            ("command", [0.0], [MAX_COMMAND_MPS]),
+        ]
         if self._observe_temp:
-            low.append(np.full(C.N_ACTUATORS, TEMP_LOW_C))
-            high.append(np.full(C.N_ACTUATORS, TEMP_HIGH_C))
-            groups["temperature"] = (at, at + C.N_ACTUATORS)
-        self._groups = groups
-        self.sensor_observation_space = inner
-        self.observation_space = spaces.Box(np.concatenate(low), np.concatenate(high), dtype=np.float64)
+            parts.append(temperature_part())
+        self.observation_space, self._groups = extended_observation(
+            inner, self._observe_slope, self._observe_rand, parts
+        )
         self.action_space = spaces.Box(-1.0, 1.0, (C.N_ACTUATORS,), np.float32)
 
         self._sensor_obs: np.ndarray | None = None
@@ -278,7 +276,7 @@ class BipedSlopeLocoEnv(BipedSlopeEnv):
         angle = 2.0 * math.pi * self._phase
         parts = [obs, [math.sin(angle), math.cos(angle)], self._prev_act, [self._command]]
         if self._observe_temp:
-            parts.append([min(max(t, TEMP_LOW_C), TEMP_HIGH_C) for t in self._thermal.winding])
+            parts.append(observed_temperatures(self._thermal.winding))
         return np.concatenate(parts)
 
     # --- Gymnasium API ----------------------------------------------------------------------------
@@ -286,19 +284,10 @@ class BipedSlopeLocoEnv(BipedSlopeEnv):
         options = dict(options or {})
         own = {k: options.pop(k) for k in RESET_OPTIONS if k in options}
         obs, info = super().reset(seed=seed, options=options)
-        if "command_speed_mps" in own:
-            v = check_number("reset option command_speed_mps", own["command_speed_mps"], 0.0, MAX_COMMAND_MPS)
-        else:
-            lo, hi = self._command_range
-            v = float(self.np_random.uniform(lo, hi)) if lo < hi else lo
-        self._command = v
+        self._command = v = reset_command(own, self._command_range, self.np_random)
         self._sigma_track = self._tracking_sigma(v)
         self._freq = self._clock_freq(v)
-        if self._housing_range is not None:
-            lo, hi = self._housing_range
-            start = self.np_random.uniform(lo, hi, size=C.N_ACTUATORS).tolist()
-            self._thermal.reset(winding=start, housing=start)
-            info["winding_temp_c"] = np.array(start)
+        start_temperatures(self._thermal, self.np_random, self._housing_range, info)
         # The drives' own axis angles and rates (the servo's, at the physics rate): views of MjData.
         self._axis_q, self._axis_qd = self.data.actuator_length, self.data.actuator_velocity
         self._q_stand = self._axis_q.tolist()

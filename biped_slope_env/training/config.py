@@ -431,7 +431,9 @@ def validate(cfg: Mapping[str, Any]) -> dict[str, Any]:
         if cur["demote_ratio"] > cur["promote_ratio"]:
             raise ConfigError("config key 'curriculum.demote_ratio' must be <= curriculum.promote_ratio")
     if out["policy_kwargs"].get("critic_only") and out["env_id"] not in COMMAND_ENV_IDS:
-        raise ConfigError(f"config key 'policy_kwargs.critic_only' needs an env_id of {list(COMMAND_ENV_IDS)}")
+        raise ConfigError(
+            f"config key 'policy_kwargs.critic_only' needs an env_id of {list(COMMAND_ENV_IDS)}"
+        )
     if out["device"] == "cuda":
         import torch
 
