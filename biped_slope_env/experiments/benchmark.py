@@ -85,7 +85,7 @@ from biped_slope_env.training.policies import (  # noqa: F401  (KNOWN, resolve_p
     available_policies,
     resolve_policies,
 )
-from biped_slope_env.training.provenance import command_line, versions
+from biped_slope_env.training.provenance import command_line, cpu, versions
 
 
 @dataclass(frozen=True)
@@ -606,6 +606,7 @@ def benchmark(
             "workers": workers,
             "wall_s": walls,
             "versions": versions(),
+            "cpu": cpu(),
             "definitions": DEFINITIONS,
         },
         "overall": totals,

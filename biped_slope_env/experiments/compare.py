@@ -24,7 +24,7 @@ from biped_slope_env.eval import options as opt
 from biped_slope_env.eval.checks import check_backend
 from biped_slope_env.eval.compare import SECTIONS, markdown, run_comparison
 from biped_slope_env.eval.outputs import output_folder, write_report
-from biped_slope_env.training.provenance import command_line, versions
+from biped_slope_env.training.provenance import command_line, cpu, versions
 
 
 def compare(
@@ -69,9 +69,13 @@ def compare(
         "sections": list(sections),
         "per_policy": per_policy,
         "versions": now,
+        "cpu": cpu(),
         "reference_versions": made,
+        "reference_cpu": ref["meta"].get("cpu"),
     }
-    note = f"Reference: `{path}` (made with {made}).\n\n" + (
+    made_on = ref["meta"]["cpu"]["model"] if "cpu" in ref["meta"] else "a CPU it does not record"
+    here = result["meta"]["cpu"]["model"]
+    note = f"Reference: `{path}` (made with {made}, on {made_on}); this run on {here}.\n\n" + (
         f"**Versions differ from the reference's:** {differ}.\n\n" if differ else ""
     )
     folder = output_folder(out, "compare")

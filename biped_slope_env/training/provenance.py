@@ -37,3 +37,22 @@ def versions() -> dict[str, str]:
         "torch": torch.__version__,
         "python": platform.python_version(),
     }
+
+
+def cpu() -> dict[str, str | list[str]]:
+    """The processor a result was made on: its model name, architecture and the vector extensions NumPy
+    found (the records do not depend on them: docs/architecture.md, "Results that do not depend on the
+    CPU"; this says where a claim of identity was checked)."""
+    from numpy._core._multiarray_umath import __cpu_dispatch__, __cpu_features__
+
+    name = platform.processor() or platform.machine()
+    try:
+        with open("/proc/cpuinfo") as f:
+            name = next((line.split(":", 1)[1].strip() for line in f if line.startswith("model name")), name)
+    except OSError:
+        pass
+    return {
+        "model": name,
+        "machine": platform.machine(),
+        "simd": [f for f in __cpu_dispatch__ if __cpu_features__.get(f)],
+    }
