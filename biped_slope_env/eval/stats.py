@@ -98,21 +98,45 @@ def paired_success_test(a: Sequence[bool], b: Sequence[bool]) -> dict[str, Any]:
 
     Returns the counts of the discordant pairs (``a_only``: a succeeded and b did not; ``b_only``), the
     two-sided p-value of the binomial test of ``a_only`` out of the discordant pairs at 1/2 (1.0 when
-    there is none), and the difference of the success rates ``a - b``.
+    there is none), the difference of the success rates ``a - b``, and :func:`outcomes_to_cross`: how
+    many changed episodes would take p across 0.05.
     """
     if len(a) != len(b):
         raise ValueError(f"paired outcomes must have the same length, got {len(a)} and {len(b)}")
     a_only = sum(bool(x) and not bool(y) for x, y in zip(a, b, strict=True))
     b_only = sum(bool(y) and not bool(x) for x, y in zip(a, b, strict=True))
     n = len(a)
-    p = stats.binomtest(a_only, a_only + b_only, 0.5).pvalue if a_only + b_only else 1.0
+    p = _mcnemar_p(a_only, b_only)
     return {
         "pairs": n,
         "a_only": a_only,
         "b_only": b_only,
         "p_value": float(p),
         "rate_difference": (sum(map(bool, a)) - sum(map(bool, b))) / n if n else None,
+        "outcomes_to_cross": outcomes_to_cross(a_only, b_only),
     }
+
+
+def _mcnemar_p(a_only: int, b_only: int) -> float:
+    return float(stats.binomtest(a_only, a_only + b_only, 0.5).pvalue) if a_only + b_only else 1.0
+
+
+def outcomes_to_cross(a_only: int, b_only: int, alpha: float = 0.05, most: int = 20) -> int | None:
+    """The fewest episode outcomes whose change takes the exact McNemar p across ``alpha``.
+
+    One changed outcome moves one pair into or out of the discordant ones (``a_only`` or ``b_only`` by
+    one). Significant now: the fewest changes, each shrinking the larger count or growing the smaller,
+    that give p >= alpha; not significant: the fewest that give p < alpha, each the other way. A
+    conclusion that 1 or 2 changed episodes would reverse is not one to state. None past ``most``."""
+    significant = _mcnemar_p(a_only, b_only) < alpha
+    hi, lo = max(a_only, b_only), min(a_only, b_only)
+    for m in range(1, most + 1):
+        for i in range(m + 1):  # i changes on the larger count, m - i on the smaller
+            if significant and hi - i >= 0 and _mcnemar_p(hi - i, lo + m - i) >= alpha:
+                return m
+            if not significant and lo - i >= 0 and _mcnemar_p(hi + m - i, lo - i) < alpha:
+                return m
+    return None
 
 
 def paired_speed_ratio(

@@ -250,8 +250,8 @@ def bands_table(rows: Sequence[dict[str, Any]]) -> str:
     """Markdown: one row per band and policy, the paired comparison with cop beside it."""
     lines = [
         "| band | policy | success [95 % CI] | vs cop: only this / only cop | exact McNemar p "
-        "| speed ratio to cop [95 % CI] (pairs) |",
-        "|---|---|---|---|---|---|",
+        "| outcomes that would take p across 0.05 | speed ratio to cop [95 % CI] (pairs) |",
+        "|---|---|---|---|---|---|---|",
     ]
     for r in rows:
         lo, hi = r["success_ci"]
@@ -263,13 +263,19 @@ def bands_table(rows: Sequence[dict[str, Any]]) -> str:
         ]
         v = r["vs"]
         if v is None:
-            cells += ["-", "-", "-"]
+            cells += ["-", "-", "-", "-"]
         else:
             t, sp = v["success"], v["speed_ratio"]
             ratio = "-" if sp["ratio"] is None else f"{sp['ratio']:.2f}"
             if sp["ci"][0] is not None:
                 ratio += f" [{sp['ci'][0]:.2f}, {sp['ci'][1]:.2f}]"
-            cells += [f"{t['a_only']} / {t['b_only']}", f"{t['p_value']:.3g}", f"{ratio} ({sp['pairs']})"]
+            cross = "> 20" if t["outcomes_to_cross"] is None else str(t["outcomes_to_cross"])
+            cells += [
+                f"{t['a_only']} / {t['b_only']}",
+                f"{t['p_value']:.3g}",
+                cross,
+                f"{ratio} ({sp['pairs']})",
+            ]
         lines.append("| " + " | ".join(cells) + " |")
     return "\n".join(lines) + "\n"
 

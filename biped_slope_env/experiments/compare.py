@@ -49,6 +49,7 @@ def compare(
         workers: parallel workers (episodes are independent)
         backend: where the episodes run: auto = local processes, or Ray when an address is given
         address: Ray cluster address (default: RAY_ADDRESS; none: this machine)
+        argv: the command line, for the record (default: this process's)
     """
     path = Path(reference)
     path = path / "benchmark.json" if path.is_dir() else path

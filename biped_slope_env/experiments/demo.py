@@ -57,13 +57,14 @@ class DemoLines(EpisodeHooks):
             ret=ret,
             distance=info["distance"],
             load_ratio=ratio,
-            cop_y=float(info["cop"][1]),
+            cop_y=float(info["cop"][1]) if info["cop_valid"] else None,
             end=self.end,
         )
         self.rows.append(row)
+        cop_mm = "-" if row["cop_y"] is None else f"{row['cop_y'] * 1000:5.1f}"
         print(
             f"{ep.job:>3} {ep.seed:>5} {row['slope_deg']:>6.2f}° {t:>6} {ret:>8.2f} {row['distance']:>8.4f}m "
-            f"{ratio:>11.3f} {row['cop_y'] * 1000:>5.1f}mm {self.end}"
+            f"{ratio:>11.3f} {cop_mm:>5}mm {self.end}"
         )
 
 

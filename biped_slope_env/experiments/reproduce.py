@@ -193,7 +193,8 @@ class TrialHooks(EpisodeHooks):
         self.sat += bool(np.any(np.abs(env.data.actuator_force[self.frontal]) >= self.limit))
         tk = (k + 1) * env.dt
         q = obs[C.OBS_ENCODER_POS]
-        self.t[k], self.P[k], self.P_d[k] = tk, -float(info["cop"][1]), self.reference(tk)
+        cop_y = -float(info["cop"][1]) if info["cop_valid"] else math.nan  # no load: no CoP (a gap)
+        self.t[k], self.P[k], self.P_d[k] = tk, cop_y, self.reference(tk)
         self.phi[k] = -0.5 * (q[3] + q[5])  # eq. (B.5) with theta_LA = -roll_L, theta_RA = roll_R
         self.tau_phi[k] = self.controller.law.state.tau_phi
         if terminated or truncated:

@@ -65,7 +65,9 @@ def rollout(seed, kwargs, options, kind, amp, dtype, steps=STEPS) -> dict[str, n
     def record(obs, reward, info, term, trunc):
         out["obs"].append(np.asarray(obs, dtype=np.float64).copy())
         out["reward"].append(reward)
-        out["cop"].append(np.asarray(info["cop"]).copy())
+        # The reference stores an undefined CoP as NaN; the env hands out [0, 0] with cop_valid False.
+        assert info["cop_valid"] or np.array_equal(info["cop"], [0.0, 0.0])
+        out["cop"].append(np.asarray(info["cop"]).copy() if info["cop_valid"] else np.full(2, np.nan))
         out["distance"].append(info["distance"])
         out["terminated"].append(term)
         out["truncated"].append(trunc)

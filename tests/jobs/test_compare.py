@@ -63,10 +63,12 @@ def _vector_units_off() -> dict[str, str]:
 
 def test_records_do_not_depend_on_the_cpus_vector_units(tmp_path):
     env = {**os.environ, **_vector_units_off()}
-    probe = "import numpy, torch; print(numpy._core._multiarray_umath.__cpu_features__.get('AVX2'), "
-    probe += "torch.backends.cpu.get_cpu_capability())"
+    probe = "import numpy, torch; from numpy._core._multiarray_umath import __cpu_dispatch__ as d, "
+    probe += (
+        "__cpu_features__ as f; print(sum(map(bool, map(f.get, d))), torch.backends.cpu.get_cpu_capability())"
+    )
     out = subprocess.run([sys.executable, "-c", probe], env=env, capture_output=True, text=True, check=True)
-    assert out.stdout.split() == ["False", "DEFAULT"]  # the switches took effect
+    assert out.stdout.split() == ["0", "DEFAULT"]  # the switches took effect: no dispatch target left
     cmd = [sys.executable, "-m", "biped_slope_env.cli", "compare", "--per-policy", "1", "--strict"]
     run = subprocess.run([*cmd, "--out", str(tmp_path)], env=env, cwd=ROOT, capture_output=True, text=True)
     result = json.loads((tmp_path / "compare.json").read_text())

@@ -131,3 +131,19 @@ def test_envelope_bad_arguments():
         ev.run_envelope(["sideways"])
     with pytest.raises(UsageError, match=">= 10"):
         ev.run_envelope(["uphill"], episodes=5)
+
+
+def test_outcomes_to_cross_is_the_fewest_changed_episodes_that_reverse_the_conclusion():
+    from scipy import stats
+
+    from biped_slope_env.eval.stats import outcomes_to_cross
+
+    def p(a, b):
+        return stats.binomtest(a, a + b, 0.5).pvalue
+
+    # Significant (p = 0.037): one more pair that only the second policy wins ends it.
+    assert p(34, 18) < 0.05 and p(34, 19) >= 0.05 and outcomes_to_cross(34, 18) == 1
+    # Not significant (p = 0.093): two more wins of the first policy make it so, one does not.
+    assert outcomes_to_cross(16, 7) == 2 and p(17, 7) >= 0.05 and p(18, 7) < 0.05
+    assert outcomes_to_cross(71, 10) is None  # more than 20 changes: a conclusion with margin
+    assert outcomes_to_cross(0, 0) is not None  # no discordant pair: a few wins make one
