@@ -8,6 +8,7 @@ import pytest
 
 import biped_slope_env  # noqa: F401
 from biped_slope_env.model import constants as C
+from biped_slope_env.policies.cop_walking import CoPWalkingPolicy
 from biped_slope_env.wrappers import N_PHASE_FEATURES, ResidualAction, SlopeCurriculum, make_residual_env
 
 STEPS = 300  # 3 s
@@ -15,8 +16,7 @@ STEPS = 300  # 3 s
 
 def _base_policy(name, env):
     if name == "cop":
-        mod = pytest.importorskip("biped_slope_env.policies.cop_walking")
-        return mod.CoPWalkingPolicy(env)
+        return CoPWalkingPolicy(env)
     from biped_slope_env.policies import HoldPolicy
 
     return HoldPolicy(env)
@@ -154,9 +154,6 @@ def test_registration_accepts_env_kwargs():
 
 
 def test_default_base_is_the_walking_gait():
-    pytest.importorskip("biped_slope_env.policies.cop_walking")
-    from biped_slope_env.policies.cop_walking import CoPWalkingPolicy
-
     env = gym.make("BipedSlopeResidual-v0")
     assert isinstance(env.get_wrapper_attr("base"), CoPWalkingPolicy)
     env.close()

@@ -290,7 +290,6 @@ def test_cli_evaluate(tmp_path):
 
 
 def test_evaluate_the_walking_gait_briefly():
-    pytest.importorskip("biped_slope_env.policies.cop_walking")
     res = evaluate("cop", slopes=[0.0], episodes=1, seconds=2.0)
     (ep,) = res["episodes"]
     assert ep["steps"] == 200 and not ep["fell"]

@@ -100,7 +100,6 @@ def test_quick_is_the_default_and_full_excludes_it():
 
 
 def test_benchmark_with_push_robustness_and_hard_sections(tmp_path):
-    pytest.importorskip("biped_slope_env.policies.cop_walking")
     push = {"phases": ["double_support"], "directions": ["right"], "iterations": 1, "window_s": 0.5}
     robust = {"slopes": [0.0], "seeds": 1, "seconds": 0.2, "terms": ["load_cell_noise"]}
     hard = {"episodes": 10, "seconds": 0.2, "cells": ["uphill", "latency"]}

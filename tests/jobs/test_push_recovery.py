@@ -23,8 +23,6 @@ from biped_slope_env.eval.push import (
     stride_fraction,
 )
 
-pytest.importorskip("biped_slope_env.policies.cop_walking")
-
 
 def _frac(x):
     return math.sin(2 * math.pi * x), math.cos(2 * math.pi * x)

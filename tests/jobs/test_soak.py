@@ -36,7 +36,6 @@ def test_within_tolerance_and_trend():
 
 @pytest.mark.parametrize("policy", ["random", "cop"])
 def test_soak_blocks_and_verdict(tmp_path, policy):
-    pytest.importorskip("biped_slope_env.policies.cop_walking")
     out = tmp_path / "soak.json"
     status = soak(steps=1500, policy=policy, report_every=500, seed=3, json_path=out)
     res = json.loads(out.read_text())

@@ -29,8 +29,6 @@ def _write(tmp_path, text: str) -> Path:
     "name", ["smoke.yaml", "ppo_scratch.yaml", "ppo_residual.yaml", "ppo_residual_rand.yaml"]
 )
 def test_shipped_configs_load(name):
-    if name.startswith("ppo_residual"):
-        pytest.importorskip("biped_slope_env.policies.cop_walking")
     cfg = load_config(CONFIGS / name)
     assert set(cfg) == set(DEFAULTS)
     assert cfg["n_envs"] >= 1 and cfg["n_timesteps"] >= 1
