@@ -42,9 +42,9 @@ def test_a_shipped_models_env_kwargs_are_its_ids_defaults(name):
     assert differ == {}, f"models/{name} was trained with {differ} (model, default)"
 
 
-def _plain_sb3(name: str, env_id: str, slope: float):
+def _plain_sb3(name: str, env_id: str, slope: float, steps: int):
     folder = ROOT / "models" / name
-    venv = DummyVecEnv([lambda: gym.make(env_id, slope_range_deg=(slope, slope))])
+    venv = DummyVecEnv([lambda: gym.make(env_id, slope_range_deg=(slope, slope), max_episode_steps=steps)])
     venv = VecNormalize.load(str(folder / "vecnormalize.pkl"), venv)
     venv.training, venv.norm_reward = False, False
     return PPO.load(str(folder / "model.zip"), env=venv, device="cpu"), venv
@@ -63,10 +63,10 @@ def _walks(act, venv, steps: int) -> bool:
 def test_the_shipped_residual_walks_in_the_default_env_loaded_plainly(slope):
     # Unseen slopes (trained on -5...5 deg), 30 s: with the old default authority (0.3, 2.5x the model's)
     # it fell on every one of them.
-    model, venv = _plain_sb3("residual", "BipedSlopeResidual-v0", slope)
+    model, venv = _plain_sb3("residual", "BipedSlopeResidual-v0", slope, 3000)
     venv.seed(3)
     assert _walks(lambda o: model.predict(o, deterministic=True)[0], venv, 3000)
-    cop_env = gym.make("BipedSlope-v0", slope_range_deg=(slope, slope))
+    cop_env = gym.make("BipedSlope-v0", slope_range_deg=(slope, slope), max_episode_steps=3000)
     cop = CoPWalkingPolicy(cop_env)
     obs, _ = cop_env.reset(seed=3)
     for k in range(3000):
@@ -80,3 +80,12 @@ def test_the_gait_envs_default_residual_authority_is_the_shipped_models():
     meta = json.loads((ROOT / "models" / "fast" / "meta.json").read_text())
     assert _defaults("BipedSlopeGait-v0")["residual_scale"] == meta["env_kwargs"]["residual_scale"]
     assert np.isclose(_defaults("BipedSlopeResidual-v0")["residual_scale"], 0.12)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("slope", [-9.0, -8.5, -8.0, -7.0, 7.0, 8.0, 8.5, 9.0])
+def test_the_shipped_residual_finishes_every_unseen_minute_the_analytic_gait_finishes(slope):
+    # The contract in full: 60-s episodes on unseen slopes, the plain SB3 load into gym.make(id).
+    model, venv = _plain_sb3("residual", "BipedSlopeResidual-v0", slope, 6000)
+    venv.seed(0)
+    assert _walks(lambda o: model.predict(o, deterministic=True)[0], venv, 6000)
