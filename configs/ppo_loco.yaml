@@ -7,9 +7,11 @@
 # Reward (the env's defaults, LocoWorld): speed tracking exp(-(v - v_cmd)^2 / (0.4 v_cmd)^2) on the
 # progress speed low-passed over 0.1 s (the width relative to the command, so every command is tracked to
 # the same relative error; the probe's sigmas were (0.4 v_cmd)^2 at 7.5, 15 and 25 cm/s), + 0.5 alive,
-# - 0.5 x the load share of the foot the clock swings, - 0.02 |a_t - a_{t-1}|^2, - 0.1 x the squared
-# torque over each drive's continuous rating (the probe, without it, reached 84-96 C over 10 minutes;
-# the windings' limit is 125 C), and - 20 on a fall. No progress term and no control cost.
+# - 0.5 x the load share of the foot the clock swings, - 0.02 |a_t - a_{t-1}|^2, - (1 - cos psi) of the
+# heading error psi (without it the first run walked a slow curve, 25-54 deg off in 20 s, and fell on
+# the slopes where it turned across them), - 0.1 x the squared torque over each drive's continuous
+# rating (the probe, without it, reached 84-96 C over 10 minutes; the windings' limit is 125 C), and
+# - 20 on a fall. No progress term and no control cost.
 # Every env_kwargs value below the line "interface" is the env's default (a test checks it), so the
 # shipped model runs in a plain gym.make("BipedSlopeLoco-v0").
 # Training world: 30 % of the episodes under every randomisation term (pushes, latency, masses, motor

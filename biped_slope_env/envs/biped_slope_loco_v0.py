@@ -104,12 +104,17 @@ class BipedSlopeLocoEnv(BipedSlopeEnv):
     | `reward_tracking`    | `tracking_reward_weight * exp(-(v - v_cmd)^2 / s^2)`               |
     | `reward_swing_load`  | `swing_load_weight * F_swing / (F_L + F_R)` (cost)                 |
     | `reward_action_rate` | `action_rate_weight * sum((a_t - a_{t-1})^2)` (cost)               |
+    | `reward_heading`     | `heading_weight * (1 - cos psi)` (cost)                            |
     | `reward_overload`    | `overload_cost_weight * sum(max(0, abs(tau) / tau_c - 1)^2)` (cost) |
     | `reward_termination` | `termination_penalty` on the step that ends in a fall (cost)      |
 
-    with `s = max(tracking_sigma_rel v_cmd, tracking_sigma_floor_mps)` and F_swing the load on the foot
-    the clock swings (the left one while the phase is in [0, 0.5), the right one after).
-    `reward = forward + healthy + tracking - ctrl - swing_load - action_rate - overload - termination`.
+    with `s = max(tracking_sigma_rel v_cmd, tracking_sigma_floor_mps)`, F_swing the load on the foot
+    the clock swings (the left one while the phase is in [0, 0.5), the right one after), and psi the
+    hip structure's heading off the walking direction: the yaw of its x axis in the horizontal plane
+    (the walking direction is world +x on every slope; the policy senses psi through the IMU's
+    quaternion). Without the heading term the robot walks its gait in a slow curve: 25 deg in 20 s.
+    `reward = forward + healthy + tracking - ctrl - swing_load - action_rate - heading - overload -
+    termination`.
     F_L, F_R are the sums of each sole's four load cells (the true forces, not the noisy observation;
     the share is 0 without load); tau_c is each drive's continuous torque (`TORQUE_CONTINUOUS`), so the
     overload term charges torque the windings cannot carry for long. The tracking width scales with the
@@ -162,6 +167,9 @@ class BipedSlopeLocoEnv(BipedSlopeEnv):
             "swing_load", "swing_load_weight", "w F_swing / (F_L + F_R), the clock's swing foot", cost=True
         ),
         RewardTerm("action_rate", "action_rate_weight", "w sum((a_t - a_{t-1})^2)", cost=True),
+        RewardTerm(
+            "heading", "heading_weight", "w (1 - cos psi), psi the yaw off the walking direction", cost=True
+        ),
         RewardTerm(
             "overload",
             "overload_cost_weight",
@@ -379,6 +387,14 @@ class BipedSlopeLocoEnv(BipedSlopeEnv):
     def reward_swing_load(self, w: float) -> float:
         """The clock's periodic foot term: w F_swing / (F_L + F_R), the swing foot's share of the load."""
         return w * self._swing_share
+
+    def reward_heading(self, w: float) -> float:
+        """Heading: w (1 - cos psi), psi the hip structure's yaw off the walking direction (world +x):
+        cos psi = x_x / sqrt(x_x^2 + x_y^2), x the hip structure's x axis in the world frame."""
+        m = self._views.torso_xmat
+        xx, xy = float(m[0]), float(m[3])  # row-major: R[0, 0], R[1, 0]
+        norm = math.hypot(xx, xy)
+        return w * (1.0 - xx / norm) if norm > 0.0 else w
 
     def reward_action_rate(self, w: float) -> float:
         """Action rate: w sum((a_t - a_{t-1})^2) of the clipped actions."""

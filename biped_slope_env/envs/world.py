@@ -270,6 +270,8 @@ class LocoWorld(GaitWorld):
     """Weight of the swing foot's share of the load [-] (the clock's periodic foot term)."""
     action_rate_weight: float = _field(0.02, _weight)
     """Weight of the squared change of the action between steps [-]."""
+    heading_weight: float = _field(1.0, _weight)
+    """Weight of the heading error's cost 1 - cos(psi) [-], psi the hip structure's yaw off the walk."""
 
 
 # --- the keywords of an env -------------------------------------------------------------------------

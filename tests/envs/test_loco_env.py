@@ -9,6 +9,7 @@ import math
 from pathlib import Path
 
 import gymnasium as gym
+import mujoco
 import numpy as np
 import pytest
 import yaml
@@ -174,6 +175,7 @@ def test_every_reward_term_in_info_and_the_terms_add_up():
         "reward_tracking",
         "reward_swing_load",
         "reward_action_rate",
+        "reward_heading",
         "reward_overload",
         "reward_termination",
     }
@@ -201,6 +203,20 @@ def test_reward_terms_values():
     # At v_cmd = 0 and a still robot the tracking term is near its top.
     assert 0.9 * 3.0 < info["reward_tracking"] <= 3.0
     assert info["reward_termination"] == 0.0
+
+
+def test_heading_term_is_one_minus_cos_of_the_yaw():
+    env = gym.make(ID, heading_weight=2.0)
+    env.reset(seed=0, options={"slope_deg": 6.0})
+    base = env.unwrapped
+    assert base.reward_heading(1.0) == pytest.approx(0.0, abs=1e-9)
+    yaw = math.radians(30.0)
+    q = base.data.qpos.copy()
+    turned = np.zeros(4)
+    mujoco.mju_mulQuat(turned, np.array([math.cos(yaw / 2), 0.0, 0.0, math.sin(yaw / 2)]), q[3:7])
+    q[3:7] = turned
+    base.set_state(q, base.data.qvel)
+    assert base.reward_heading(2.0) == pytest.approx(2.0 * (1.0 - math.cos(yaw)), rel=1e-6)
 
 
 def test_a_fall_pays_the_termination_penalty():
