@@ -11,7 +11,9 @@
 # heading error psi (without it the first run walked a slow curve, 25-54 deg off in 20 s, and fell on
 # the slopes where it turned across them), - 0.1 x the squared torque over each drive's continuous
 # rating (the probe, without it, reached 84-96 C over 10 minutes; the windings' limit is 125 C), and
-# - 20 on a fall. No progress term and no control cost.
+# - 20 on a fall. No progress term and no control cost. The speed tracked ramps from 0 to the command
+# over the first second (the first run, without the ramp, fell in 21 of 40 randomised episodes, 15 of
+# them in the first 2 s, launching from standing at once to the full speed).
 # Every env_kwargs value below the line "interface" is the env's default (a test checks it), so the
 # shipped model runs in a plain gym.make("BipedSlopeLoco-v0").
 # Training world: 30 % of the episodes under every randomisation term (pushes, latency, masses, motor

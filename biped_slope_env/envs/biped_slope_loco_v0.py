@@ -81,7 +81,7 @@ class BipedSlopeLocoEnv(BipedSlopeEnv):
     |-------------------|------|--------------------------------------------------------|-------|
     | `clock`           | 2    | sin, cos of 2 pi phase (phase in [0, 1); module text)  | -     |
     | `previous_action` | 6    | the last action, clipped (zeros after reset)           | -     |
-    | `command`         | 1    | the commanded speed v_cmd                              | m/s   |
+    | `command`         | 1    | the speed to track next step, v_target (text below)    | m/s   |
     | `temperature`     | 6    | winding temperatures (only with `observe_temperature`) | deg C |
 
     `observation_groups()` names each part's index range (for `training.asymmetric`: by default the
@@ -92,8 +92,11 @@ class BipedSlopeLocoEnv(BipedSlopeEnv):
     `reset(options={"command_speed_mps": v})` sets it (v in [0, 0.5]). The clock's phase advances by
     `f dt` each step with `f = clock_hz + clock_hz_per_mps * v_cmd` [Hz] (faster steps at higher speed, as
     the probe of this recipe found best: 1.5-2.5 Hz for 7.5-25 cm/s), from 0 at reset.
-    The measured speed v is the progress along the slope, low-passed with time constant `tracking_tau_s`
-    (`info["speed_mps"]`).
+    The speed tracked, v_target, rises from 0 to v_cmd over the first `command_ramp_s` seconds
+    (`v_target = v_cmd min(1, t / command_ramp_s)`, `info["target_speed_mps"]`; 0: no ramp), and it is
+    what the observation's command is: launching from standing at once to the full speed was what
+    fell most under randomisation (15 of 21 falls in the first 2 s). The measured speed v is the
+    progress along the slope, low-passed with time constant `tracking_tau_s` (`info["speed_mps"]`).
 
     ## Rewards
     `BipedSlope-v0`'s terms (`reward_forward`, `reward_healthy`, `reward_ctrl`; by default only the alive
@@ -101,7 +104,7 @@ class BipedSlopeLocoEnv(BipedSlopeEnv):
 
     | Term (`info`)        | Value                                                              |
     |----------------------|--------------------------------------------------------------------|
-    | `reward_tracking`    | `tracking_reward_weight * exp(-(v - v_cmd)^2 / s^2)`               |
+    | `reward_tracking`    | `tracking_reward_weight * exp(-(v - v_target)^2 / s^2)`            |
     | `reward_swing_load`  | `swing_load_weight * F_swing / (F_L + F_R)` (cost)                 |
     | `reward_action_rate` | `action_rate_weight * sum((a_t - a_{t-1})^2)` (cost)               |
     | `reward_heading`     | `heading_weight * (1 - cos psi)` (cost)                            |
@@ -131,9 +134,9 @@ class BipedSlopeLocoEnv(BipedSlopeEnv):
 
     ## Info
     `BipedSlope-v0`'s info, with `cop` finite (zeros without load; `cop_valid` False then), plus
-    `command_speed_mps`, `speed_mps`, `clock_phase` (the phase during the step), `clock_hz`,
-    `target` (6, q* [rad]), `action` (6, the drive command u of the step's last physics step),
-    `swing_load_share` (F_swing / (F_L + F_R) this step).
+    `command_speed_mps`, `target_speed_mps`, `speed_mps`, `clock_phase` (the phase during the step),
+    `clock_hz`, `target` (6, q* [rad]), `action` (6, the drive command u of the step's last physics
+    step), `swing_load_share` (F_swing / (F_L + F_R) this step).
 
     ## Arguments
     | Argument                   | Default    | Meaning                                                  |
@@ -148,6 +151,7 @@ class BipedSlopeLocoEnv(BipedSlopeEnv):
     | `tracking_sigma_rel`       | 0.4        | tracking width relative to v_cmd [-]                     |
     | `tracking_sigma_floor_mps` | 0.02       | its smallest value [m/s]                                 |
     | `tracking_tau_s`           | 0.1        | time constant of the measured speed's low-pass [s]       |
+    | `command_ramp_s`           | 1.0        | the tracked speed's ramp from 0 to v_cmd at the start [s] |
     | `observe_slope`            | True       | the slope in the observation (for the critic)            |
     | `observe_randomization`    | True       | the randomisation draw in the observation (critic)       |
     | `observe_temperature`      | True       | the winding temperatures in the observation (critic)     |
@@ -194,6 +198,7 @@ class BipedSlopeLocoEnv(BipedSlopeEnv):
         tracking_sigma_rel: float = 0.4,
         tracking_sigma_floor_mps: float = 0.02,
         tracking_tau_s: float = 0.1,
+        command_ramp_s: float = 1.0,
         observe_slope: bool = True,
         observe_randomization: bool = True,
         observe_temperature: bool = True,
@@ -217,6 +222,7 @@ class BipedSlopeLocoEnv(BipedSlopeEnv):
             "tracking_sigma_floor_mps", tracking_sigma_floor_mps, 0.0, MAX_COMMAND_MPS, open_low=True
         )
         tracking_tau_s = check_number("tracking_tau_s", tracking_tau_s, 0.0, 60.0, open_low=True)
+        self.command_ramp_s = check_number("command_ramp_s", command_ramp_s, 0.0, 60.0)
         self._observe_temp = check_flag("observe_temperature", observe_temperature)
         fields = LocoWorld.field_names()
         world = LocoWorld.of(world, **{k: env_kwargs.pop(k) for k in list(env_kwargs) if k in fields})
@@ -249,6 +255,8 @@ class BipedSlopeLocoEnv(BipedSlopeEnv):
         self._act = [0.0] * C.N_ACTUATORS
         self._prev_act = [0.0] * C.N_ACTUATORS
         self._command = self._command_range[0]
+        self._v_target = 0.0
+        self._steps = 0
         self._sigma_track = self._tracking_sigma(self._command)
         self._freq = self._clock_freq(self._command)
         self._phase = 0.0
@@ -261,6 +269,12 @@ class BipedSlopeLocoEnv(BipedSlopeEnv):
 
     def _clock_freq(self, v: float) -> float:
         return self.clock_hz + self.clock_hz_per_mps * v
+
+    def _ramped(self, n: int) -> float:
+        """The speed tracked on the episode's step ``n`` (from 1): the command, ramped up from 0 over
+        ``command_ramp_s``."""
+        ramp = self.command_ramp_s
+        return self._command if ramp <= 0.0 else self._command * min(1.0, n * self._dt / ramp)
 
     def _tracking_sigma(self, v: float) -> float:
         s = max(self._sigma_rel * v, self._sigma_floor)
@@ -282,7 +296,7 @@ class BipedSlopeLocoEnv(BipedSlopeEnv):
 
     def _observation(self, obs: np.ndarray) -> np.ndarray:
         angle = 2.0 * math.pi * self._phase
-        parts = [obs, [math.sin(angle), math.cos(angle)], self._prev_act, [self._command]]
+        parts = [obs, [math.sin(angle), math.cos(angle)], self._prev_act, [self._ramped(self._steps + 1)]]
         if self._observe_temp:
             parts.append(observed_temperatures(self._thermal.winding))
         return np.concatenate(parts)
@@ -293,6 +307,8 @@ class BipedSlopeLocoEnv(BipedSlopeEnv):
         own = {k: options.pop(k) for k in RESET_OPTIONS if k in options}
         obs, info = super().reset(seed=seed, options=options)
         self._command = v = reset_command(own, self._command_range, self.np_random)
+        self._steps = 0
+        self._v_target = 0.0
         self._sigma_track = self._tracking_sigma(v)
         self._freq = self._clock_freq(v)
         start_temperatures(self._thermal, self.np_random, self._housing_range, info)
@@ -362,6 +378,7 @@ class BipedSlopeLocoEnv(BipedSlopeEnv):
     def _clock_info(self) -> dict[str, float]:
         return {
             "command_speed_mps": self._command,
+            "target_speed_mps": self._v_target,
             "speed_mps": self._speed,
             "clock_phase": self._phase,
             "clock_hz": self._freq,
@@ -372,6 +389,8 @@ class BipedSlopeLocoEnv(BipedSlopeEnv):
         """BipedSlope-v0's, after the measured speed and the swing foot's load share have taken this step."""
         v = (self._distance - self._d_prev) / self._dt
         self._speed += self._speed_alpha * (v - self._speed)
+        self._steps += 1
+        self._v_target = self._ramped(self._steps)
         loads = self._views.sensordata
         left = max(float(loads[_LEFT_LOAD].sum()), 0.0)
         right = max(float(loads[_RIGHT_LOAD].sum()), 0.0)
@@ -380,7 +399,12 @@ class BipedSlopeLocoEnv(BipedSlopeEnv):
         self._swing_share = swing / total if total > 0.0 else 0.0
         return super()._get_rew()
 
-    reward_tracking = BipedSlopeGaitEnv.reward_tracking
+    def reward_tracking(self, w: float) -> float:
+        """Speed tracking: w exp(-(v - v_target)^2 / s^2), v the low-passed speed, v_target the ramped
+        command [m/s]."""
+        err = self._speed - self._v_target
+        return w * math.exp(-err * err / self._sigma_track)
+
     reward_overload = BipedSlopeGaitEnv.reward_overload
     reward_termination = BipedSlopeGaitEnv.reward_termination
 

@@ -87,7 +87,7 @@ def test_every_value_finite_under_random_actions_and_randomisation(pd_rate):
 
 
 def test_clock_frequency_follows_the_command_and_is_observed():
-    env = gym.make(ID, clock_hz=1.0, clock_hz_per_mps=5.0)
+    env = gym.make(ID, clock_hz=1.0, clock_hz_per_mps=5.0, command_ramp_s=0.0)
     lo, hi = env.unwrapped.observation_groups()["clock"]
     for v in (0.0, 0.1, 0.2):
         obs, info = env.reset(seed=0, options={"command_speed_mps": v})
@@ -102,6 +102,22 @@ def test_clock_frequency_follows_the_command_and_is_observed():
             assert env.unwrapped.clock_phase == pytest.approx(phase, abs=1e-9)
             assert info["clock_phase"] == pytest.approx(((k - 1) * f * env.unwrapped.dt) % 1.0, abs=1e-9)
             assert obs[lo:hi] == pytest.approx([math.sin(2 * math.pi * phase), math.cos(2 * math.pi * phase)])
+
+
+def test_tracked_speed_ramps_up_to_the_command():
+    env = gym.make(ID, command_ramp_s=0.5)
+    c = env.unwrapped.observation_groups()["command"][0]
+    obs, _ = env.reset(seed=0, options={"command_speed_mps": 0.1})
+    dt = env.unwrapped.dt
+    assert obs[c] == pytest.approx(0.1 * dt / 0.5)
+    for n in range(1, 80):
+        obs, _, _, _, info = env.step(np.zeros(6))
+        assert info["target_speed_mps"] == pytest.approx(0.1 * min(1.0, n * dt / 0.5))
+        assert info["command_speed_mps"] == 0.1
+        assert obs[c] == pytest.approx(0.1 * min(1.0, (n + 1) * dt / 0.5))
+        err = info["speed_mps"] - info["target_speed_mps"]
+        s = max(0.4 * 0.1, 0.02)
+        assert info["reward_tracking"] == pytest.approx(math.exp(-err * err / s**2))
 
 
 def test_command_drawn_from_its_range():
