@@ -34,6 +34,7 @@ SHIPPED_MODELS = {
     "residual_rand": "models/residual_rand",  # the residual trained with domain randomisation on
     "scratch": "models/scratch",
     "fast": "models/fast",  # the policy that reshapes the gait (BipedSlopeGait-v0)
+    "dynamic": "models/dynamic",  # the learned clock-driven gait (BipedSlopeLoco-v0)
 }
 RESIDUAL_RAND = SHIPPED_MODELS["residual_rand"]
 FAST = SHIPPED_MODELS["fast"]
@@ -49,6 +50,7 @@ TRAIN_HINT = {
     ),
     "scratch": "biped-slope train --config configs/ppo_scratch.yaml --export models/scratch",
     "fast": "biped-slope train --config configs/ppo_gait.yaml --export models/fast",
+    "dynamic": "biped-slope train --config configs/ppo_loco.yaml --export models/dynamic",
 }
 
 
