@@ -39,7 +39,7 @@ SHIPPED_MODELS = {
 RESIDUAL_RAND = SHIPPED_MODELS["residual_rand"]
 FAST = SHIPPED_MODELS["fast"]
 KNOWN = (*ANALYTIC_POLICIES, *SHIPPED_MODELS)  # every policy name (the other specs are folders)
-DEFAULT_POLICIES = "cop,cop_fast,residual,residual_rand,scratch,fast"
+DEFAULT_POLICIES = "cop,cop_fast,residual,residual_rand,scratch,fast,dynamic"
 # The other training seeds of a shipped model's config (its own folder first): the benchmark reports
 # the policy across them (rliable's IQM) beside the shipped seed.
 SEED_MODELS = {"fast": (FAST, "models/fast_seeds/seed1", "models/fast_seeds/seed2")}
