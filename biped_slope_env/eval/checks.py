@@ -10,9 +10,8 @@ from biped_slope_env.envs.biped_slope_v0 import MAX_SLOPE_DEG
 from biped_slope_env.errors import UsageError
 from biped_slope_env.eval.distributed import resolve_backend
 from biped_slope_env.eval.report import jsonable
-from biped_slope_env.policies.registry import NAMED_POLICIES
+from biped_slope_env.policies.registry import NAMED_POLICIES, make_policy
 from biped_slope_env.sim.randomization import DEFAULT_RANGES, Randomization
-from biped_slope_env.training.policies import make_policy
 
 
 def check_randomization(value: Any) -> Any:

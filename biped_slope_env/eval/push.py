@@ -54,6 +54,7 @@ from biped_slope_env.eval.checks import check_angles
 from biped_slope_env.eval.distributed import parallel_map
 from biped_slope_env.eval.runner import Episode, EpisodeHooks, cached_policy, run_episode
 from biped_slope_env.eval.sections import ONE_WORKER, Execution, options_over
+from biped_slope_env.policies.registry import resolve
 from biped_slope_env.training.saved_policy import resolve_model_files
 
 WARMUP_S = 2.0
@@ -154,12 +155,10 @@ class PhaseTrigger:
 def phase_source(spec: str) -> str:
     """Where a policy's gait phase is read: "policy" (cop), "env" (a residual on the walking gait), or
     "cop_clock" (no gait phase: pushed when the cop gait would be in the phase)."""
-    if spec in ("cop", "cop_fast"):
-        return "policy"
-    if spec in ("hold", "zero"):
-        return "cop_clock"
-
-    _, _, meta = resolve_model_files(spec)
+    r = resolve(spec)
+    if not r.kind.saved:
+        return "policy" if r.kind.gait_phase else "cop_clock"
+    _, _, meta = resolve_model_files(r.path)
     kwargs = meta.get("env_kwargs") or {}
     if meta["env_id"] == "BipedSlopeResidual-v0" and kwargs.get("base_policy", "cop") == "cop":
         return "env"

@@ -28,9 +28,8 @@ from biped_slope_env.eval.distributed import parallel_map
 from biped_slope_env.eval.metrics import MIN_COT_DISTANCE, EpisodeMeter
 from biped_slope_env.eval.report import jsonable
 from biped_slope_env.model import motor
-from biped_slope_env.policies.registry import NAMED_POLICIES
+from biped_slope_env.policies.registry import NAMED_POLICIES, make_policy, policy_key
 from biped_slope_env.sim import fixed_order
-from biped_slope_env.training.policies import make_policy, policy_key
 from biped_slope_env.vector.engine import EnvThreads, usable_cores
 
 
@@ -309,7 +308,7 @@ def build_policy(spec: str, env_kwargs: dict[str, Any] | None = None) -> tuple[g
 
 def build_policy_envs(spec: str, env_kwargs: dict[str, Any] | None, n: int) -> tuple[list[gym.Env], Any]:
     """``n`` envs (as :func:`build_policy` makes them) and one policy for the batch of their observations
-    (:func:`~biped_slope_env.training.policies.make_policy`: a saved model is loaded once per process)."""
+    (:func:`~biped_slope_env.policies.registry.make_policy`: a saved model is loaded once per process)."""
     env_kwargs = dict(env_kwargs or {})
     if spec in NAMED_POLICIES:
         envs = [gym.make("BipedSlope-v0", max_episode_steps=NO_TIME_LIMIT, **env_kwargs) for _ in range(n)]

@@ -33,8 +33,8 @@ import psutil
 
 from biped_slope_env.model import constants as C
 from biped_slope_env.policies.cop_walking import VECTORIZE_FROM
+from biped_slope_env.policies.registry import make_policy
 from biped_slope_env.training.config import load_config
-from biped_slope_env.training.policies import make_policy
 from biped_slope_env.training.ppo import activation, build_model, make_vec_env
 from biped_slope_env.vector.engine import BipedSlopeVecEnv, usable_cores
 

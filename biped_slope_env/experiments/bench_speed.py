@@ -50,8 +50,8 @@ import tyro
 from biped_slope_env.eval import options as opt
 from biped_slope_env.eval import speed
 from biped_slope_env.eval.speed_report import to_markdown
+from biped_slope_env.policies.registry import make_policy
 from biped_slope_env.training.config import load_config
-from biped_slope_env.training.policies import make_policy
 from biped_slope_env.training.provenance import command_line, versions
 
 START_METHODS = ("fork", "forkserver", "spawn")

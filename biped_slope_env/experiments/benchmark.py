@@ -78,7 +78,7 @@ from biped_slope_env.eval.stats import (
     wilson_ci,
     wilson_interval,
 )
-from biped_slope_env.training.policies import (  # noqa: F401  (KNOWN, resolve_policies: names of old)
+from biped_slope_env.policies.registry import (  # noqa: F401  (KNOWN, resolve_policies: names of old)
     DEFAULT_POLICIES,
     KNOWN,
     SEED_MODELS,

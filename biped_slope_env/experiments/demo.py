@@ -8,7 +8,7 @@ torque) show the robot's passive behaviour. The episodes run on the one episode 
 from __future__ import annotations
 
 import math
-from typing import Any, Literal
+from typing import Any
 
 import gymnasium as gym
 import numpy as np
@@ -16,9 +16,7 @@ import numpy as np
 from biped_slope_env.errors import UsageError
 from biped_slope_env.eval.runner import Episode, EpisodeHooks, run_episodes
 from biped_slope_env.model import constants as C
-from biped_slope_env.training.policies import make_policy
-
-POLICIES = ("cop", "hold", "zero")
+from biped_slope_env.policies.registry import make_policy, resolve
 
 
 class DemoLines(EpisodeHooks):
@@ -69,12 +67,13 @@ class DemoLines(EpisodeHooks):
 
 
 def run_demo(
-    policy: Literal["cop", "hold", "zero"] = "cop", episodes: int = 3, seconds: float = 5.0, seed: int = 0
+    policy: str = "cop", episodes: int = 3, seconds: float = 5.0, seed: int = 0
 ) -> list[dict[str, Any]]:
     """The ``demo`` job: ``episodes`` episodes on slopes the env draws; prints one line per episode.
 
     Args:
-        policy: cop walks (the paper's CoP feedback)
+        policy: a policy of the registry: cop (the paper's CoP feedback; walks), hold, zero, random, a
+            shipped model's name or a saved model's folder (run on the env it was trained on)
         episodes: number of episodes
         seconds: episode length [s]
         seed: seed of the first episode
@@ -87,11 +86,14 @@ def run_demo(
     """
     if episodes < 1 or not math.isfinite(seconds) or seconds <= 0:
         raise UsageError(f"episodes must be >= 1 and seconds > 0, got {episodes}, {seconds}")
-    env = gym.make("BipedSlope-v0", max_episode_steps=None)
+    spec = resolve(policy)  # UsageError naming the allowed specs
+    if spec.kind.saved:
+        pi = make_policy(spec)
+        env = pi.make_env(max_episode_steps=None)
+    else:
+        env = gym.make("BipedSlope-v0", max_episode_steps=None)
+        pi = make_policy(spec, env)
     steps = int(round(seconds / env.unwrapped.dt))
-    if policy not in POLICIES:
-        raise UsageError(f"policy must be cop, hold or zero, got {policy!r}")
-    pi = make_policy(policy, env)
     lines = DemoLines(steps)
     print(DemoLines.HEADER)
     jobs = [(None, 0.0, seed + ep, {}) for ep in range(episodes)]

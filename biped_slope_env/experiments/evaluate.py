@@ -34,7 +34,7 @@ are the same on every backend and bit for bit those of one episode at a time (a 
 fixed blocks of rows, ``SavedPolicy.predict``, so its rounding does not depend on the batch).
 
 The layers below: :mod:`biped_slope_env.eval` (runner, metrics, statistics, checks, reports); the policy
-comes from :func:`biped_slope_env.training.policies.make_policy` (a saved model is loaded once per process).
+comes from :func:`biped_slope_env.policies.registry.make_policy` (a saved model is loaded once per process).
 """
 
 from __future__ import annotations

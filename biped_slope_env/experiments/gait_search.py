@@ -39,7 +39,7 @@ from biped_slope_env.eval.distributed import parallel_map
 from biped_slope_env.eval.outputs import output_folder
 from biped_slope_env.eval.runner import EPISODE_BATCH, NO_TIME_LIMIT, run_episodes
 from biped_slope_env.model import motor
-from biped_slope_env.training.policies import make_policy
+from biped_slope_env.policies.registry import make_policy
 from biped_slope_env.training.provenance import command_line, versions
 
 # The benchmark's quick grid (experiments/benchmark.py): slopes along at cross 0, then cross slopes.

@@ -18,8 +18,8 @@ import numpy as np
 import tyro
 
 from biped_slope_env.model import constants as C
+from biped_slope_env.policies.registry import make_policy
 from biped_slope_env.sim.accessors import BipedIndex
-from biped_slope_env.training.policies import make_policy
 
 
 def _contact_cop(model, data, idx) -> np.ndarray:

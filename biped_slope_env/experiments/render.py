@@ -16,7 +16,7 @@ import numpy as np
 from biped_slope_env.eval import options as opt
 from biped_slope_env.eval.outputs import output_folder
 from biped_slope_env.eval.runner import Episode, EpisodeHooks, run_episode
-from biped_slope_env.training.policies import make_policy
+from biped_slope_env.policies.registry import make_policy
 
 
 class Still(EpisodeHooks):

@@ -36,7 +36,7 @@ import sys
 import time
 import traceback
 from pathlib import Path
-from typing import Any, Literal
+from typing import Any
 
 import gymnasium as gym
 import numpy as np
@@ -45,10 +45,9 @@ from biped_slope_env.errors import UsageError
 from biped_slope_env.eval import options as opt
 from biped_slope_env.eval.checks import check_randomization
 from biped_slope_env.eval.runner import Episode, EpisodeHooks, run_episodes
-from biped_slope_env.training.policies import make_policy
+from biped_slope_env.policies.registry import KINDS, NAMED_POLICIES, NamedPolicy, make_policy
 from biped_slope_env.training.provenance import command_line, versions
 
-POLICIES = ("random", "cop")
 MAX_EPISODE_STEPS = 2000
 SLOPE_RANGE = (-10.0, 10.0)
 CROSS_RANGE = (-5.0, 5.0)
@@ -88,16 +87,6 @@ def speed_trend(rates: list[float]) -> float:
     x = np.arange(len(rates), dtype=float)
     slope, intercept = np.polyfit(x, np.asarray(rates, dtype=float), 1)
     return float((intercept + slope * x[-1]) / intercept - 1.0)
-
-
-class RandomPolicy:
-    """Actions uniform in [-1, 1] from the soak's generator (a row of 6 per observation)."""
-
-    def __init__(self, rng: np.random.Generator):
-        self.rng = rng
-
-    def predict(self, observation, state=None, episode_start=None, deterministic: bool = True):
-        return self.rng.uniform(-1.0, 1.0, (len(observation), 6)), state
 
 
 class SoakHooks(EpisodeHooks):
@@ -187,7 +176,7 @@ class SoakHooks(EpisodeHooks):
 
 def soak(
     steps: int = 1_000_000,
-    policy: Literal["random", "cop"] = "random",
+    policy: NamedPolicy = "random",
     report_every: int = 50_000,
     seed: int = 0,
     randomization: tuple[str, ...] = ("default",),
@@ -216,8 +205,10 @@ def soak(
         raise UsageError(f"steps must be an integer >= 1, got {steps!r}")
     if isinstance(report_every, bool) or not isinstance(report_every, int) or not 1 <= report_every <= steps:
         raise UsageError(f"report_every must be an integer in [1, steps = {steps}], got {report_every!r}")
-    if policy not in POLICIES:
-        raise UsageError(f"policy must be one of {list(POLICIES)}, got {policy!r}")
+    if policy not in NAMED_POLICIES:  # the soak runs BipedSlope-v0: a saved model brings its own env
+        raise UsageError(
+            f"policy must be one of {list(NAMED_POLICIES)} (a kind built by name), got {policy!r}"
+        )
     if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
         raise UsageError(f"seed must be an integer >= 0, got {seed!r}")
     randomization = check_randomization(randomization)
@@ -225,7 +216,8 @@ def soak(
     rng = np.random.default_rng(seed)
     rss0 = rss_bytes()
     env = _make(randomization)
-    pol = RandomPolicy(rng) if policy == "random" else make_policy(policy, env)
+    kw = {"rng": rng} if policy == "random" else {}  # random actions from the soak's own generator
+    pol = make_policy(policy, env, **kw)
     errors: list[dict[str, Any]] = []
     hooks = SoakHooks(rng, steps, report_every, errors)
     jobs = hooks.jobs()
@@ -247,8 +239,8 @@ def soak(
             hooks.between = False
             env.close()
             env = _make(randomization)
-            if policy == "cop":
-                pol = type(pol)(env)
+            if KINDS[policy].needs_env:
+                pol = make_policy(policy, env, **kw)
     hooks.close_block()
     env.close()
     blocks, episodes, falls = hooks.blocks, hooks.episodes, hooks.falls

@@ -23,7 +23,7 @@ from biped_slope_env.eval import options as opt
 from biped_slope_env.eval.checks import check_angles, check_model_path, check_run_args
 from biped_slope_env.eval.outputs import output_folder, write_report
 from biped_slope_env.eval.runner import run_tasks
-from biped_slope_env.training.policies import make_policy
+from biped_slope_env.policies.registry import make_policy
 from biped_slope_env.training.provenance import command_line, versions
 
 DEFAULT_SLOPES = (-10.0, -5.0, 0.0, 5.0, 10.0)

@@ -20,10 +20,10 @@ from gymnasium import spaces
 
 from biped_slope_env.control.gait import N_PHASE_FEATURES
 from biped_slope_env.model import constants as C
-from biped_slope_env.policies.registry import ANALYTIC_POLICIES
+from biped_slope_env.policies import registry
 
 PHASE_ID_MAX = 16.0  # phase ids are small non-negative integers (the walking gait has 5)
-BASE_POLICIES = ("cop", "hold")
+BASE_POLICIES = registry.names(residual_base=True)  # the kinds with phase_features()
 # The shipped models' authority: 0.12 of the full voltage, half the peak torque at stall (24 V drive).
 DEFAULT_RESIDUAL_SCALE = 0.12
 PHASE_LOW = np.array([-1.0, -1.0, 0.0])
@@ -73,7 +73,7 @@ def resolve_base_policy(
     """``(policy, name)`` from a name in BASE_POLICIES, a policy object or a callable env -> policy."""
     if isinstance(base_policy, str):
         check_base_policy(base_policy)
-        base, name = ANALYTIC_POLICIES[base_policy](env), base_policy  # the analytic policies' table
+        base, name = registry.make_policy(base_policy, env), base_policy
     elif isinstance(base_policy, type) or (callable(base_policy) and not hasattr(base_policy, "predict")):
         base = base_policy(env)  # a class or factory: env -> policy
         name = getattr(base_policy, "__name__", type(base).__name__)

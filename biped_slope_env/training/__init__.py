@@ -1,5 +1,2 @@
-"""Training machinery: checkpoints, callbacks, loading trained policies, and the one policy factory."""
-
-from biped_slope_env.training.policies import make_policy
-
-__all__ = ["make_policy"]
+"""Training machinery: the config, PPO runs, checkpoints, callbacks, and loading trained policies (the
+registry's ``"saved"`` kind, :mod:`biped_slope_env.training.saved_policy`)."""

@@ -14,9 +14,8 @@ from biped_slope_env.errors import UsageError
 from biped_slope_env.eval.runner import run_episode
 from biped_slope_env.experiments.evaluate import evaluate
 from biped_slope_env.model import constants as C
-from biped_slope_env.policies import CoPWalkingPolicy, HoldPolicy, ZeroPolicy
-from biped_slope_env.training import make_policy
-from biped_slope_env.training import policies as tp
+from biped_slope_env.policies import CoPWalkingPolicy, HoldPolicy, ZeroPolicy, make_policy
+from biped_slope_env.policies import registry as tp
 from biped_slope_env.training import saved_policy as sp
 
 ROOT = Path(__file__).resolve().parents[2]

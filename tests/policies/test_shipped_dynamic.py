@@ -10,7 +10,7 @@ from stable_baselines3.common.vec_env import DummyVecEnv, VecNormalize
 
 import biped_slope_env  # noqa: F401
 from biped_slope_env.eval.runner import run_tasks
-from biped_slope_env.training.policies import SHIPPED_MODELS
+from biped_slope_env.policies.registry import SHIPPED_MODELS
 from biped_slope_env.training.saved_policy import SavedPolicy
 
 ROOT = Path(__file__).resolve().parents[2]

@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from biped_slope_env.eval.runner import run_tasks
-from biped_slope_env.training.policies import SEED_MODELS, resolve_policies
+from biped_slope_env.policies.registry import SEED_MODELS, resolve_policies
 from biped_slope_env.training.saved_policy import SavedPolicy
 
 ROOT = Path(__file__).resolve().parents[2]
