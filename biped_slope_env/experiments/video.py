@@ -60,6 +60,7 @@ def record_video(
     seed: int = 0,
     terrain: Literal["plane", "ramps"] = "plane",
     versus: str | None = None,
+    colors: int = 64,
 ) -> dict[str, Any]:
     """The ``video`` job: run one episode and write it to ``out``; prints and returns what was recorded
     (distance, end, frames, size).
@@ -73,11 +74,13 @@ def record_video(
 
     Args:
         out: output file, .mp4 or .gif (default: a fresh runs/video/<time>/walk.mp4)
-        policy: cop (the CoP-feedback gait), cop_fast, hold, zero, or a saved model folder
+        policy: a policy of the registry: cop (the CoP-feedback gait), cop_fast, hold, zero, random, a
+            shipped model's name or a saved model folder
         slope_deg: slope along the walk [deg] (positive uphill)
         cross_slope_deg: slope across it [deg] (positive: left higher)
         seconds: simulated time [s]
         gif: write a GIF (the suffix becomes .gif)
+        colors: colours of a GIF's palette, 2-256 (one palette for every frame)
         fps: frames per second of the clip
         speed: playback speed relative to real time
         width: frame width [px]
@@ -110,6 +113,8 @@ def record_video(
     for name, v in (("width", width), ("height", height)):
         if isinstance(v, bool) or not isinstance(v, int) or not 64 <= v <= 1280:
             raise UsageError(f"{name} must be an integer in [64, 1280] pixels, got {v!r}")
+    if isinstance(colors, bool) or not isinstance(colors, int) or not 2 <= colors <= 256:
+        raise UsageError(f"colors must be an integer in [2, 256], got {colors!r}")
     if not gif and (width % 2 or height % 2):
         raise UsageError(f"MP4 needs an even width and height, got {width} x {height}")
 
@@ -134,8 +139,8 @@ def record_video(
         np.concatenate([c["frames"][min(i, len(c["frames"]) - 1)] for c in clips], axis=1) for i in range(n)
     ]
     out.parent.mkdir(parents=True, exist_ok=True)
-    if gif:  # pillow: frame duration in milliseconds
-        iio.imwrite(out, np.stack(frames), extension=".gif", duration=1000.0 / fps, loop=0)
+    if gif:
+        write_gif(out, frames, fps, colors)
     else:
         iio.imwrite(
             out,
@@ -175,6 +180,18 @@ def record_video(
         )
     )
     return result
+
+
+def write_gif(out: Path, frames: list[np.ndarray], fps: float, colors: int) -> None:
+    """A looping GIF of RGB frames with one palette of ``colors`` colours for all of them (the middle
+    frame's median cut, no dithering): the floor's checks do not flicker from frame to frame, and the file
+    is about half of pillow's per-frame palettes with dithering."""
+    from PIL import Image
+
+    images = [Image.fromarray(f) for f in frames]
+    palette = images[len(images) // 2].quantize(colors=colors, method=Image.Quantize.MEDIANCUT)
+    q = [im.quantize(palette=palette, dither=Image.Dither.NONE) for im in images]
+    q[0].save(out, save_all=True, append_images=q[1:], duration=1000.0 / fps, loop=0, optimize=True)
 
 
 class Film(EpisodeHooks):

@@ -136,6 +136,9 @@ class TrainConfig:
     policy: Literal["MlpPolicy"] = "MlpPolicy"
     policy_kwargs: PolicyKwargs = field(default_factory=PolicyKwargs)
     zero_init_actor: bool = False  # zero the actor's last layer, so the initial mean action is 0
+    # A saved model folder (model.zip + vecnormalize.pkl) whose policy weights and observation
+    # statistics start this run: a fine-tune on new ranges (the optimizer and the step count start anew).
+    init_from: str | None = _field(None, check="init_from", omit=True)
     hyperparameters: Hyperparameters = field(default_factory=Hyperparameters)
     normalize: Normalize = field(default_factory=Normalize)
     n_envs: int = _field(2, lo=1)
@@ -324,7 +327,17 @@ def _critic_only(key: str, v: Any) -> list[str]:
     return list(v)
 
 
+def _init_from(key: str, v: Any) -> str:
+    if not isinstance(v, str) or not v:
+        raise _fail(key, "a saved model folder (model.zip + vecnormalize.pkl)", v)
+    missing = [n for n in ("model.zip", "vecnormalize.pkl") if not (Path(v) / n).is_file()]
+    if missing:
+        raise ConfigError(f"config key '{key}': {v!r} is not a saved model folder (no {', '.join(missing)})")
+    return v
+
+
 _SPECIAL = {
+    "init_from": _optional(_init_from),
     "net_arch": _net_arch,
     "critic_only": _critic_only,
     "learning_rate": _learning_rate,
@@ -332,6 +345,7 @@ _SPECIAL = {
 }
 SCHEMA: dict[str, Any] = _schema(TrainConfig)  # {key: check or nested schema}, from the dataclass
 DEFAULTS: dict[str, Any] = TrainConfig().to_dict()
+_OPTIONAL_KEYS = frozenset(f.name for f in fields(TrainConfig) if f.metadata.get("omit"))
 
 
 # --- env kwargs -------------------------------------------------------------------------------------
@@ -399,7 +413,7 @@ def validate(cfg: Mapping[str, Any]) -> dict[str, Any]:
     """Check every key and type of a full config (defaults merged in); return it normalised."""
     out = _validate_section(SCHEMA, dict(cfg), prefix="")
     for k in SCHEMA:
-        if k not in out:
+        if k not in out and k not in _OPTIONAL_KEYS:
             raise ConfigError(f"config key '{k}' is missing")
     out["env_kwargs"] = _check_env_kwargs(out["env_id"], out["env_kwargs"])
     hp, n_envs = out["hyperparameters"], out["n_envs"]
@@ -433,6 +447,11 @@ def validate(cfg: Mapping[str, Any]) -> dict[str, Any]:
     if out["policy_kwargs"].get("critic_only") and out["env_id"] not in COMMAND_ENV_IDS:
         raise ConfigError(
             f"config key 'policy_kwargs.critic_only' needs an env_id of {list(COMMAND_ENV_IDS)}"
+        )
+    if out.get("init_from") is not None and out["zero_init_actor"]:
+        raise ConfigError(
+            "config keys 'init_from' and 'zero_init_actor' exclude each other: the actor starts from the "
+            "saved model's weights; set zero_init_actor: false"
         )
     if out["device"] == "cuda":
         import torch

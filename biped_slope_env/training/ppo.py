@@ -110,6 +110,34 @@ def zero_init_actor(model) -> None:
         model.policy.action_net.bias.zero_()
 
 
+def init_from(model, venv, folder: Path) -> None:
+    """Start a new run from a saved model: its policy weights (actor, critic, log-std) and its
+    VecNormalize statistics; the optimizer, the step count and the RNGs stay the new run's.
+    ConfigError if the saved policy's parameters or observation shape differ from this run's."""
+    import pickle
+
+    from stable_baselines3 import PPO
+
+    key = "config key 'init_from'"
+    saved = PPO.load(folder / "model.zip", device="cpu")
+    try:
+        model.policy.load_state_dict(saved.policy.state_dict())
+    except RuntimeError as e:
+        first = str(e).strip().splitlines()[-1].strip()
+        raise ConfigError(
+            f"{key}: {str(folder)!r} has another policy shape than this config ({first})"
+        ) from None
+    with open(folder / "vecnormalize.pkl", "rb") as f:
+        stats = pickle.load(f)
+    if stats.obs_rms.mean.shape != venv.obs_rms.mean.shape:
+        raise ConfigError(
+            f"{key}: {str(folder)!r} has observations of shape {stats.obs_rms.mean.shape}, "
+            f"this config's env {venv.obs_rms.mean.shape}"
+        )
+    venv.obs_rms = stats.obs_rms.copy()
+    venv.ret_rms = stats.ret_rms.copy()
+
+
 def build_model(cfg: dict[str, Any], run_dir: Path, venv, ckpt=None):
     """PPO and VecNormalize for a run: new ones, or the checkpoint's with its RNG states restored."""
     from stable_baselines3 import PPO
@@ -153,6 +181,8 @@ def build_model(cfg: dict[str, Any], run_dir: Path, venv, ckpt=None):
         )
         if cfg["zero_init_actor"]:
             zero_init_actor(model)
+        if cfg.get("init_from") is not None:
+            init_from(model, venv, Path(cfg["init_from"]))
         return model, venv
     venv = VecNormalize.load(str(ckpt.vecnormalize_path), venv)
     venv.training = True

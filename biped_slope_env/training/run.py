@@ -138,6 +138,8 @@ def _write_meta(run_dir: Path, cfg: dict[str, Any], config: str | None, **figure
         "versions": versions(),
         **figures,
     }
+    if cfg.get("init_from") is not None:  # a fine-tune: the saved model it started from
+        meta["init_from"] = cfg["init_from"]
     atomic_write_json(run_dir / META_FILE, meta)
     return meta
 

@@ -26,11 +26,19 @@ def _write(tmp_path, text: str) -> Path:
 
 
 @pytest.mark.parametrize(
-    "name", ["smoke.yaml", "ppo_scratch.yaml", "ppo_residual.yaml", "ppo_residual_rand.yaml"]
+    "name",
+    [
+        "smoke.yaml",
+        "ppo_scratch.yaml",
+        "ppo_residual.yaml",
+        "ppo_residual_rand.yaml",
+        "ppo_loco.yaml",
+        "ppo_loco_wide.yaml",
+    ],
 )
 def test_shipped_configs_load(name):
     cfg = load_config(CONFIGS / name)
-    assert set(cfg) == set(DEFAULTS)
+    assert set(cfg) - {"init_from"} == set(DEFAULTS)
     assert cfg["n_envs"] >= 1 and cfg["n_timesteps"] >= 1
 
 
@@ -110,6 +118,12 @@ def test_cross_key_checks(tmp_path):
     text = "env_id: BipedSlope-v0\ncurriculum:\n  slope_start_deg: 20\n  slope_max_deg: 10\n"
     with pytest.raises(ConfigError, match="curriculum.slope_start_deg"):
         load_config(_write(tmp_path, text))
+    with pytest.raises(ConfigError, match="'init_from'.*not a saved model folder.*model.zip"):
+        load_config(_write(tmp_path, f"env_id: BipedSlope-v0\ninit_from: {tmp_path}\n"))
+    with pytest.raises(ConfigError, match="'init_from' and 'zero_init_actor'"):
+        load_config(
+            _write(tmp_path, "env_id: BipedSlope-v0\ninit_from: models/residual\nzero_init_actor: true\n")
+        )
 
 
 def test_not_a_mapping_and_missing_file(tmp_path):

@@ -125,6 +125,41 @@ def test_zero_initialised_actor_starts_at_the_base_controller(tmp_path):
         set_rng_state(saved)
 
 
+def test_init_from_starts_a_new_run_from_a_saved_model(smoke_run, tmp_path):
+    """init_from: the new run's policy weights and observation statistics are the saved model's; another
+    network shape is a ConfigError that names the key."""
+    from stable_baselines3 import PPO
+
+    from biped_slope_env.training.config import ConfigError
+    from biped_slope_env.training.ppo import build_model, make_vec_env
+
+    over = ["vec_env=dummy", "n_envs=1", "hyperparameters.batch_size=32", "zero_init_actor=false"]
+    cfg = load_config(SMOKE, [*over, f"init_from={smoke_run}"])
+    saved_rng = rng_state()
+    venv = make_vec_env(cfg)
+    try:
+        model, venv = build_model(cfg, tmp_path, venv)
+        want = PPO.load(smoke_run / "model.zip").policy.state_dict()
+        got = model.policy.state_dict()
+        assert set(got) == set(want)
+        for k in want:
+            assert np.array_equal(got[k].numpy(), want[k].numpy()), k
+        with open(smoke_run / "vecnormalize.pkl", "rb") as f:
+            stats = pickle.load(f)
+        assert np.array_equal(venv.obs_rms.mean, stats.obs_rms.mean)
+        assert venv.obs_rms.count == stats.obs_rms.count and model.num_timesteps == 0
+    finally:
+        venv.close()
+    wide = load_config(SMOKE, [*over, f"init_from={smoke_run}", "policy_kwargs.net_arch=[32]"])
+    venv = make_vec_env(wide)
+    try:
+        with pytest.raises(ConfigError, match="init_from.*another policy shape"):
+            build_model(wide, tmp_path, venv)
+    finally:
+        venv.close()
+        set_rng_state(saved_rng)
+
+
 def test_resume_continues_the_step_count(smoke_run, tmp_path):
     run = tmp_path / "runs" / "r"
     shutil.copytree(smoke_run, run)

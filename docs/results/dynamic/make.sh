@@ -15,3 +15,5 @@ for v in 0.03 0.12 0.2; do ev "track_$v" --policy models/dynamic --slopes -10 0 
 biped-slope hard --policies cop,models/dynamic --out "$D/hard"
 biped-slope evaluate --policy models/dynamic --slopes 0 10 --episodes 1 --seconds 600 --workers 2 --json "$D/heat20.json" --md "$D/heat20.md"
 biped-slope evaluate --policy models/dynamic --slopes 0 10 --episodes 1 --seconds 600 --workers 2 --command-speed 0.15 --json "$D/heat15.json" --md "$D/heat15.md"
+# the README's clip: models/dynamic (left) and cop (right) on +5 deg, the same 8 s
+biped-slope video --policy models/dynamic --versus cop --slope 5 --seconds 8 --fps 10 --width 280 --height 190 --out "$D/dynamic_vs_cop.gif"

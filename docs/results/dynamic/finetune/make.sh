@@ -1,0 +1,16 @@
+#!/usr/bin/env bash
+# The fine-tune of models/dynamic on wider ranges (configs/ppo_loco_wide.yaml; its model in model/),
+# against models/dynamic on the same cells and seeds: run from the checkout's root.
+set -euo pipefail
+D=docs/results/dynamic/finetune
+M=$D/model
+ev() { name=$1; shift; biped-slope evaluate --seconds 20 --workers 2 --json "$D/$name.json" --md "$D/$name.md" "$@"; }
+CELLS=(--slopes -15 -10 -5 0 5 10 15 --cross-slopes 0 --episodes 2)
+CROSS=(--slopes 0 --cross-slopes -10 -5 5 10 --episodes 2)
+for v in 0.3 0.25 0.2; do
+  ev "grid_$v" --policy "$M" "${CELLS[@]}" --command-speed "$v"
+  ev "cross_$v" --policy "$M" "${CROSS[@]}" --command-speed "$v"
+done
+RAND=(--slopes -5 0 5 --episodes 4 --randomization default --command-speed 0.2)
+ev rand_0.2 --policy "$M" "${RAND[@]}"
+ev rand_0.2_dynamic --policy models/dynamic "${RAND[@]}"
