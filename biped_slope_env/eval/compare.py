@@ -20,7 +20,7 @@ from typing import Any
 from biped_slope_env.errors import UsageError
 from biped_slope_env.eval.envelope import tasks_at
 from biped_slope_env.eval.hard import CELLS
-from biped_slope_env.eval.runner import run_tasks
+from biped_slope_env.eval.runner import Task, run_tasks
 
 OUTCOME = ("success", "fell", "end_reason")
 SECTIONS = ("grid", "hard")
@@ -63,10 +63,10 @@ def episodes_of(
         raise UsageError(f"sections must name some of {list(SECTIONS)}, got {list(sections)}")
     meta = reference["meta"]
     specs = meta["policies"]
-    out: list[tuple[str, tuple, dict]] = []
+    out: list[tuple[str, Task, dict]] = []
     if "grid" in sections:
         for r in reference["episodes"]:
-            out.append(("grid", (specs[r["policy"]], r["slope_deg"], r["cross_slope_deg"], r["seed"]), r))
+            out.append(("grid", Task(specs[r["policy"]], r["slope_deg"], r["cross_slope_deg"], r["seed"]), r))
     hard = reference.get("hard")
     if "hard" in sections and hard is not None:
         cells = {c.name: c for c in CELLS}
@@ -77,7 +77,7 @@ def episodes_of(
                 for t in tasks_at(
                     spec, cells[c["name"]].axis, c["value"], hm["episodes_per_cell"], hm["seed"]
                 ):
-                    tasks[(c["name"], label, t[3])] = t
+                    tasks[(c["name"], label, t.seed)] = t
         for r in hard["episodes"]:
             out.append(("hard", tasks[(r["cell"], r["policy"], r["seed"])], r))
     return out

@@ -25,7 +25,7 @@ from typing import Any
 
 from biped_slope_env.errors import UsageError
 from biped_slope_env.eval.metrics import default_success_distance
-from biped_slope_env.eval.runner import run_tasks
+from biped_slope_env.eval.runner import Task, run_tasks
 from biped_slope_env.eval.sections import success_counts
 from biped_slope_env.sim.terrain import FLOOR_AHEAD_M
 
@@ -127,12 +127,12 @@ def episode_setup(axis: str, value: float, seed: int) -> tuple[float, float, dic
     return 0.0, 0.0, {"randomization": rand}, None
 
 
-def tasks_at(policy: str, axis: str, value: float, episodes: int, seed: int) -> list[tuple]:
-    """run_tasks tasks of ``episodes`` seeds at one point of an axis."""
+def tasks_at(policy: str, axis: str, value: float, episodes: int, seed: int) -> list[Task]:
+    """The tasks of ``episodes`` seeds at one point of an axis."""
     out = []
     for i in range(episodes):
         slope, cross, kwargs, options = episode_setup(axis, value, seed + i)
-        out.append((policy, slope, cross, seed + i, kwargs, options))
+        out.append(Task(policy, slope, cross, seed + i, kwargs, options))
     return out
 
 

@@ -35,7 +35,7 @@ from biped_slope_env.errors import UsageError
 from biped_slope_env.eval.checks import check_angles, check_run_args
 from biped_slope_env.eval.metrics import default_success_distance
 from biped_slope_env.eval.report import jsonable
-from biped_slope_env.eval.runner import run_tasks
+from biped_slope_env.eval.runner import Task, run_tasks
 from biped_slope_env.eval.sections import (
     ONE_WORKER,
     Execution,
@@ -109,7 +109,7 @@ def run_table(
         for label, spec in use:
             for s in o["slopes"]:
                 for i in range(o["seeds"]):
-                    tasks.append((spec, s, 0.0, o["seed"] + i, kw))
+                    tasks.append(Task(spec, s, 0.0, o["seed"] + i, kw))
                     keys.append((label, row))
     records = run_tasks(
         tasks,

@@ -15,7 +15,7 @@ import math
 import sys
 from collections import OrderedDict
 from collections.abc import Iterable, Sequence
-from typing import Any
+from typing import Any, NamedTuple
 
 import gymnasium as gym
 import numpy as np
@@ -394,8 +394,22 @@ def _episodes_task(
     return [{"policy": spec, **rec} for rec in records]
 
 
+class Task(NamedTuple):
+    """One episode for :func:`run_tasks`: the policy spec, the slope along the walk and across it [deg]
+    (``slope_deg`` None: the env draws it, e.g. a ramps profile), the reset seed, the env kwargs on top of
+    the policy's env (the world: randomisation, terrain, command; None: the defaults) and the reset
+    options (:func:`run_episode`'s ``reset_options``). A plain tuple in this order is accepted too."""
+
+    policy: str
+    slope_deg: float | None
+    cross_slope_deg: float
+    seed: int
+    env_kwargs: dict[str, Any] | None = None
+    options: dict[str, Any] | None = None
+
+
 def run_tasks(
-    tasks: Sequence[tuple],
+    tasks: Sequence[Task | tuple],
     seconds: float,
     success_distance: float,
     workers: int = 1,
@@ -404,8 +418,7 @@ def run_tasks(
     address: str | None = None,
     batch: int = EPISODE_BATCH,
 ) -> list[dict[str, Any]]:
-    """Run episodes ``(policy spec, slope, cross slope, seed[, env kwargs[, reset options]])`` with a
-    progress bar (the reset options as :func:`run_episode`'s ``reset_options``).
+    """Run the episodes ``tasks`` (:class:`Task`) with a progress bar.
 
     Consecutive tasks of the same policy and env kwargs run ``batch`` at a time side by side
     (:func:`run_episodes`: one batched policy forward per control step, the physics in threads when
@@ -423,12 +436,14 @@ def run_tasks(
         raise UsageError(f"batch must be an integer >= 1, got {batch!r}")
     groups: list[tuple[str, dict[str, Any] | None, list[tuple[float, float, int]]]] = []
     for t in tasks:
-        if len(t) not in (4, 5, 6):
-            raise ValueError(
-                f"a task is (spec, slope, cross slope, seed[, env kwargs[, reset options]]), got {t!r}"
-            )
-        spec, slope, cross, seed = t[:4]
-        kwargs, options = (tuple(t[4:]) + (None, None))[:2]
+        if not isinstance(t, Task):
+            if not isinstance(t, tuple) or len(t) not in (4, 5, 6):
+                raise ValueError(
+                    "a task is a Task (spec, slope, cross slope, seed[, env kwargs[, reset options]]), "
+                    f"got {t!r}"
+                )
+            t = Task(*t)
+        spec, slope, cross, seed, kwargs, options = t
         if not groups or groups[-1][:2] != (spec, kwargs) or len(groups[-1][2]) == batch:
             groups.append((spec, kwargs, []))
         groups[-1][2].append((slope, cross, seed, options))

@@ -68,7 +68,7 @@ from biped_slope_env.eval.checks import check_angles, check_backend, check_run_a
 from biped_slope_env.eval.metrics import DEFINITIONS, default_success_distance
 from biped_slope_env.eval.outputs import output_folder
 from biped_slope_env.eval.report import markdown_table
-from biped_slope_env.eval.runner import run_tasks
+from biped_slope_env.eval.runner import Task, run_tasks
 from biped_slope_env.eval.sections import Execution
 from biped_slope_env.eval.stats import (
     across_seeds,
@@ -540,7 +540,7 @@ def benchmark(
     cells = grid_cells(grid["slopes"], grid["cross_slopes"])
     labels = [label for label, _ in use]
     spec_of = dict(use)
-    tasks = [(spec, s, c, seed + i) for _, spec in use for s, c in cells for i in range(grid["seeds"])]
+    tasks = [Task(spec, s, c, seed + i) for _, spec in use for s, c in cells for i in range(grid["seeds"])]
     where = Execution(workers, backend, address)
     run = where.kwargs()
     walls: dict[str, float] = {}
@@ -554,7 +554,7 @@ def benchmark(
             continue
         t0 = time.monotonic()
         extra = run_tasks(
-            [(f, s, c, seed + i) for f in others for s, c in cells for i in range(grid["seeds"])],
+            [Task(f, s, c, seed + i) for f in others for s, c in cells for i in range(grid["seeds"])],
             grid["seconds"],
             success_distance,
             desc=f"benchmark {label} seeds",

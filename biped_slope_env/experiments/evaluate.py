@@ -57,7 +57,7 @@ from biped_slope_env.eval.checks import (
 )
 from biped_slope_env.eval.metrics import DEFINITIONS, default_success_distance
 from biped_slope_env.eval.report import markdown_table
-from biped_slope_env.eval.runner import run_tasks
+from biped_slope_env.eval.runner import Task, run_tasks
 from biped_slope_env.eval.stats import summarize
 from biped_slope_env.model.motor import DEFAULT_DRIVE, SUPPLY_VOLTAGE, Drive
 from biped_slope_env.policies.registry import NAMED_POLICIES
@@ -159,7 +159,7 @@ def evaluate(
         env_kwargs.update(terrain="ramps", slope_range_deg=[lo, hi])
         slopes = [None]
     tasks = [
-        (policy, s, c, seed + i, env_kwargs or None)
+        Task(policy, s, c, seed + i, env_kwargs or None)
         for s in slopes
         for c in cross_slopes
         for i in range(episodes)

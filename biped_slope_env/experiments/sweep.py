@@ -54,7 +54,7 @@ from biped_slope_env.errors import UsageError
 from biped_slope_env.eval import options as opt
 from biped_slope_env.eval.distributed import parallel_map, ray_address, wants_ray
 from biped_slope_env.eval.metrics import default_success_distance
-from biped_slope_env.eval.runner import run_tasks
+from biped_slope_env.eval.runner import Task, run_tasks
 from biped_slope_env.eval.stats import summarize
 from biped_slope_env.training.checkpoint import atomic_write_bytes, atomic_write_json, latest_checkpoint
 from biped_slope_env.training.config import ConfigError, load_config
@@ -251,7 +251,7 @@ def run_trial(sweep: dict[str, Any], trial: dict[str, Any]) -> dict[str, Any]:
     seconds = float(ev["seconds"])
     dist = ev["success_distance"] if ev["success_distance"] is not None else default_success_distance(seconds)
     tasks = [
-        (str(run_dir), float(s), float(c), int(ev["seed"]) + k)
+        Task(str(run_dir), float(s), float(c), int(ev["seed"]) + k)
         for s in ev["slopes"]
         for c in ev["cross_slopes"]
         for k in range(ev["episodes"])

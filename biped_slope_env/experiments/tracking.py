@@ -22,7 +22,7 @@ from biped_slope_env.errors import UsageError
 from biped_slope_env.eval import options as opt
 from biped_slope_env.eval.checks import check_angles, check_model_path, check_run_args
 from biped_slope_env.eval.outputs import output_folder, write_report
-from biped_slope_env.eval.runner import run_tasks
+from biped_slope_env.eval.runner import Task, run_tasks
 from biped_slope_env.policies.registry import make_policy
 from biped_slope_env.training.provenance import command_line, versions
 
@@ -68,14 +68,13 @@ def tracking(
     if trained is None:
         raise UsageError(f"{policy!r} was not trained at a commanded speed (no command_speed_range)")
     folder = output_folder(out, "tracking")
-    cop = run_tasks(
-        [("cop", 0.0, 0.0, seed + i) for i in range(episodes)], seconds, 0.0, workers=workers, desc="cop, 0°"
-    )
+    flat = [Task("cop", 0.0, 0.0, seed + i) for i in range(episodes)]
+    cop = run_tasks(flat, seconds, 0.0, workers=workers, desc="cop, 0°")
     base = float(np.mean([r["mean_speed_mps"] for r in cop]))
     commands = [("top", float(trained[1]))] + [(f"{m:g}x", m * base) for m in multiples]
     commands = sorted(commands, key=lambda c: c[1])
     tasks = [
-        (policy, s, 0.0, seed + i, {"command_speed_mps": v})
+        Task(policy, s, 0.0, seed + i, {"command_speed_mps": v})
         for _, v in commands
         for s in slopes
         for i in range(episodes)
