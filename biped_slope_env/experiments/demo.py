@@ -14,7 +14,7 @@ import gymnasium as gym
 import numpy as np
 
 from biped_slope_env.errors import UsageError
-from biped_slope_env.eval.runner import Episode, EpisodeHooks, run_episodes
+from biped_slope_env.eval.runner import NO_TIME_LIMIT, Episode, EpisodeHooks, run_episodes
 from biped_slope_env.model import constants as C
 from biped_slope_env.policies.registry import make_policy, resolve
 
@@ -89,9 +89,9 @@ def run_demo(
     spec = resolve(policy)  # UsageError naming the allowed specs
     if spec.kind.saved:
         pi = make_policy(spec)
-        env = pi.make_env(max_episode_steps=None)
+        env = pi.make_env(max_episode_steps=NO_TIME_LIMIT)
     else:
-        env = gym.make("BipedSlope-v0", max_episode_steps=None)
+        env = gym.make("BipedSlope-v0", max_episode_steps=NO_TIME_LIMIT)
         pi = make_policy(spec, env)
     steps = int(round(seconds / env.unwrapped.dt))
     lines = DemoLines(steps)

@@ -44,7 +44,7 @@ import numpy as np
 from biped_slope_env.errors import UsageError
 from biped_slope_env.eval import options as opt
 from biped_slope_env.eval.checks import check_randomization
-from biped_slope_env.eval.runner import Episode, EpisodeHooks, run_episodes
+from biped_slope_env.eval.runner import NO_TIME_LIMIT, Episode, EpisodeHooks, run_episodes
 from biped_slope_env.policies.registry import KINDS, NAMED_POLICIES, NamedPolicy, make_policy
 from biped_slope_env.training.provenance import command_line, versions
 
@@ -72,7 +72,7 @@ def _make(randomization: Any):
     kwargs: dict[str, Any] = {"slope_range_deg": SLOPE_RANGE, "cross_slope_range_deg": CROSS_RANGE}
     if randomization is not None:
         kwargs["randomization"] = randomization
-    return gym.make("BipedSlope-v0", max_episode_steps=10**9, **kwargs)
+    return gym.make("BipedSlope-v0", max_episode_steps=NO_TIME_LIMIT, **kwargs)
 
 
 def _within(a: float, b: float, tol: float) -> bool:
