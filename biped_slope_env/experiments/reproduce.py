@@ -57,6 +57,7 @@ from biped_slope_env.eval import options as opt
 from biped_slope_env.eval.outputs import output_folder
 from biped_slope_env.eval.runner import EpisodeHooks, run_episode
 from biped_slope_env.model import constants as C
+from biped_slope_env.policies.balance import BalancePolicy
 
 T_START = 2.0  # [s] control starts (Section 4.2)
 FIG6_K_P = (10.0, 7.5, 7.0, 6.0, 5.5)
@@ -155,22 +156,6 @@ class Trial:
         return self.t >= t0
 
 
-class BalancePolicy:
-    """A :class:`CoPBalanceController` as a policy of the episode runner (one env): ``predict`` acts on
-    the reference ``P_d`` at the time of the step, ``k dt`` for the ``k``-th step of the episode."""
-
-    def __init__(self, controller: CoPBalanceController, reference: Callable[[float], float], dt: float):
-        self.controller, self.reference, self.dt, self.k = controller, reference, dt, 0
-
-    def predict(self, observation, state=None, episode_start=None, deterministic: bool = True):
-        if episode_start is not None and episode_start[0]:
-            self.controller.reset()
-            self.k = 0
-        action = self.controller.act(observation[0].copy(), self.reference(self.k * self.dt))
-        self.k += 1
-        return action[None], state
-
-
 class TrialHooks(EpisodeHooks):
     """Fig. 5's and Fig. 6's traces of an episode, sampled after each control step: the lateral CoP and
     its reference, the sway (eq. (B.5)), the law's torque, the frontal actuators' saturation; the feet
@@ -216,7 +201,7 @@ def run_trial(
     apart if given): one episode of the runner (:func:`~biped_slope_env.eval.runner.run_episode`)."""
     n = int(round(seconds / env.dt))
     hooks = TrialHooks(env, controller, reference, n, foot_offset)
-    policy = BalancePolicy(controller, reference, env.dt)
+    policy = BalancePolicy(env, controller=controller, reference=reference)
     run_episode(env, policy, slope_deg, cross_slope_deg, seed, n, 0.0, hooks=hooks)
     return Trial(
         label=label,

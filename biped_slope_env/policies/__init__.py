@@ -4,6 +4,7 @@ Every kind by name, with its capabilities, and the one factory of every policy s
 models, saved models): :mod:`biped_slope_env.policies.registry` (:func:`make_policy`).
 """
 
+from biped_slope_env.policies.balance import BalancePolicy
 from biped_slope_env.policies.cop_walking import N_PHASE_FEATURES, CoPWalkingPolicy
 from biped_slope_env.policies.env_info import env_drive, env_dt
 from biped_slope_env.policies.hold import HoldPolicy
@@ -20,6 +21,7 @@ from biped_slope_env.policies.zero import ZeroPolicy
 
 __all__ = [
     "KINDS",
+    "BalancePolicy",
     "NAMED_POLICIES",
     "N_PHASE_FEATURES",
     "CoPWalkingPolicy",

@@ -5,7 +5,8 @@ A policy spec is one of
 - an analytic controller's name (:data:`KINDS`): ``"cop"``, the paper's CoP-feedback walking gait
   (:class:`~biped_slope_env.policies.cop_walking.CoPWalkingPolicy` with ``GAITS["paper"]``);
   ``"cop_fast"``, it with ``GAITS["fast"]``, the fastest hand-tuned GaitConfig; ``"hold"``, the joint hold
-  (:class:`~biped_slope_env.policies.hold.HoldPolicy`); ``"zero"``, zero torque
+  (:class:`~biped_slope_env.policies.hold.HoldPolicy`); ``"balance"``, the paper's double-support CoP
+  tracking (:class:`~biped_slope_env.policies.balance.BalancePolicy`); ``"zero"``, zero torque
   (:class:`~biped_slope_env.policies.zero.ZeroPolicy`); ``"random"``, uniform actions
   (:class:`~biped_slope_env.policies.random.RandomPolicy`);
 - a shipped model's name (:data:`SHIPPED_MODELS`): the folders under ``models/``;
@@ -39,6 +40,7 @@ import numpy as np
 
 from biped_slope_env.control.gait import GAITS
 from biped_slope_env.errors import UsageError
+from biped_slope_env.policies.balance import BalancePolicy
 from biped_slope_env.policies.cop_walking import CoPWalkingPolicy
 from biped_slope_env.policies.hold import HoldPolicy
 from biped_slope_env.policies.random import RandomPolicy
@@ -97,6 +99,13 @@ KINDS: dict[str, PolicyKind] = {
         PolicyKind("cop", CoPWalkingPolicy, "the paper's CoP-feedback walking gait", **_GAIT),
         PolicyKind("cop_fast", _cop_fast, "the walking gait with the fastest hand-tuned GaitConfig", **_GAIT),
         PolicyKind("hold", HoldPolicy, "a PD hold of the standing pose", residual_base=True, needs_env=True),
+        PolicyKind(
+            "balance",
+            BalancePolicy,
+            "the paper's double-support CoP tracking, eqs. (2)-(4) (reference= P_d [m] or P_d(t))",
+            batched=False,
+            needs_env=True,
+        ),
         PolicyKind("zero", _zero, "zero torque: the robot's passive behaviour"),
         PolicyKind("random", _random, "uniform actions in [-1, 1] (seeded: rng= or seed=)"),
         PolicyKind(

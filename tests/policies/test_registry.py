@@ -64,3 +64,19 @@ def test_every_shipped_model_names_its_training_command():
     for name, m in registry.SHIPPED.items():
         assert m.train.startswith("biped-slope train --config configs/") and m.folder in m.train, name
         assert name in registry.DEFAULT_POLICIES.split(",")
+
+
+def test_balance_tracks_its_reference_cop():
+    """The kind "balance" (eqs. (2)-(4)) moves the lateral CoP to P_d in double support (P = -cop_y)."""
+    env = gym.make("BipedSlope-v0")
+    policy = registry.make_policy("balance", env, reference=0.02)
+    obs, _ = env.reset(seed=0, options={"slope_deg": 0.0})
+    cop = []
+    for _ in range(300):
+        obs, _, terminated, truncated, info = env.step(policy.predict(obs)[0])
+        assert not (terminated or truncated)
+        cop.append(-info["cop"][1])
+    env.close()
+    assert abs(np.mean(cop[-50:]) - 0.02) < 0.004 and abs(np.mean(cop[:5]) - 0.02) > 0.01
+    with pytest.raises(ValueError, match="one env"):
+        policy.predict(np.zeros((2, obs.shape[0])))
