@@ -28,7 +28,7 @@ from biped_slope_env.eval.distributed import parallel_map
 from biped_slope_env.eval.metrics import MIN_COT_DISTANCE, EpisodeMeter
 from biped_slope_env.eval.report import jsonable
 from biped_slope_env.model import motor
-from biped_slope_env.policies.registry import NAMED_POLICIES, make_policy, policy_key
+from biped_slope_env.policies.registry import NAMED_POLICIES, make_policy, policy_key, resolve
 from biped_slope_env.sim import fixed_order
 from biped_slope_env.vector.engine import EnvThreads, usable_cores
 
@@ -444,7 +444,8 @@ def run_tasks(
                 )
             t = Task(*t)
         spec, slope, cross, seed, kwargs, options = t
-        if not groups or groups[-1][:2] != (spec, kwargs) or len(groups[-1][2]) == batch:
+        size = batch if resolve(spec).kind.batched else 1  # a policy of one env runs its episodes alone
+        if not groups or groups[-1][:2] != (spec, kwargs) or len(groups[-1][2]) >= size:
             groups.append((spec, kwargs, []))
         groups[-1][2].append((slope, cross, seed, options))
     # The physics of a batch in threads only where the batches run in this process, one at a time.
