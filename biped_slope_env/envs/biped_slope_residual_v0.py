@@ -59,8 +59,9 @@ class BipedSlopeResidualEnv(ResidualComposition, BipedSlopeEnv):
     |------------------|---------|------------------------------------------------------------------|
     | `residual_scale` | 0.12    | gain of the residual on the drive commands, in [0, 2]; the shipped |
     |                  |         | models' (half the peak torque at stall)                          |
-    | `base_policy`    | "cop"   | "cop" (CoPWalkingPolicy), "hold" (HoldPolicy), a policy object   |
-    |                  |         | with predict() and phase_features(), or a callable env -> policy |
+    | `base_policy`    | "cop"   | a registry kind with `residual_base` ("cop", "cop_fast": the gait |
+    |                  |         | with GAITS["fast"], "hold"), a policy object with predict() and  |
+    |                  |         | phase_features(), or a callable env -> policy                    |
     | `**env_kwargs`   |         | every `BipedSlopeEnv` argument                                   |
 
     ## Version History
