@@ -14,3 +14,9 @@ done
 RAND=(--slopes -5 0 5 --episodes 4 --randomization default --command-speed 0.2)
 ev rand_0.2 --policy "$M" "${RAND[@]}"
 ev rand_0.2_dynamic --policy models/dynamic "${RAND[@]}"
+# why models/dynamic falls when randomised: each term alone at its default range, and one motor-strength
+# factor on every drive (motor_strength.py)
+for t in motor_strength push_impulse action_latency obs_delay friction mass_scale; do
+  biped-slope evaluate --policy models/dynamic --slopes 0 2.5 --episodes 4 --seconds 20 --workers 2 --command-speed 0.15 --randomization "$t" --json "$D/term_$t.json" --md "$D/term_$t.md"
+done
+python "$D/motor_strength.py"

@@ -1,0 +1,62 @@
+"""The learned policies at equal env steps, on the benchmark's grid and hard cells: a table from the
+committed benchmark's records (docs/results/benchmark/benchmark.json) and this folder's evaluations of
+models/dynamic's seed-2 run at 1.0 M steps (grid*.json, hard/). Run by make.sh."""
+
+import json
+import math
+import sys
+from pathlib import Path
+
+from biped_slope_env.eval.stats import paired_speed_ratio
+
+HERE = Path(__file__).resolve().parent
+ROOT = HERE.parents[3]
+bench = json.loads((ROOT / "docs/results/benchmark/benchmark.json").read_text())
+grid = [r for f in ("grid.json", "grid_cross.json") for r in json.loads((HERE / f).read_text())["episodes"]]
+hard = json.loads((HERE / "hard" / "hard.json").read_text())["episodes"]
+ONE_M = "dynamic (seed 2, 1.0 M)"
+key = ("slope_deg", "cross_slope_deg", "seed")
+episodes = [r for r in bench["episodes"]] + [{**r, "policy": ONE_M} for r in grid]
+hard_eps = [r for r in bench["hard"]["episodes"]] + [{**r, "policy": ONE_M} for r in hard if r["policy"] != "cop"]
+cop = {tuple(r[k] for k in key): r for r in episodes if r["policy"] == "cop"}
+steps = {label: json.loads((ROOT / spec / "meta.json").read_text())["steps"]
+         for label, spec in bench["meta"]["policies"].items() if spec.startswith("models/")}
+steps[ONE_M] = json.loads((HERE / "dynamic_1M" / "meta.json").read_text())["steps"]
+envs = {"residual": "BipedSlopeResidual-v0 (residual on cop)", "scratch": "BipedSlope-v0 (torques, from scratch)",
+        "fast": "BipedSlopeGait-v0 (gait modulation + residual, the PMTG route)",
+        "dynamic": "BipedSlopeLoco-v0 (joint targets, gait clock)", ONE_M: "BipedSlopeLoco-v0 (joint targets, gait clock)"}
+rows = []
+for label in ("residual", "scratch", ONE_M, "fast", "dynamic"):
+    rs = [r for r in episodes if r["policy"] == label]
+    both = [(r, cop[tuple(r[k] for k in key)]) for r in rs]
+    walked = [(r, c) for r, c in both if not r["fell"] and not c["fell"]]
+    ratio = paired_speed_ratio([r["mean_speed_mps"] for r, _ in walked], [c["mean_speed_mps"] for _, c in walked])
+    cells = sorted({(r["slope_deg"], r["cross_slope_deg"]) for r in rs})
+    per_cell = []
+    for cell in cells:
+        pairs = [(r, c) for r, c in walked if (r["slope_deg"], r["cross_slope_deg"]) == cell]
+        if pairs:
+            per_cell.append(sum(r["mean_speed_mps"] for r, _ in pairs) / sum(c["mean_speed_mps"] for _, c in pairs))
+    geo = math.exp(sum(math.log(x) for x in per_cell) / len(per_cell)) if per_cell else None
+    h = [r for r in hard_eps if r["policy"] == label]
+    rows.append({
+        "policy": label, "env": envs[label], "steps": steps[label], "grid_success": sum(r["success"] for r in rs),
+        "grid_falls": sum(r["fell"] for r in rs), "grid_n": len(rs), "ratio": ratio["ratio"], "ratio_ci": ratio["ci"],
+        "ratio_geomean_cells": geo, "cells_walked": len(per_cell), "hard_success": sum(r["success"] for r in h),
+        "hard_n": len(h),
+    })
+(HERE / "table.json").write_text(json.dumps({"rows": rows, "versions": bench["meta"]["versions"]}, indent=1))
+lines = [
+    "| policy | env (action) | env steps | grid: success / falls (of 63) | speed / cop, paired [95 % CI] | "
+    "geometric mean over cells walked | hard cells (of 160) |",
+    "|---|---|---|---|---|---|---|",
+]
+for r in rows:
+    ci = r["ratio_ci"]
+    lines.append(
+        f"| {r['policy']} | {r['env']} | {r['steps'] / 1e6:.2f} M | {r['grid_success']} / {r['grid_falls']} | "
+        f"{r['ratio']:.2f}x [{ci[0]:.2f}, {ci[1]:.2f}] | {r['ratio_geomean_cells']:.2f}x ({r['cells_walked']} of 9) | "
+        f"{r['hard_success']} |"
+    )
+(HERE / "table.md").write_text("\n".join(lines) + "\n")
+print("\n".join(lines), file=sys.stdout)
