@@ -34,7 +34,7 @@ import psutil
 from biped_slope_env.model import constants as C
 from biped_slope_env.policies.cop_walking import VECTORIZE_FROM
 from biped_slope_env.policies.registry import make_policy
-from biped_slope_env.training.config import load_config
+from biped_slope_env.training.config import TrainConfig, as_kwargs
 from biped_slope_env.training.ppo import activation, build_model, make_vec_env
 from biped_slope_env.vector.engine import BipedSlopeVecEnv, usable_cores
 
@@ -219,15 +219,15 @@ def policy_act(policy: Any) -> Act:
     return act
 
 
-def ppo_act(cfg: dict[str, Any], env: gym.Env) -> Act:
+def ppo_act(cfg: TrainConfig, env: gym.Env) -> Act:
     """The forward pass of an (untrained) SB3 PPO policy of the config's architecture on ``env``."""
     import torch
     from stable_baselines3 import PPO
 
-    torch.set_num_threads(int(cfg.get("torch_threads", 1)))
-    pk = dict(cfg["policy_kwargs"])
+    torch.set_num_threads(cfg.torch_threads)
+    pk = as_kwargs(cfg.policy_kwargs)
     pk["activation_fn"] = activation(pk["activation_fn"])
-    model = PPO(cfg["policy"], env, policy_kwargs=pk, device="cpu", seed=SEED, verbose=0)
+    model = PPO(cfg.policy, env, policy_kwargs=pk, device="cpu", seed=SEED, verbose=0)
     return lambda obs, start: model.predict(obs, deterministic=True)[0]
 
 
@@ -467,16 +467,17 @@ def measure_ppo(
         def _on_step(self) -> bool:
             return True
 
-    cfg = load_config(config, overrides)
-    torch.set_num_threads(int(cfg.get("torch_threads", 1)))
+    cfg = TrainConfig.load(config, overrides)
+    hp = cfg.hyperparameters
+    torch.set_num_threads(cfg.torch_threads)
     if walker2d:
-        venv = DummyVecEnv([functools.partial(gym.make, "Walker2d-v5")] * cfg["n_envs"])
+        venv = DummyVecEnv([functools.partial(gym.make, "Walker2d-v5")] * cfg.n_envs)
     else:
         venv = make_vec_env(cfg)
     try:
         with tempfile.TemporaryDirectory() as run_dir:
             model, venv = build_model(cfg, Path(run_dir), venv)
-            steps = rollouts * cfg["hyperparameters"]["n_steps"] * cfg["n_envs"]
+            steps = rollouts * hp.n_steps * cfg.n_envs
             timer = Timer()
             t0 = time.perf_counter()
             model.learn(total_timesteps=steps, callback=timer, progress_bar=False)
@@ -487,13 +488,13 @@ def measure_ppo(
     return {
         "config": str(config),
         "overrides": list(overrides),
-        "env_id": "Walker2d-v5" if walker2d else cfg["env_id"],
-        "env_kwargs": {} if walker2d else cfg["env_kwargs"],
-        "n_envs": cfg["n_envs"],
-        "vec_env": "DummyVecEnv" if walker2d else cfg["vec_env"],
-        "n_steps": cfg["hyperparameters"]["n_steps"],
-        "n_epochs": cfg["hyperparameters"]["n_epochs"],
-        "batch_size": cfg["hyperparameters"]["batch_size"],
+        "env_id": "Walker2d-v5" if walker2d else cfg.env_id,
+        "env_kwargs": {} if walker2d else cfg.env_kwargs,
+        "n_envs": cfg.n_envs,
+        "vec_env": "DummyVecEnv" if walker2d else cfg.vec_env,
+        "n_steps": hp.n_steps,
+        "n_epochs": hp.n_epochs,
+        "batch_size": hp.batch_size,
         "env_steps": done,
         "wall_s": wall,
         "env_steps_per_s": done / wall,

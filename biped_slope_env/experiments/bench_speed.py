@@ -51,7 +51,7 @@ from biped_slope_env.eval import options as opt
 from biped_slope_env.eval import speed
 from biped_slope_env.eval.speed_report import to_markdown
 from biped_slope_env.policies.registry import make_policy
-from biped_slope_env.training.config import load_config
+from biped_slope_env.training.config import TrainConfig
 from biped_slope_env.training.provenance import command_line, versions
 
 START_METHODS = ("fork", "forkserver", "spawn")
@@ -81,10 +81,10 @@ def _loops(seconds: float, config: str | Path) -> dict[str, Any]:
         return speed.policy_act(make_policy("cop", env))
 
     def residual() -> dict[str, Any]:  # an untrained SB3 policy of the config's architecture in the loop
-        cfg = load_config(config)
-        what = f"{cfg['env_id']} {cfg['env_kwargs']}, SB3 {cfg['policy']} forward pass"
+        cfg = TrainConfig.load(config)
+        what = f"{cfg.env_id} {cfg.env_kwargs}, SB3 {cfg.policy} forward pass"
         act = functools.partial(speed.ppo_act, cfg)
-        return speed.measure_env_loop(what, cfg["env_id"], act, seconds, **cfg["env_kwargs"])
+        return speed.measure_env_loop(what, cfg.env_id, act, seconds, **cfg.env_kwargs)
 
     def hold(env):
         return speed.policy_act(make_policy("hold", env))

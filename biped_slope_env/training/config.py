@@ -171,6 +171,18 @@ class TrainConfig:
         return _resolved(self)
 
 
+def typed(cfg: TrainConfig | Mapping[str, Any]) -> TrainConfig:
+    """A config as :class:`TrainConfig`: itself, or the typed value of a resolved dict (what
+    :func:`load_config` returns: already checked, so it is not checked again)."""
+    return cfg if isinstance(cfg, TrainConfig) else _build(TrainConfig, cfg)
+
+
+def as_kwargs(section: Any) -> dict[str, Any]:
+    """A section's fields as keyword arguments (``PPO(**as_kwargs(cfg.hyperparameters))``), its unset
+    optional fields left out (the library's defaults)."""
+    return _resolved(section)
+
+
 def _resolved(obj: Any) -> dict[str, Any]:
     out = {}
     for f in fields(obj):

@@ -12,7 +12,7 @@ from typing import Any
 
 from biped_slope_env.training.asymmetric import AsymmetricActorCriticPolicy, critic_only_indices
 from biped_slope_env.training.checkpoint import set_rng_state
-from biped_slope_env.training.config import ConfigError
+from biped_slope_env.training.config import ConfigError, TrainConfig, as_kwargs, typed
 from biped_slope_env.vector.engine import ThreadedVecEnv, usable_cores
 from biped_slope_env.wrappers.curriculum import CommandCurriculum, SlopeCurriculum
 
@@ -71,33 +71,28 @@ def build_env(
     return RecordEpisodeStatistics(env)
 
 
-def per_env_curriculum(cfg: dict[str, Any]) -> dict[str, Any] | None:
+def per_env_curriculum(cfg: TrainConfig | dict[str, Any]) -> dict[str, Any] | None:
     """The CommandCurriculum arguments of a config (None unless ``curriculum.mode`` is per_env)."""
-    cur = cfg["curriculum"]
-    if not (cur["enabled"] and cur["mode"] == "per_env"):
+    cur = typed(cfg).curriculum
+    if not (cur.enabled and cur.mode == "per_env"):
         return None
-    return {k: cur[k] for k in PER_ENV_CURRICULUM_KEYS}
+    return {k: getattr(cur, k) for k in PER_ENV_CURRICULUM_KEYS}
 
 
-def make_vec_env(cfg: dict[str, Any], curriculum_ranges=None):
+def make_vec_env(cfg: TrainConfig | dict[str, Any], curriculum_ranges=None):
     """The ``n_envs`` training envs of a config on its ``vec_env`` (threaded, subproc or dummy)."""
     from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv
 
-    fn = functools.partial(
-        build_env,
-        cfg["env_id"],
-        cfg["env_kwargs"],
-        cfg["max_episode_steps"],
-        curriculum_ranges,
-        per_env_curriculum(cfg),
-    )
-    fns = [fn] * cfg["n_envs"]
-    kind = cfg["vec_env"]
-    if kind == "subproc" and cfg["n_envs"] > 1:
+    cfg = typed(cfg)
+    per_env = per_env_curriculum(cfg)
+    steps = cfg.max_episode_steps
+    fn = functools.partial(build_env, cfg.env_id, cfg.env_kwargs, steps, curriculum_ranges, per_env)
+    fns = [fn] * cfg.n_envs
+    if cfg.vec_env == "subproc" and cfg.n_envs > 1:
         return SubprocVecEnv(fns, start_method="forkserver")
-    if kind == "threaded" and cfg["n_envs"] > 1:
+    if cfg.vec_env == "threaded" and cfg.n_envs > 1:
         # One process, the physics of the envs in one thread per core (the same run as subproc).
-        return ThreadedVecEnv(fns, n_threads=min(cfg["n_envs"], usable_cores()))
+        return ThreadedVecEnv(fns, n_threads=min(cfg.n_envs, usable_cores()))
     return DummyVecEnv(fns)
 
 
@@ -138,27 +133,20 @@ def init_from(model, venv, folder: Path) -> None:
     venv.ret_rms = stats.ret_rms.copy()
 
 
-def build_model(cfg: dict[str, Any], run_dir: Path, venv, ckpt=None):
+def build_model(cfg: TrainConfig | dict[str, Any], run_dir: Path, venv, ckpt=None):
     """PPO and VecNormalize for a run: new ones, or the checkpoint's with its RNG states restored."""
     from stable_baselines3 import PPO
     from stable_baselines3.common.vec_env import VecNormalize
 
-    hp = dict(cfg["hyperparameters"])
+    cfg = typed(cfg)
+    hp = as_kwargs(cfg.hyperparameters)
     hp["learning_rate"] = learning_rate(hp["learning_rate"])
     tb = str(Path(run_dir) / "tb")
     if ckpt is None:
-        norm = cfg["normalize"]
-        venv = VecNormalize(
-            venv,
-            norm_obs=norm["norm_obs"],
-            norm_reward=norm["norm_reward"],
-            clip_obs=norm["clip_obs"],
-            clip_reward=norm["clip_reward"],
-            gamma=hp["gamma"],
-        )
-        pk = dict(cfg["policy_kwargs"])
+        venv = VecNormalize(venv, gamma=cfg.hyperparameters.gamma, **as_kwargs(cfg.normalize))
+        pk = as_kwargs(cfg.policy_kwargs)
         pk["activation_fn"] = activation(pk["activation_fn"])
-        policy = cfg["policy"]
+        policy = cfg.policy
         groups = pk.pop("critic_only", [])
         if groups:  # a privileged critic: the actor does not see these observation groups
             try:
@@ -172,25 +160,25 @@ def build_model(cfg: dict[str, Any], run_dir: Path, venv, ckpt=None):
         model = PPO(
             policy,
             venv,
-            seed=cfg["seed"],
-            device=cfg["device"],
+            seed=cfg.seed,
+            device=cfg.device,
             policy_kwargs=pk,
             tensorboard_log=tb,
             verbose=0,
             **hp,
         )
-        if cfg["zero_init_actor"]:
+        if cfg.zero_init_actor:
             zero_init_actor(model)
-        if cfg.get("init_from") is not None:
-            init_from(model, venv, Path(cfg["init_from"]))
+        if cfg.init_from is not None:
+            init_from(model, venv, Path(cfg.init_from))
         return model, venv
     venv = VecNormalize.load(str(ckpt.vecnormalize_path), venv)
     venv.training = True
-    model = PPO.load(ckpt.model_path, env=venv, device=cfg["device"], tensorboard_log=tb)
+    model = PPO.load(ckpt.model_path, env=venv, device=cfg.device, tensorboard_log=tb)
     if model.num_timesteps != ckpt.step:
         raise RuntimeError(f"checkpoint says step {ckpt.step}, its model {model.num_timesteps}")
     # Fresh episodes from here, on seeds that differ from the ones already used. PPO.load reseeded
     # the global RNGs with the run's seed; the checkpoint's states replace that.
-    venv.seed(cfg["seed"] + ckpt.step)
+    venv.seed(cfg.seed + ckpt.step)
     set_rng_state(ckpt.state["rng"])
     return model, venv

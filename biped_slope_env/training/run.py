@@ -46,12 +46,15 @@ from biped_slope_env.training.checkpoint import (
 from biped_slope_env.training.config import (
     DEFAULTS,
     ConfigError,
+    TrainConfig,
     apply_overrides,
+    as_kwargs,
     dump_config,
     load_config,
     merge,
     parse_override,
     read_yaml,
+    typed,
     validate,
 )
 from biped_slope_env.training.ppo import build_model, make_vec_env, per_env_curriculum
@@ -69,10 +72,10 @@ RESUMABLE_KEYS = (
 )
 
 
-def _run_name(cfg: dict[str, Any], config_path: str | Path | None) -> str:
+def _run_name(cfg: TrainConfig, config_path: str | Path | None) -> str:
     experiment = Path(config_path).stem if config_path else "default"
     stamp = _dt.datetime.now().strftime("%Y%m%d-%H%M%S")
-    return f"{cfg['env_id']}_{experiment}_s{cfg['seed']}_{stamp}"
+    return f"{cfg.env_id}_{experiment}_s{cfg.seed}_{stamp}"
 
 
 def _find_run(resume: str | Path, runs_dir: str | Path) -> Path:
@@ -115,7 +118,7 @@ def prepare_run(
     if config is None:
         raise ConfigError("train needs --config FILE (or --resume RUN)")
     cfg = load_config(config, overrides)
-    run_dir = Path(runs_dir) / (run_name or _run_name(cfg, config))
+    run_dir = Path(runs_dir) / (run_name or _run_name(typed(cfg), config))
     if run_dir.exists():
         raise ConfigError(
             f"run folder {str(run_dir)!r} exists already; pick another --run-name or --resume it"
@@ -125,21 +128,21 @@ def prepare_run(
     return cfg, run_dir, None
 
 
-def _write_meta(run_dir: Path, cfg: dict[str, Any], config: str | None, **figures: Any) -> dict[str, Any]:
+def _write_meta(run_dir: Path, cfg: TrainConfig, config: str | None, **figures: Any) -> dict[str, Any]:
     meta = {
         "algo": "PPO",
-        "env_id": cfg["env_id"],
-        "env_kwargs": cfg["env_kwargs"],
-        "max_episode_steps": cfg["max_episode_steps"],
+        "env_id": cfg.env_id,
+        "env_kwargs": cfg.env_kwargs,
+        "max_episode_steps": cfg.max_episode_steps,
         "config": str(config) if config is not None else None,
-        "seed": cfg["seed"],
-        "n_timesteps": cfg["n_timesteps"],
+        "seed": cfg.seed,
+        "n_timesteps": cfg.n_timesteps,
         "machine": _machine(),
         "versions": versions(),
         **figures,
     }
-    if cfg.get("init_from") is not None:  # a fine-tune: the saved model it started from
-        meta["init_from"] = cfg["init_from"]
+    if cfg.init_from is not None:  # a fine-tune: the saved model it started from
+        meta["init_from"] = cfg.init_from
     atomic_write_json(run_dir / META_FILE, meta)
     return meta
 
@@ -163,7 +166,8 @@ def train_ppo(
         command: the command line, recorded in ``command.txt`` and ``meta.json``.
     """
     t0 = time.monotonic()  # wall time counts from here: config checks, env workers, training, saving
-    cfg, run_dir, ckpt = prepare_run(config, list(overrides), resume, runs_dir, run_name)
+    resolved, run_dir, ckpt = prepare_run(config, list(overrides), resume, runs_dir, run_name)
+    cfg = typed(resolved)
     import torch  # after the checks, so a bad config fails fast
 
     start_step = ckpt.step if ckpt is not None else 0
@@ -178,22 +182,21 @@ def train_ppo(
         config_name = old.get("config", config_name)
     _write_meta(run_dir, cfg, config_name, steps=start_step, wall_s=prior_wall, command=command)
 
-    torch.set_num_threads(cfg["torch_threads"])
-    cur_cfg = cfg["curriculum"]
+    torch.set_num_threads(cfg.torch_threads)
     per_env = per_env_curriculum(cfg) is not None
-    schedule = CurriculumSchedule.from_config(cur_cfg) if cur_cfg["enabled"] and not per_env else None
+    use_schedule = cfg.curriculum.enabled and not per_env
+    schedule = CurriculumSchedule.from_config(as_kwargs(cfg.curriculum)) if use_schedule else None
     if schedule is not None and ckpt is not None:
         schedule.load_state(ckpt.state.get("curriculum", {}))
     venv = make_vec_env(cfg, schedule.ranges() if schedule is not None else None)
     try:
         model, venv = build_model(cfg, run_dir, venv, ckpt)
-        hp = cfg["hyperparameters"]
-        rollout = hp["n_steps"] * cfg["n_envs"]
-        interval = math.ceil(cfg["checkpoint_freq"] / rollout) * rollout
-        logger_cb = EpisodeLogger(cfg["success_speed"], curriculum=schedule, per_env_levels=per_env)
+        rollout = cfg.hyperparameters.n_steps * cfg.n_envs
+        interval = math.ceil(cfg.checkpoint_freq / rollout) * rollout
+        logger_cb = EpisodeLogger(cfg.success_speed, curriculum=schedule, per_env_levels=per_env)
         if per_env and ckpt is not None:  # each env back at its level
             for i, k in enumerate(ckpt.state.get("curriculum_levels") or []):
-                if i < cfg["n_envs"]:
+                if i < cfg.n_envs:
                     venv.env_method("set_curriculum_level", k, indices=i)
 
         def extra_state() -> dict[str, Any]:
@@ -205,11 +208,11 @@ def train_ppo(
                 "episodes": prior_episodes + logger_cb.n_episodes,
             }
 
-        ckpt_cb = CheckpointEvery(run_dir, interval, cfg["keep_checkpoints"], start_step, extra_state)
-        remaining = cfg["n_timesteps"] - model.num_timesteps
+        ckpt_cb = CheckpointEvery(run_dir, interval, cfg.keep_checkpoints, start_step, extra_state)
+        remaining = cfg.n_timesteps - model.num_timesteps
         print(
             f"run {run_dir}: {'resuming at' if ckpt else 'starting at'} step {model.num_timesteps} of "
-            f"{cfg['n_timesteps']}, {cfg['n_envs']} envs ({cfg['vec_env']}), "
+            f"{cfg.n_timesteps}, {cfg.n_envs} envs ({cfg.vec_env}), "
             f"checkpoint every {interval} steps",
             flush=True,
         )
@@ -220,7 +223,7 @@ def train_ppo(
                     callback=[logger_cb, ckpt_cb],
                     reset_num_timesteps=ckpt is None,
                     tb_log_name="PPO",
-                    progress_bar=cfg["progress_bar"],
+                    progress_bar=cfg.progress_bar,
                 )
             except KeyboardInterrupt:
                 last = latest_checkpoint(run_dir)
@@ -233,7 +236,7 @@ def train_ppo(
         wall = prior_wall + time.monotonic() - t0
         steps = int(model.num_timesteps)
         if ckpt_cb.last_step != steps:
-            save_checkpoint(run_dir, model, venv, steps, extra=extra_state(), keep=cfg["keep_checkpoints"])
+            save_checkpoint(run_dir, model, venv, steps, extra=extra_state(), keep=cfg.keep_checkpoints)
         final = latest_checkpoint(run_dir)
         shutil.copyfile(final.model_path, run_dir / f".{MODEL_FILE}.tmp")
         os.replace(run_dir / f".{MODEL_FILE}.tmp", run_dir / MODEL_FILE)
