@@ -29,9 +29,8 @@ from gymnasium.envs.registration import load_env_creator
 
 from biped_slope_env.model import motor
 from biped_slope_env.sim.randomization import Randomization
-from biped_slope_env.sim.terrain import DEFAULT_RAMP_LENGTH_M, check_length_range
+from biped_slope_env.sim.terrain import DEFAULT_RAMP_LENGTH_M, MAX_SLOPE_DEG, check_length_range
 
-MAX_SLOPE_DEG = 30.0  # the largest |gradient| the model supports (joint ranges, contact geometry)
 TERRAINS = ("plane", "ramps")
 
 

@@ -37,7 +37,8 @@ FLOOR_BEHIND_M = 3.0  # [m] of the first segment behind the start
 FLOOR_HALF_WIDTH_M = 5.0  # [m] half-width of every segment across the walk (>= 4 m on either side of y = 0)
 BOX_HALF_THICKNESS_M = 0.05  # [m] the boxes' top faces are the floor
 MIN_SEGMENT_M = 0.05  # [m]: shorter is no ramp (a third of the 160 mm foot)
-MAX_SLOPE_DEG = 30.0  # as the plane env's MAX_SLOPE_DEG
+# The largest |gradient| the model supports (joint ranges, contact geometry): every env and job checks it.
+MAX_SLOPE_DEG = 30.0
 DEFAULT_RAMP_LENGTH_M = (0.3, 1.0)
 
 
