@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The learned policies at equal env steps (table.md): models/dynamic's seed-2 run at its 1.0 M-step
-# checkpoint (dynamic_1M/, exported from runs/loco_s2) on the benchmark's grid (the same cells and
+# checkpoint (dynamic_1M/, exported by export.py from runs/loco_s2) on the benchmark's grid (the same cells and
 # seeds) and hard cells, beside the committed benchmark's records of the others. From the checkout's root.
 set -euo pipefail
 D=docs/results/dynamic/equal_steps

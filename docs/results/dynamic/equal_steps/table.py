@@ -51,12 +51,16 @@ lines = [
     "geometric mean over cells walked | hard cells (of 160) |",
     "|---|---|---|---|---|---|---|",
 ]
+def x(v):
+    return "-" if v is None else f"{v:.2f}x"
+
+
 for r in rows:
     ci = r["ratio_ci"]
+    ratio = x(r["ratio"]) + ("" if ci[0] is None else f" [{ci[0]:.2f}, {ci[1]:.2f}]")
     lines.append(
         f"| {r['policy']} | {r['env']} | {r['steps'] / 1e6:.2f} M | {r['grid_success']} / {r['grid_falls']} | "
-        f"{r['ratio']:.2f}x [{ci[0]:.2f}, {ci[1]:.2f}] | {r['ratio_geomean_cells']:.2f}x ({r['cells_walked']} of 9) | "
-        f"{r['hard_success']} |"
+        f"{ratio} | {x(r['ratio_geomean_cells'])} ({r['cells_walked']} of 9) | {r['hard_success']} |"
     )
 (HERE / "table.md").write_text("\n".join(lines) + "\n")
 print("\n".join(lines), file=sys.stdout)
