@@ -73,11 +73,14 @@ class PolicyKind:
     needs_env: bool = False  # reads the env it runs on at construction (control period, drive, spaces)
     saved: bool = False  # a trained model: the spec is a folder, the env comes with it
 
-    def builder(self) -> Callable[..., Policy]:
+    def module(self):
+        """The module that defines the builder (imported on first use for an entry point)."""
         if callable(self.build):
-            return self.build
-        module, _, attr = self.build.partition(":")
-        return getattr(importlib.import_module(module), attr)
+            return importlib.import_module(self.build.__module__)
+        return importlib.import_module(self.build.partition(":")[0])
+
+    def builder(self) -> Callable[..., Policy]:
+        return self.build if callable(self.build) else getattr(self.module(), self.build.partition(":")[2])
 
 
 def _cop_fast(env: gym.Env, **kwargs: Any) -> CoPWalkingPolicy:
@@ -257,8 +260,7 @@ def policy_key(spec: str | os.PathLike[str] | PolicySpec) -> tuple:
     r = resolve(spec)
     if r.path is None:
         return ()
-    module = importlib.import_module(SAVED.build.partition(":")[0])
-    return module.model_key(r.path)
+    return SAVED.module().model_key(r.path)
 
 
 def make_policy(
@@ -307,20 +309,20 @@ def make_policy(
 
 
 def resolve_policies(
-    names_: str | Sequence[str] | None, residual: str | Path, scratch: str | Path
+    names: str | Sequence[str] | None, residual: str | Path, scratch: str | Path
 ) -> tuple[list[tuple[str, str]], dict[str, str]]:
     """[(label, spec)] of the available policies, and {label: why it is left out} of the others.
 
-    ``names_``: a sequence, a comma-separated string, or None for :data:`DEFAULT_POLICIES`; ``residual``,
+    ``names``: a sequence, a comma-separated string, or None for :data:`DEFAULT_POLICIES`; ``residual``,
     ``scratch``: the folders of those two names. A saved model is loaded to check it (a corrupt or
     incompatible one is left out, named) into the process's cache, so that the job's episodes in this
     process do not load it again.
     """
-    names_ = DEFAULT_POLICIES if names_ is None else names_
-    names_ = names_.split(",") if isinstance(names_, str) else list(names_)
+    names = DEFAULT_POLICIES if names is None else names
+    names = names.split(",") if isinstance(names, str) else list(names)
 
     use, skipped = [], {}
-    for name in names_:
+    for name in names:
         name = name.strip()
         if not name:
             continue
@@ -341,11 +343,11 @@ def resolve_policies(
 
 
 def available_policies(
-    job: str, names_: str | Sequence[str] | None, residual: str | Path, scratch: str | Path
+    job: str, names: str | Sequence[str] | None, residual: str | Path, scratch: str | Path
 ) -> tuple[list[tuple[str, str]], dict[str, str]]:
     """:func:`resolve_policies` for a job: says on stderr which policies it leaves out, and why, and
     raises UsageError when none is left."""
-    use, skipped = resolve_policies(names_, residual, scratch)
+    use, skipped = resolve_policies(names, residual, scratch)
     for label, why in skipped.items():
         print(f"{job}: leaving out {label!r}: {why}", file=sys.stderr)
     if not use:
