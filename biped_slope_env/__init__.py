@@ -14,23 +14,32 @@ EPISODE_STEPS = 2000  # 20 s at the default 100 Hz control rate
 # every BipedSlope-v0 keyword argument plus residual_scale and base_policy); BipedSlopeGait-v0 is
 # BipedSlope-v0 driven by a policy that modulates the paper's walking gait (clock rate, step angle, CoP
 # references, clearance) and adds a torque residual; BipedSlopeLoco-v0 is the clock-driven locomotion task
-# (joint targets through a servo, a gait clock, a commanded speed) with no analytic gait underneath.
+# (joint targets through a servo, a gait clock, a commanded speed) with no analytic gait underneath;
+# BipedSlopeLoco-v1 is v0 whose observation has the last action and a history of 3 frames, with commands
+# to 0.25 m/s (the class's "Version History"): its registered kwargs.
 _REGISTRATIONS = (
-    ("BipedSlope-v0", "BipedSlopeEnv", "make_biped_slope_vector_env"),
-    ("BipedSlopeResidual-v0", "BipedSlopeResidualEnv", "make_biped_slope_residual_vector_env"),
-    ("BipedSlopeGait-v0", "BipedSlopeGaitEnv", "make_biped_slope_gait_vector_env"),
-    ("BipedSlopeLoco-v0", "BipedSlopeLocoEnv", "make_biped_slope_loco_vector_env"),
+    ("BipedSlope-v0", "BipedSlopeEnv", "make_biped_slope_vector_env", {}),
+    ("BipedSlopeResidual-v0", "BipedSlopeResidualEnv", "make_biped_slope_residual_vector_env", {}),
+    ("BipedSlopeGait-v0", "BipedSlopeGaitEnv", "make_biped_slope_gait_vector_env", {}),
+    ("BipedSlopeLoco-v0", "BipedSlopeLocoEnv", "make_biped_slope_loco_vector_env", {}),
+    (
+        "BipedSlopeLoco-v1",
+        "BipedSlopeLocoEnv",
+        "make_biped_slope_loco_v1_vector_env",
+        {"previous_action_delay": 1, "history_steps": 3, "command_speed_range": (0.0, 0.25)},
+    ),
 )
 
 
 def _register() -> None:
-    for env_id, env_class, vector_env in _REGISTRATIONS:
+    for env_id, env_class, vector_env, kwargs in _REGISTRATIONS:
         if env_id not in registry:
             register(
                 id=env_id,
                 entry_point=f"biped_slope_env.envs:{env_class}",
                 vector_entry_point=f"biped_slope_env.vector.engine:{vector_env}",
                 max_episode_steps=EPISODE_STEPS,
+                kwargs=kwargs,
             )
 
 

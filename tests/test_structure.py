@@ -85,10 +85,22 @@ def test_no_import_cycle(graph):
     assert cycles == []
 
 
+def job_of(module: str) -> str | None:
+    """The job a module belongs to: ``biped_slope_env.experiments.<job>``, a module or a package whose
+    submodules are the job's own code (``experiments/bench_speed/``)."""
+    parts = module.split(".")
+    return ".".join(parts[:3]) if parts[:2] == ["biped_slope_env", "experiments"] and len(parts) > 2 else None
+
+
 def test_no_job_imports_a_job(graph):
-    jobs = {m for m in graph if m.startswith("biped_slope_env.experiments.")}
-    bad = {m: sorted(set(graph[m]) & jobs) for m in jobs if set(graph[m]) & jobs}
+    jobs = {m for m in graph if job_of(m)}
+    bad = {
+        m: sorted(d for d in set(graph[m]) & jobs if job_of(d) != job_of(m))
+        for m in jobs
+        if any(job_of(d) != job_of(m) for d in set(graph[m]) & jobs)
+    }
     assert bad == {}
+    assert any(job_of(m) != m for m in jobs), "no job package: the rule for a job's own modules is untested"
     below = {m: sorted(set(graph[m]) & jobs) for m in graph if m not in jobs and set(graph[m]) & jobs}
     assert set(below) <= {"biped_slope_env.cli", "biped_slope_env.experiments"}, below
 
@@ -157,8 +169,8 @@ def test_cli_is_derived_from_the_jobs():
 
 
 # The layers, from the bottom up (docs/architecture.md): a module imports its own layer and those below.
-LAYERS = ("errors", "model", "sim", "control", "policies", "envs", "wrappers", "vector", "training", "eval",
-          "experiments", "cli")  # fmt: skip
+LAYERS = ("errors", "validation", "provenance", "model", "sim", "control", "policies", "envs", "wrappers",
+          "vector", "training", "eval", "experiments", "cli")  # fmt: skip
 
 
 def test_imports_go_downwards(graph):

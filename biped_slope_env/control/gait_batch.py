@@ -35,6 +35,7 @@ from biped_slope_env.control.gait import (
 )
 from biped_slope_env.control.law import ARRAY_MATH, cop_lateral
 from biped_slope_env.model.params import RobotParams
+from biped_slope_env.validation import check_int
 
 # The per-row state of WalkingGait (its reset values); hold_delta's None is NaN here.
 _STATE = {
@@ -112,8 +113,7 @@ class WalkingGaitBatch:
         config: GaitConfig | None = None,
         gains: WalkingGains | None = None,
     ):
-        if isinstance(n, bool) or not isinstance(n, int | np.integer) or n < 1:
-            raise ValueError(f"n must be a positive integer, got {n!r}")
+        check_int("n", n, 1)
         self.n = int(n)
         self.dt, self.p, self.cfg, self.gains = gait_arguments(dt, params, config, gains)
         self.const = GaitConstants.of(self.p, self.gains)

@@ -21,9 +21,6 @@ from biped_slope_env.envs.reward import RewardTerm
 from biped_slope_env.envs.world import (
     GaitWorld,
     World,
-    check_flag,
-    check_number,
-    check_pair,
     init_signature,
     pickles_by_keyword,
 )
@@ -37,6 +34,7 @@ from biped_slope_env.policies.residual import (
     check_residual_scale,
     checked_vector,
 )
+from biped_slope_env.validation import check_flag, check_number, check_pair
 
 # The gait parameters the policy modulates, in action order after the 6 torque residuals: how each
 # normalised action m in [-1, 1] maps to the value (the config's value at m = 0).

@@ -29,19 +29,21 @@ from biped_slope_env.envs.reward import RewardTerm
 from biped_slope_env.envs.world import (
     LocoWorld,
     World,
-    check_flag,
-    check_number,
-    check_pair,
     init_signature,
     pickles_by_keyword,
 )
 from biped_slope_env.model import constants as C
 from biped_slope_env.policies.residual import checked_vector
+from biped_slope_env.validation import check_flag, check_int, check_number, check_pair
 
 PD_RATES = ("physics", "control")
 RESET_OPTIONS = frozenset({"command_speed_mps"})
 MAX_ACTION_SCALE = 1.0  # [rad]: targets within +-1 rad of the standing pose (the joint ranges are ~0.5-1)
 MAX_CLOCK_HZ = 5.0  # the clock's largest frequency at any command [Hz]
+MAX_HISTORY_STEPS = 10  # the longest observation history [control steps]
+# One history frame: the encoders (angles, rates) of a past observation and the action before it.
+_FRAME = C.OBS_ENCODER_POS.stop - C.OBS_ENCODER_POS.start + C.OBS_ENCODER_VEL.stop - C.OBS_ENCODER_VEL.start
+_FRAME += C.N_ACTUATORS
 _LEFT_LOAD = slice(C.OBS_LOAD_CELLS.start, C.OBS_LOAD_CELLS.start + 4)
 _RIGHT_LOAD = slice(C.OBS_LOAD_CELLS.start + 4, C.OBS_LOAD_CELLS.stop)
 
@@ -80,9 +82,18 @@ class BipedSlopeLocoEnv(BipedSlopeEnv):
     | Part              | Size | Value                                                  | Unit  |
     |-------------------|------|--------------------------------------------------------|-------|
     | `clock`           | 2    | sin, cos of 2 pi phase (phase in [0, 1); module text)  | -     |
-    | `previous_action` | 6    | the last action, clipped (zeros after reset)           | -     |
+    | `previous_action` | 6    | a past action, clipped (zeros after reset; text below) | -     |
     | `command`         | 1    | the speed to track next step, v_target (text below)    | m/s   |
     | `temperature`     | 6    | winding temperatures (only with `observe_temperature`) | deg C |
+    | `history`         | 18 k | k = `history_steps` past frames (text below)           | mixed |
+
+    `previous_action` is a_{t-d}, d = `previous_action_delay`, in the observation o_t that follows
+    action a_{t-1}: d = 1 is the last action. v0's default is d = 2 (the action before the last: its
+    shipped models were trained so); `BipedSlopeLoco-v1` observes the last one (d = 1).
+    `history` holds, for j = 1 ... k, the encoders' angles and rates of o_{t-j} (12 values) and the action
+    a_{t-j-1} that preceded it (6; zeros before the first step, and frame j repeats the reset's
+    observation while t - j < 0), most recent first: with it the actor sees how the drives answered its
+    last commands (a weak drive, a delay), as the field's locomotion policies do with a short history.
 
     `observation_groups()` names each part's index range (for `training.asymmetric`: by default the
     critic alone sees "slope", "randomization" and "temperature").
@@ -155,10 +166,15 @@ class BipedSlopeLocoEnv(BipedSlopeEnv):
     | `observe_slope`            | True       | the slope in the observation (for the critic)            |
     | `observe_randomization`    | True       | the randomisation draw in the observation (critic)       |
     | `observe_temperature`      | True       | the winding temperatures in the observation (critic)     |
+    | `previous_action_delay`    | 2          | `previous_action` is a_{t-d}: 1 the last action, or 2    |
+    | `history_steps`            | 0          | past frames in the observation, 0 ... 10                 |
     | `world`                    | None       | a `LocoWorld`: the world and every reward weight         |
     | `**env_kwargs`             |            | every `BipedSlopeEnv` argument and `LocoWorld` field     |
 
     ## Version History
+    * v1: the observation's `previous_action` is the last action (`previous_action_delay=1`) and the
+      observation ends with a history of 3 frames (`history_steps=3`); commands range over 0-0.25 m/s
+      (`command_speed_range=(0, 0.25)`); everything else as v0.
     * v0: initial version.
     """
 
@@ -202,6 +218,8 @@ class BipedSlopeLocoEnv(BipedSlopeEnv):
         observe_slope: bool = True,
         observe_randomization: bool = True,
         observe_temperature: bool = True,
+        previous_action_delay: int = 2,
+        history_steps: int = 0,
         **env_kwargs: Any,
     ):
         self.action_scale = check_number("action_scale", action_scale, 0.0, MAX_ACTION_SCALE, open_low=True)
@@ -224,6 +242,8 @@ class BipedSlopeLocoEnv(BipedSlopeEnv):
         tracking_tau_s = check_number("tracking_tau_s", tracking_tau_s, 0.0, 60.0, open_low=True)
         self.command_ramp_s = check_number("command_ramp_s", command_ramp_s, 0.0, 60.0)
         self._observe_temp = check_flag("observe_temperature", observe_temperature)
+        self.previous_action_delay = check_int("previous_action_delay", previous_action_delay, 1, 2)
+        self.history_steps = check_int("history_steps", history_steps, 0, MAX_HISTORY_STEPS)
         fields = LocoWorld.field_names()
         world = LocoWorld.of(world, **{k: env_kwargs.pop(k) for k in list(env_kwargs) if k in fields})
         super().__init__(
@@ -235,7 +255,16 @@ class BipedSlopeLocoEnv(BipedSlopeEnv):
         self._housing_range = world.housing_temp_range_c
         self._physics_pd = pd_rate == "physics"
 
-        self.sensor_observation_space = inner = self.observation_space
+        self.sensor_observation_space = self.observation_space
+        self.observation_space, self._groups = self._task_observation_space(self.observation_space)
+        self.action_space = spaces.Box(-1.0, 1.0, (C.N_ACTUATORS,), np.float32)
+        self._sensor_obs: np.ndarray | None = None
+        self._history: list[np.ndarray] = []
+        self._frame = np.zeros(_FRAME)
+        self._start_episode(self._command_range[0], [0.0] * C.N_ACTUATORS)
+
+    def _task_observation_space(self, inner: spaces.Box) -> tuple[spaces.Box, dict[str, tuple[int, int]]]:
+        """The observation (BipedSlope-v0's ``inner``, then this task's parts) and its groups."""
         n_act = C.N_ACTUATORS
         parts = [
             ("clock", -np.ones(2), np.ones(2)),
@@ -244,21 +273,21 @@ class BipedSlopeLocoEnv(BipedSlopeEnv):
         ]
         if self._observe_temp:
             parts.append(temperature_part())
-        self.observation_space, self._groups = extended_observation(
-            inner, self._observe_slope, self._observe_rand, parts
-        )
-        self.action_space = spaces.Box(-1.0, 1.0, (C.N_ACTUATORS,), np.float32)
+        if self.history_steps:
+            parts.append(self._history_part(inner))
+        return extended_observation(inner, self._observe_slope, self._observe_rand, parts)
 
-        self._sensor_obs: np.ndarray | None = None
-        self._q_stand = [0.0] * C.N_ACTUATORS
-        self._target = [0.0] * C.N_ACTUATORS
+    def _start_episode(self, command: float, q_stand: list[float]) -> None:
+        """The episode's state at its start: the command, the clock, the standing pose's targets."""
+        self._command = command
+        self._steps = 0
+        self._v_target = 0.0
+        self._sigma_track = self._tracking_sigma(command)
+        self._freq = self._clock_freq(command)
+        self._q_stand = q_stand
+        self._target = list(q_stand)
         self._act = [0.0] * C.N_ACTUATORS
         self._prev_act = [0.0] * C.N_ACTUATORS
-        self._command = self._command_range[0]
-        self._v_target = 0.0
-        self._steps = 0
-        self._sigma_track = self._tracking_sigma(self._command)
-        self._freq = self._clock_freq(self._command)
         self._phase = 0.0
         self._speed = 0.0
         self._swing_share = 0.0
@@ -294,34 +323,45 @@ class BipedSlopeLocoEnv(BipedSlopeEnv):
         """The action that holds the standing pose."""
         return np.zeros(C.N_ACTUATORS, dtype=np.float32)
 
+    def _history_part(self, inner: spaces.Box) -> tuple[str, np.ndarray, np.ndarray]:
+        """The "history" part's bounds: ``history_steps`` frames of (encoder angles, rates, action)."""
+        enc = np.r_[C.OBS_ENCODER_POS, C.OBS_ENCODER_VEL]
+        lo = np.concatenate([inner.low[enc], -np.ones(C.N_ACTUATORS)])
+        hi = np.concatenate([inner.high[enc], np.ones(C.N_ACTUATORS)])
+        return "history", np.tile(lo, self.history_steps), np.tile(hi, self.history_steps)
+
     def _observation(self, obs: np.ndarray) -> np.ndarray:
         angle = 2.0 * math.pi * self._phase
-        parts = [obs, [math.sin(angle), math.cos(angle)], self._prev_act, [self._ramped(self._steps + 1)]]
+        seen = self._prev_act if self.previous_action_delay == 2 else self._act
+        parts = [obs, [math.sin(angle), math.cos(angle)], seen, [self._ramped(self._steps + 1)]]
         if self._observe_temp:
             parts.append(observed_temperatures(self._thermal.winding))
+        if self.history_steps:
+            parts.extend(self._history)
         return np.concatenate(parts)
+
+    def _push_history(self, obs: np.ndarray, action_before: list[float], reset: bool = False) -> None:
+        """Makes (``obs``'s encoders, ``action_before``) the current frame; the one it replaces becomes
+        the history's first (at reset: every frame is the new one)."""
+        frame = np.concatenate([obs[C.OBS_ENCODER_POS], obs[C.OBS_ENCODER_VEL], action_before])
+        if reset:
+            self._history = [frame] * self.history_steps
+        elif self.history_steps:
+            self._history = [self._frame, *self._history[:-1]]
+        self._frame = frame
 
     # --- Gymnasium API ----------------------------------------------------------------------------
     def reset(self, *, seed: int | None = None, options: Mapping[str, Any] | None = None):
         options = dict(options or {})
         own = {k: options.pop(k) for k in RESET_OPTIONS if k in options}
         obs, info = super().reset(seed=seed, options=options)
-        self._command = v = reset_command(own, self._command_range, self.np_random)
-        self._steps = 0
-        self._v_target = 0.0
-        self._sigma_track = self._tracking_sigma(v)
-        self._freq = self._clock_freq(v)
+        command = reset_command(own, self._command_range, self.np_random)  # drawn before the temperatures
         start_temperatures(self._thermal, self.np_random, self._housing_range, info)
         # The drives' own axis angles and rates (the servo's, at the physics rate): views of MjData.
         self._axis_q, self._axis_qd = self.data.actuator_length, self.data.actuator_velocity
-        self._q_stand = self._axis_q.tolist()
-        self._target = list(self._q_stand)
-        self._act = [0.0] * C.N_ACTUATORS
-        self._prev_act = [0.0] * C.N_ACTUATORS
-        self._phase = 0.0
-        self._speed = 0.0
-        self._swing_share = 0.0
+        self._start_episode(command, self._axis_q.tolist())
         self._sensor_obs = obs
+        self._push_history(obs, self._act, reset=True)
         info.update(self._clock_info())
         return self._observation(obs), info
 
@@ -371,6 +411,7 @@ class BipedSlopeLocoEnv(BipedSlopeEnv):
         info["swing_load_share"] = self._swing_share
         self._phase = (self._phase + self._freq * self._dt) % 1.0
         self._sensor_obs = obs
+        self._push_history(obs, self._act)
         return self._observation(obs), reward, terminated, truncated, info
 
     def _clock_info(self) -> dict[str, float]:

@@ -17,8 +17,6 @@ from biped_slope_env.envs.world import (
     MAX_SLOPE_DEG,
     TERRAINS,
     World,
-    check_flag,
-    check_positive,
     check_range,
     init_signature,
     pickles_by_keyword,
@@ -38,6 +36,7 @@ from biped_slope_env.sim.randomization import (
     sample,
 )
 from biped_slope_env.sim.terrain import FLOOR_AHEAD_M, RampTerrain, check_profile, sample_profile
+from biped_slope_env.validation import check_flag, check_int, check_number, check_positive
 
 try:  # the ufunc behind np.clip, without np.clip's Python-level argument handling (~3 us a call)
     from numpy._core.umath import clip as _clip
@@ -299,15 +298,9 @@ class BipedSlopeEnv(MujocoEnv, utils.EzPickle):
         self._slope_range_deg = world.slope_range_deg
         self._cross_slope_range_deg = world.cross_slope_range_deg
         self._observe_slope = bool(observe_slope)
-        timestep = check_positive("timestep", timestep, allow_zero=False)
-        if timestep > 0.005:
-            raise ValueError(f"timestep must be <= 0.005 s for stable contacts, got {timestep}")
-        if timestep < 1e-5:  # below this the control rate (render_fps) is no longer a number
-            raise ValueError(f"timestep must be >= 1e-5 s, got {timestep}")
-        if isinstance(frame_skip, bool) or not isinstance(frame_skip, int | np.integer):
-            raise ValueError(f"frame_skip must be a positive integer, got {frame_skip!r}")
-        if frame_skip < 1:
-            raise ValueError(f"frame_skip must be a positive integer, got {frame_skip}")
+        # <= 5 ms for stable contacts; below 1e-5 s the control rate (render_fps) is no longer a number
+        timestep = check_number("timestep", timestep, 1e-5, 0.005)
+        frame_skip = check_int("frame_skip", frame_skip, 1)
         self._max_tilt_deg = check_positive("max_tilt_deg", max_tilt_deg, allow_zero=False)
         self._min_height = check_positive("min_height", min_height)
         self._reset_noise_scale = check_positive("reset_noise_scale", reset_noise_scale)

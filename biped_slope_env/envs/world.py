@@ -22,82 +22,44 @@ from collections.abc import Callable, Iterable
 from dataclasses import dataclass, field
 from typing import Any
 
-import numpy as np
 from gymnasium import spec as gym_spec
 from gymnasium import utils
 from gymnasium.envs.registration import load_env_creator
 
+from biped_slope_env.errors import UsageError
 from biped_slope_env.model import motor
 from biped_slope_env.sim.randomization import Randomization
 from biped_slope_env.sim.terrain import DEFAULT_RAMP_LENGTH_M, MAX_SLOPE_DEG, check_length_range
+from biped_slope_env.validation import (
+    check_choice,
+    check_flag,
+    check_number,
+    check_pair,
+    check_positive,
+)
 
 TERRAINS = ("plane", "ramps")
 
 
-# --- checks: each returns the value as the env stores it, or raises ValueError naming the argument ---
+# --- checks: each returns the value as the env stores it, or raises UsageError (a ValueError) naming
+# the argument; the generic ones are biped_slope_env.validation's -----------------------------------
 def check_range(name: str, value: Any) -> tuple[float, float]:
     """A pair (low, high) of gradients [deg] within +-MAX_SLOPE_DEG."""
     try:
         lo, hi = (float(v) for v in value)
     except (TypeError, ValueError):
-        raise ValueError(f"{name} must be a pair (low, high) of degrees, got {value!r}") from None
+        raise UsageError(f"{name} must be a pair (low, high) of degrees, got {value!r}") from None
     if not (math.isfinite(lo) and math.isfinite(hi)):
-        raise ValueError(f"{name} must be finite, got {value!r}")
+        raise UsageError(f"{name} must be finite, got {value!r}")
     if lo > hi:
-        raise ValueError(f"{name} must have low <= high, got {value!r}")
+        raise UsageError(f"{name} must have low <= high, got {value!r}")
     if max(abs(lo), abs(hi)) > MAX_SLOPE_DEG:
-        raise ValueError(f"{name} must lie within +-{MAX_SLOPE_DEG} degrees, got {value!r}")
+        raise UsageError(f"{name} must lie within +-{MAX_SLOPE_DEG} degrees, got {value!r}")
     return lo, hi
 
 
-def check_positive(name: str, value: Any, allow_zero: bool = True) -> float:
-    """A finite number >= 0 (> 0 without ``allow_zero``)."""
-    try:
-        v = float(value)
-    except (TypeError, ValueError):
-        raise ValueError(f"{name} must be a number, got {value!r}") from None
-    if not math.isfinite(v) or v < 0 or (v == 0 and not allow_zero):
-        raise ValueError(f"{name} must be a finite number {'>=' if allow_zero else '>'} 0, got {v}")
-    return v
-
-
-def check_number(name: str, value: Any, lo: float, hi: float, open_low: bool = False) -> float:
-    """``value`` as a float in [lo, hi] (``(lo, hi]`` with ``open_low``); no bool or string."""
-    what = f"{'(' if open_low else '['}{lo}, {hi}]"
-    if isinstance(value, bool | str | bytes | np.bool_):
-        raise ValueError(f"{name} must be a number in {what}, got {value!r}")
-    try:
-        v = float(value)
-    except (TypeError, ValueError):
-        raise ValueError(f"{name} must be a number in {what}, got {value!r}") from None
-    if math.isnan(v) or v < lo or v > hi or (open_low and v == lo):
-        raise ValueError(f"{name} must be a number in {what}, got {v}")
-    return v
-
-
-def check_pair(name: str, value: Any, lo: float, hi: float) -> tuple[float, float]:
-    """``value`` as a pair (low <= high) within [lo, hi]."""
-    try:
-        a, b = value
-    except (TypeError, ValueError):
-        raise ValueError(f"{name} must be a pair (low, high) within [{lo}, {hi}], got {value!r}") from None
-    a, b = check_number(name, a, lo, hi), check_number(name, b, lo, hi)
-    if a > b:
-        raise ValueError(f"{name} must have low <= high, got {value!r}")
-    return a, b
-
-
-def check_flag(name: str, value: Any) -> bool:
-    """True or False (NumPy's bool too), nothing else."""
-    if not isinstance(value, bool | np.bool_):
-        raise ValueError(f"{name} must be True or False, got {value!r}")
-    return bool(value)
-
-
 def _check_terrain(name: str, value: Any) -> str:
-    if value not in TERRAINS:
-        raise ValueError(f"{name} must be one of {list(TERRAINS)}, got {value!r}")
-    return value
+    return check_choice(name, value, TERRAINS)
 
 
 def _check_share(name: str, value: Any) -> float:
@@ -106,7 +68,7 @@ def _check_share(name: str, value: Any) -> float:
     except (TypeError, ValueError):
         share = math.nan
     if isinstance(value, bool) or not 0.0 <= share <= 1.0:
-        raise ValueError(f"{name} must be a number in [0, 1], got {value!r}")
+        raise UsageError(f"{name} must be a number in [0, 1], got {value!r}")
     return share
 
 
@@ -114,7 +76,7 @@ def _check_ambient(name: str, value: Any) -> float:
     try:
         return motor.ThermalParameters(ambient=float(value)).ambient
     except (TypeError, ValueError) as e:
-        raise ValueError(f"{name} must be a finite temperature below the winding's max: {e}") from None
+        raise UsageError(f"{name} must be a finite temperature below the winding's max: {e}") from None
 
 
 def _check_housing(name: str, value: Any) -> tuple[float, float] | None:
@@ -204,7 +166,7 @@ class World:
             if f.name not in names and getattr(world, f.name) != getattr(type(world)(), f.name)
         ]
         if foreign:
-            raise ValueError(f"{cls.__name__} has no field {foreign[0]!r} (this env has no such world)")
+            raise UsageError(f"{cls.__name__} has no field {foreign[0]!r} (this env has no such world)")
         return cls(**{**{n: getattr(world, n) for n in names if hasattr(world, n)}, **fields})
 
     @classmethod
@@ -350,10 +312,6 @@ __all__ = [
     "LocoWorld",
     "World",
     "added_kwarg_names",
-    "check_flag",
-    "check_number",
-    "check_pair",
-    "check_positive",
     "check_range",
     "env_kwarg_names",
     "init_signature",

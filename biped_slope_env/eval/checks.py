@@ -10,8 +10,9 @@ from biped_slope_env.envs.biped_slope_v0 import MAX_SLOPE_DEG
 from biped_slope_env.errors import UsageError
 from biped_slope_env.eval.distributed import resolve_backend
 from biped_slope_env.eval.report import jsonable
-from biped_slope_env.policies.registry import NAMED_POLICIES, make_policy
+from biped_slope_env.policies.registry import NAMED_POLICIES, check_saved
 from biped_slope_env.sim.randomization import DEFAULT_RANGES, Randomization
+from biped_slope_env.validation import check_int
 
 
 def check_randomization(value: Any) -> Any:
@@ -58,19 +59,12 @@ def check_angles(name: str, values: Sequence[float]) -> list[float]:
 
 
 def check_model_path(path: str) -> None:
-    """UsageError unless ``path`` is a saved model (a shipped model's name, or a folder) whose files load
-    (a corrupt zip names itself) and fit its env; the model stays loaded for the job (``make_policy``)."""
+    """UsageError unless ``path`` is a saved model (a shipped model's name, or a folder) whose files read
+    (a corrupt zip names itself) and whose spaces are its env's; the weights are not loaded here (the
+    job's episodes load them, once per process: ``policies.registry.check_saved``)."""
     if path in NAMED_POLICIES:
         raise UsageError(f"{path!r} is an analytic controller, not the path of a trained model")
-    saved = make_policy(path)
-    try:
-        env = saved.make_env()
-    except ValueError as e:
-        raise UsageError(str(e)) from None
-    try:
-        make_policy(path, env)  # UsageError if the model's spaces are not its env's
-    finally:
-        env.close()
+    check_saved(path)
 
 
 def check_run_args(
@@ -78,8 +72,7 @@ def check_run_args(
 ) -> None:
     """Validate the common episode arguments (ValueError naming the bad one, ``episodes`` as
     ``episodes_name``: "seeds" where the episodes of a cell are its seeds)."""
-    if isinstance(episodes, bool) or not isinstance(episodes, int) or episodes < 1:
-        raise UsageError(f"{episodes_name} must be an integer >= 1, got {episodes!r}")
+    check_int(episodes_name, episodes, 1)
     if (
         isinstance(seconds, bool)
         or not isinstance(seconds, int | float)
@@ -89,8 +82,7 @@ def check_run_args(
         raise UsageError(f"seconds must be a finite number > 0, got {seconds!r}")
     if not isinstance(seed, int) or seed < 0:
         raise UsageError(f"seed must be an integer >= 0, got {seed!r}")
-    if isinstance(workers, bool) or not isinstance(workers, int) or workers < 1:
-        raise UsageError(f"workers must be an integer >= 1, got {workers!r}")
+    check_int("workers", workers, 1)
 
 
 def check_backend(backend: str, workers: int, address: str | None) -> str:

@@ -28,6 +28,7 @@ from biped_slope_env.eval.metrics import default_success_distance
 from biped_slope_env.eval.runner import Task, run_tasks
 from biped_slope_env.eval.sections import success_counts
 from biped_slope_env.sim.terrain import FLOOR_AHEAD_M
+from biped_slope_env.validation import check_int
 
 KINK_AT_M = 0.1  # [m] from the start to the kink: the toes (75 mm ahead of the ankles) stay before it,
 # and half the success distance of a 20 s episode (0.2 m) lies past it
@@ -201,8 +202,7 @@ def run_envelope(
         raise UsageError(f"axes must name some of {list(AXES)}, got {list(axes or [])}")
     if episodes < 10:
         raise UsageError(f"episodes must be >= 10 per point for the 50 % point, got {episodes}")
-    if isinstance(halvings, bool) or not isinstance(halvings, int) or halvings < 0:
-        raise UsageError(f"halvings must be an integer >= 0, got {halvings!r}")
+    check_int("halvings", halvings, 0)
     success_distance = default_success_distance(seconds)
     run = {"workers": workers, "backend": backend, "address": address}
     points: dict[str, list[dict[str, Any]]] = {n: [] for n in names}

@@ -54,8 +54,8 @@ from biped_slope_env.eval.checks import check_angles
 from biped_slope_env.eval.distributed import parallel_map
 from biped_slope_env.eval.runner import Episode, EpisodeHooks, cached_policy, run_episode
 from biped_slope_env.eval.sections import ONE_WORKER, Execution, options_over
-from biped_slope_env.policies.registry import resolve
-from biped_slope_env.training.saved_policy import resolve_model_files
+from biped_slope_env.policies.registry import resolve, trained_env
+from biped_slope_env.validation import check_int
 
 WARMUP_S = 2.0
 STANCE = "left"  # the stance foot at the push (in double support: the foot the CoP moves to)
@@ -158,9 +158,8 @@ def phase_source(spec: str) -> str:
     r = resolve(spec)
     if not r.kind.saved:
         return "policy" if r.kind.gait_phase else "cop_clock"
-    _, _, meta = resolve_model_files(r.path)
-    kwargs = meta.get("env_kwargs") or {}
-    if meta["env_id"] == "BipedSlopeResidual-v0" and kwargs.get("base_policy", "cop") == "cop":
+    env_id, kwargs = trained_env(r)
+    if env_id == "BipedSlopeResidual-v0" and kwargs.get("base_policy", "cop") == "cop":
         return "env"
     return "cop_clock"
 
@@ -369,15 +368,13 @@ def check_options(opts: dict[str, Any]) -> dict[str, Any]:
             raise UsageError(f"push {key} must be a non-empty list of {list(allowed)}, got {vals}")
         o[key] = vals
     it = o["iterations"]
-    if isinstance(it, bool) or not isinstance(it, int) or not 1 <= it <= 20:
-        raise UsageError(f"push iterations must be an integer in [1, 20], got {it!r}")
+    check_int("push iterations", it, 1, 20)
     for key, hi in (("max_impulse", 5.0), ("window_s", 60.0)):
         v = o[key]
         if isinstance(v, bool) or not isinstance(v, int | float) or not (0 < v <= hi):
             raise UsageError(f"push {key} must be a number in (0, {hi:g}], got {v!r}")
         o[key] = float(v)
-    if isinstance(o["seed"], bool) or not isinstance(o["seed"], int) or o["seed"] < 0:
-        raise UsageError(f"push seed must be an integer >= 0, got {o['seed']!r}")
+    check_int("push seed", o["seed"], 0)
     return o
 
 

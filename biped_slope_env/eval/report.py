@@ -1,5 +1,5 @@
 """What a job writes beside its numbers: JSON-safe values and markdown tables (the command line and the
-versions are :mod:`biped_slope_env.training.provenance`'s)."""
+versions are :mod:`biped_slope_env.provenance`'s)."""
 
 from __future__ import annotations
 

@@ -30,6 +30,7 @@ from biped_slope_env.eval.report import jsonable
 from biped_slope_env.model import motor
 from biped_slope_env.policies.registry import NAMED_POLICIES, make_policy, policy_key, resolve
 from biped_slope_env.sim import fixed_order
+from biped_slope_env.validation import check_int
 from biped_slope_env.vector.engine import EnvThreads, usable_cores
 
 
@@ -430,10 +431,8 @@ def run_tasks(
     """
     from tqdm.auto import tqdm
 
-    if isinstance(workers, bool) or not isinstance(workers, int) or workers < 1:
-        raise UsageError(f"workers must be >= 1, got {workers}")
-    if isinstance(batch, bool) or not isinstance(batch, int) or batch < 1:
-        raise UsageError(f"batch must be an integer >= 1, got {batch!r}")
+    check_int("workers", workers, 1)
+    check_int("batch", batch, 1)
     groups: list[tuple[str, dict[str, Any] | None, list[tuple[float, float, int]]]] = []
     for t in tasks:
         if not isinstance(t, Task):

@@ -17,7 +17,7 @@ import tyro
 from biped_slope_env.eval.outputs import output_folder
 from biped_slope_env.eval.sections import Execution
 from biped_slope_env.policies.registry import DEFAULT_POLICIES, available_policies
-from biped_slope_env.training.provenance import command_line, versions
+from biped_slope_env.provenance import command_line, versions
 
 
 @dataclass(frozen=True)

@@ -85,7 +85,7 @@ from biped_slope_env.policies.registry import (  # noqa: F401  (KNOWN, resolve_p
     available_policies,
     resolve_policies,
 )
-from biped_slope_env.training.provenance import command_line, cpu, versions
+from biped_slope_env.provenance import command_line, cpu, versions
 
 
 @dataclass(frozen=True)

@@ -24,7 +24,7 @@ from biped_slope_env.eval import options as opt
 from biped_slope_env.eval.checks import check_backend
 from biped_slope_env.eval.compare import SECTIONS, markdown, run_comparison
 from biped_slope_env.eval.outputs import output_folder, write_report
-from biped_slope_env.training.provenance import command_line, cpu, versions
+from biped_slope_env.provenance import command_line, cpu, versions
 
 
 def compare(

@@ -28,8 +28,8 @@ from biped_slope_env.eval.runner import NO_TIME_LIMIT, Episode, EpisodeHooks, ru
 from biped_slope_env.model import constants as C
 from biped_slope_env.model import motor
 from biped_slope_env.policies.registry import make_policy
+from biped_slope_env.provenance import command_line, versions
 from biped_slope_env.sim import drive as drive_sim
-from biped_slope_env.training.provenance import command_line, versions
 
 SLOPES = (-5.0, 0.0, 5.0)
 

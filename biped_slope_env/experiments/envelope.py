@@ -20,7 +20,7 @@ from biped_slope_env.eval.checks import check_backend, check_run_args
 from biped_slope_env.eval.envelope import markdown, run_envelope
 from biped_slope_env.eval.metrics import default_success_distance
 from biped_slope_env.eval.outputs import output_folder
-from biped_slope_env.training.provenance import command_line, versions
+from biped_slope_env.provenance import command_line, versions
 
 
 def envelope(

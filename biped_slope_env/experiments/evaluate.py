@@ -61,9 +61,51 @@ from biped_slope_env.eval.runner import Task, run_tasks
 from biped_slope_env.eval.stats import summarize
 from biped_slope_env.model.motor import DEFAULT_DRIVE, SUPPLY_VOLTAGE, Drive
 from biped_slope_env.policies.registry import NAMED_POLICIES
-from biped_slope_env.training.provenance import command_line, versions
+from biped_slope_env.provenance import command_line, versions
 
 __all__ = ["evaluate"]
+
+
+def _success_distance(value: float | None, seconds: float) -> float:
+    """The distance [m] a successful episode covers: ``value``, or 0.6 m per 60 s of ``seconds``."""
+    if value is None:
+        return default_success_distance(seconds)
+    if not math.isfinite(value):
+        raise UsageError(f"success_distance must be finite, got {value}")
+    return value
+
+
+def _world_kwargs(
+    policy: str,
+    randomization: Any,
+    drive: str,
+    supply_voltage: float,
+    command_speed: float | None,
+    ramps: tuple[float, float] | None,
+) -> dict[str, Any]:
+    """The env kwargs of every task: the randomisation, a drive other than the default, the commanded
+    speed, the ramps; UsageError for a bad one."""
+    env_kwargs = {"randomization": randomization} if randomization is not None else {}
+    try:
+        Drive(drive, supply_voltage)
+    except ValueError as e:
+        raise UsageError(str(e)) from None
+    if (drive, float(supply_voltage)) != (DEFAULT_DRIVE, SUPPLY_VOLTAGE):
+        env_kwargs.update(drive=drive, supply_voltage=float(supply_voltage))
+    if command_speed is not None:
+        if policy in NAMED_POLICIES:
+            raise UsageError(f"command_speed is for models trained at a commanded speed, not {policy!r}")
+        if not (isinstance(command_speed, int | float) and 0.0 <= command_speed <= MAX_COMMAND_MPS):
+            raise UsageError(
+                f"command_speed must be a speed in [0, {MAX_COMMAND_MPS}] m/s, got {command_speed!r}"
+            )
+        env_kwargs["command_speed_mps"] = float(command_speed)
+    if ramps is not None:
+        lo, hi = check_angles("ramps", ramps) if len(ramps) == 2 else (None, None)
+        if lo is None or lo > hi:
+            raise UsageError(f"ramps must be two angles LOW <= HIGH [deg], got {list(ramps)}")
+        env_kwargs.update(terrain="ramps", slope_range_deg=[lo, hi])
+    return env_kwargs
 
 
 def evaluate(
@@ -130,39 +172,16 @@ def evaluate(
     cross_slopes = check_angles("cross_slopes", cross_slopes)
     check_run_args(episodes, seconds, seed, workers)
     kind = check_backend(backend, workers, address)
-    if success_distance is None:
-        success_distance = default_success_distance(seconds)
-    elif not math.isfinite(success_distance):
-        raise UsageError(f"success_distance must be finite, got {success_distance}")
+    success_distance = _success_distance(success_distance, seconds)
     if policy not in NAMED_POLICIES:
         check_model_path(policy)
     randomization = check_randomization(randomization)
-    env_kwargs = {"randomization": randomization} if randomization is not None else {}
-    try:
-        Drive(drive, supply_voltage)
-    except ValueError as e:
-        raise UsageError(str(e)) from None
-    if (drive, float(supply_voltage)) != (DEFAULT_DRIVE, SUPPLY_VOLTAGE):
-        env_kwargs.update(drive=drive, supply_voltage=float(supply_voltage))
-    if command_speed is not None:
-        if policy in NAMED_POLICIES:
-            raise UsageError(f"command_speed is for models trained at a commanded speed, not {policy!r}")
-        if not (isinstance(command_speed, int | float) and 0.0 <= command_speed <= MAX_COMMAND_MPS):
-            raise UsageError(
-                f"command_speed must be a speed in [0, {MAX_COMMAND_MPS}] m/s, got {command_speed!r}"
-            )
-        env_kwargs["command_speed_mps"] = float(command_speed)
+    env_kwargs = _world_kwargs(policy, randomization, drive, supply_voltage, command_speed, ramps)
     if ramps is not None:
-        lo, hi = check_angles("ramps", ramps) if len(ramps) == 2 else (None, None)
-        if lo is None or lo > hi:
-            raise UsageError(f"ramps must be two angles LOW <= HIGH [deg], got {list(ramps)}")
-        env_kwargs.update(terrain="ramps", slope_range_deg=[lo, hi])
         slopes = [None]
+    world = env_kwargs or None
     tasks = [
-        Task(policy, s, c, seed + i, env_kwargs or None)
-        for s in slopes
-        for c in cross_slopes
-        for i in range(episodes)
+        Task(policy, s, c, seed + i, world) for s in slopes for c in cross_slopes for i in range(episodes)
     ]
     records = run_tasks(
         tasks,

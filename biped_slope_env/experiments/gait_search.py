@@ -33,14 +33,14 @@ import numpy as np
 import tyro
 
 from biped_slope_env.control.gait import GaitConfig
-from biped_slope_env.errors import UsageError
 from biped_slope_env.eval import options as opt
 from biped_slope_env.eval.distributed import parallel_map
 from biped_slope_env.eval.outputs import output_folder
 from biped_slope_env.eval.runner import EPISODE_BATCH, NO_TIME_LIMIT, run_episodes
 from biped_slope_env.model import motor
 from biped_slope_env.policies.registry import make_policy
-from biped_slope_env.training.provenance import command_line, versions
+from biped_slope_env.provenance import command_line, versions
+from biped_slope_env.validation import check_int
 
 # The benchmark's quick grid (experiments/benchmark.py): slopes along at cross 0, then cross slopes.
 GRID = [(s, 0.0) for s in (-15.0, -10.0, -5.0, 0.0, 5.0, 10.0, 15.0)] + [(0.0, -10.0), (0.0, 10.0)]
@@ -108,6 +108,51 @@ def speed_ratio(recs: list[dict[str, Any]], base: list[dict[str, Any]]) -> tuple
     return float(math.exp(np.mean(np.log(ratios)))), float(min(ratios))
 
 
+def _screened(configs: list[GaitConfig], results: list[list[dict[str, Any]]]) -> list[dict[str, Any]]:
+    """One row per candidate of the screen: its falls and its speed ratios to the first (the paper's)."""
+    rows = []
+    for i, (g, recs) in enumerate(zip(configs, results, strict=True)):
+        geo, worst = speed_ratio(recs, results[0])
+        falls = sum(r["failed"] for r in recs)
+        rows.append(
+            {
+                "index": i,
+                "gait": asdict(g),
+                "falls": falls,
+                "speed_ratio_geomean": geo,
+                "speed_ratio_worst": worst,
+            }
+        )
+    return rows
+
+
+def _final_check(
+    index: int, gait: dict[str, Any], grid: list, paper_grid: list[dict[str, Any]], workers: int
+) -> dict[str, Any]:
+    """A finalist on the full grid (against the paper's gait there) and the thermal walks; "passed" when
+    it never falls and no winding reaches its limit."""
+    thermal = [(s, 0.0, 0) for s in THERMAL_SLOPES]
+    g_recs, t_recs = parallel_map(
+        walk, [(gait, grid, SECONDS), (gait, thermal, THERMAL_SECONDS)], workers=workers, backend="auto"
+    )
+    geo, worst = speed_ratio(g_recs, paper_grid)
+    hottest = max(t["winding_temp_max_c"] for t in t_recs)
+    check = {
+        "index": index,
+        "grid_falls": sum(x["failed"] for x in g_recs),
+        "grid_speed_ratio_geomean": geo,
+        "grid_speed_ratio_worst": worst,
+        "grid_cell_speeds_mps": {f"{s:g}/{c:g}": v for (s, c), v in _cell_speeds(g_recs).items()},
+        "thermal_falls": sum(t["failed"] for t in t_recs),
+        "thermal_speed_mps": [t["mean_speed_mps"] for t in t_recs],
+        "hottest_winding_c": hottest,
+    }
+    check["passed"] = (
+        check["grid_falls"] == 0 and check["thermal_falls"] == 0 and hottest < motor.T_WINDING_MAX
+    )
+    return check
+
+
 def gait_search(
     candidates_n: Annotated[int, tyro.conf.arg(name="candidates")] = 40,
     seeds: int = 2,
@@ -129,57 +174,21 @@ def gait_search(
         argv: the command line, for the record (default: this process's)
     """
     for name, v, lo in (("candidates", candidates_n, 1), ("seeds", seeds, 1), ("finalists", finalists, 1)):
-        if isinstance(v, bool) or not isinstance(v, int) or v < lo:
-            raise UsageError(f"{name} must be an integer >= {lo}, got {v!r}")
-    if isinstance(workers, bool) or not isinstance(workers, int) or workers < 1:
-        raise UsageError(f"workers must be an integer >= 1, got {workers!r}")
+        check_int(name, v, lo)
+    check_int("workers", workers, 1)
     folder = output_folder(out, "gait_search")
     configs = [GaitConfig(), *candidates(candidates_n, seed)]
     screen = [(s, c, SCREEN_SEED + k) for s, c in GRID for k in range(seeds)]
     results = parallel_map(
         walk, [(asdict(g), screen, SECONDS) for g in configs], workers=workers, backend="auto"
     )
-    base = results[0]
-    rows = []
-    for i, (g, recs) in enumerate(zip(configs, results, strict=True)):
-        geo, worst = speed_ratio(recs, base)
-        falls = sum(r["failed"] for r in recs)
-        rows.append(
-            {
-                "index": i,
-                "gait": asdict(g),
-                "falls": falls,
-                "speed_ratio_geomean": geo,
-                "speed_ratio_worst": worst,
-            }
-        )
+    rows = _screened(configs, results)
     ranked = sorted((r for r in rows[1:] if r["falls"] == 0), key=lambda r: -r["speed_ratio_geomean"])
     grid = [(s, c, k) for s, c in GRID for k in range(GRID_SEEDS)]
-    thermal = [(s, 0.0, 0) for s in THERMAL_SLOPES]
     paper_grid = walk(asdict(GaitConfig()), grid, SECONDS)
     checks, winner = [], None
     for r in ranked[:finalists]:
-        g_recs, t_recs = parallel_map(
-            walk,
-            [(r["gait"], grid, SECONDS), (r["gait"], thermal, THERMAL_SECONDS)],
-            workers=workers,
-            backend="auto",
-        )
-        geo, worst = speed_ratio(g_recs, paper_grid)
-        hottest = max(t["winding_temp_max_c"] for t in t_recs)
-        check = {
-            "index": r["index"],
-            "grid_falls": sum(x["failed"] for x in g_recs),
-            "grid_speed_ratio_geomean": geo,
-            "grid_speed_ratio_worst": worst,
-            "grid_cell_speeds_mps": {f"{s:g}/{c:g}": v for (s, c), v in _cell_speeds(g_recs).items()},
-            "thermal_falls": sum(t["failed"] for t in t_recs),
-            "thermal_speed_mps": [t["mean_speed_mps"] for t in t_recs],
-            "hottest_winding_c": hottest,
-        }
-        check["passed"] = (
-            check["grid_falls"] == 0 and check["thermal_falls"] == 0 and hottest < motor.T_WINDING_MAX
-        )
+        check = _final_check(r["index"], r["gait"], grid, paper_grid, workers)
         checks.append(check)
         if check["passed"]:
             winner = {**r, **check}

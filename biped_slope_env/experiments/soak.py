@@ -46,7 +46,8 @@ from biped_slope_env.eval import options as opt
 from biped_slope_env.eval.checks import check_randomization
 from biped_slope_env.eval.runner import NO_TIME_LIMIT, Episode, EpisodeHooks, run_episodes
 from biped_slope_env.policies.registry import KINDS, NAMED_POLICIES, NamedPolicy, make_policy
-from biped_slope_env.training.provenance import command_line, versions
+from biped_slope_env.provenance import command_line, versions
+from biped_slope_env.validation import check_int
 
 MAX_EPISODE_STEPS = 2000
 SLOPE_RANGE = (-10.0, 10.0)
@@ -174,6 +175,34 @@ class SoakHooks(EpisodeHooks):
         self.w0, self.c0 = w1, c1
 
 
+def _run(env, pol, policy: str, randomization: Any, kw: dict, hooks: SoakHooks, errors: list) -> None:
+    """The soak's episodes of ``pol`` on ``env`` until ``hooks`` has counted its steps. An exception is
+    recorded in ``errors`` and the soak goes on with a new env (and a new policy where the kind needs
+    one, built with ``kw``)."""
+    jobs = hooks.jobs()
+    while True:
+        try:
+            run_episodes([env], pol, jobs, MAX_EPISODE_STEPS, 0.0, hooks=hooks, measure=False)
+            break
+        except Exception as e:  # a soak records what breaks and goes on with a new env
+            errors.append(
+                {
+                    "step": hooks.done - int(hooks.between),
+                    "type": type(e).__name__,
+                    "message": str(e)[:500],
+                    "traceback": traceback.format_exc(limit=5)[-2000:],
+                }
+            )
+            if not hooks.between:  # the step that raised counts (an exception in a reset: no step)
+                hooks.count_step()
+            hooks.between = False
+            env.close()
+            env = _make(randomization)
+            if KINDS[policy].needs_env:
+                pol = make_policy(policy, env, **kw)
+    env.close()
+
+
 def soak(
     steps: int = 1_000_000,
     policy: NamedPolicy = "random",
@@ -201,16 +230,13 @@ def soak(
     Raises:
         UsageError: a bad argument (the message names what is allowed).
     """
-    if isinstance(steps, bool) or not isinstance(steps, int) or steps < 1:
-        raise UsageError(f"steps must be an integer >= 1, got {steps!r}")
-    if isinstance(report_every, bool) or not isinstance(report_every, int) or not 1 <= report_every <= steps:
-        raise UsageError(f"report_every must be an integer in [1, steps = {steps}], got {report_every!r}")
+    check_int("steps", steps, 1)
+    check_int("report_every", report_every, 1, steps)
     if policy not in NAMED_POLICIES:  # the soak runs BipedSlope-v0: a saved model brings its own env
         raise UsageError(
             f"policy must be one of {list(NAMED_POLICIES)} (a kind built by name), got {policy!r}"
         )
-    if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
-        raise UsageError(f"seed must be an integer >= 0, got {seed!r}")
+    check_int("seed", seed, 0)
     randomization = check_randomization(randomization)
 
     rng = np.random.default_rng(seed)
@@ -219,30 +245,9 @@ def soak(
     kw = {"rng": rng} if policy == "random" else {}  # random actions from the soak's own generator
     pol = make_policy(policy, env, **kw)
     errors: list[dict[str, Any]] = []
-    hooks = SoakHooks(rng, steps, report_every, errors)
-    jobs = hooks.jobs()
-    while True:
-        try:
-            run_episodes([env], pol, jobs, MAX_EPISODE_STEPS, 0.0, hooks=hooks, measure=False)
-            break
-        except Exception as e:  # a soak records what breaks and goes on with a new env
-            errors.append(
-                {
-                    "step": hooks.done - int(hooks.between),
-                    "type": type(e).__name__,
-                    "message": str(e)[:500],
-                    "traceback": traceback.format_exc(limit=5)[-2000:],
-                }
-            )
-            if not hooks.between:  # the step that raised counts (an exception in a reset: no step)
-                hooks.count_step()
-            hooks.between = False
-            env.close()
-            env = _make(randomization)
-            if KINDS[policy].needs_env:
-                pol = make_policy(policy, env, **kw)
+    hooks = SoakHooks(rng, steps, report_every, errors)  # the clock starts here
+    _run(env, pol, policy, randomization, kw, hooks, errors)
     hooks.close_block()
-    env.close()
     blocks, episodes, falls = hooks.blocks, hooks.episodes, hooks.falls
     first, last = blocks[0], blocks[-1]
     rss_ok = _within(last["rss_mb"], first["rss_mb"], TOLERANCE)

@@ -56,9 +56,9 @@ from biped_slope_env.eval.distributed import parallel_map, ray_address, wants_ra
 from biped_slope_env.eval.metrics import default_success_distance
 from biped_slope_env.eval.runner import Task, run_tasks
 from biped_slope_env.eval.stats import summarize
+from biped_slope_env.provenance import command_line
 from biped_slope_env.training.checkpoint import atomic_write_bytes, atomic_write_json, latest_checkpoint
 from biped_slope_env.training.config import ConfigError, load_config
-from biped_slope_env.training.provenance import command_line
 from biped_slope_env.training.run import train_ppo
 
 SWEEP_KEYS = {

@@ -24,7 +24,7 @@ from biped_slope_env.eval.checks import check_angles, check_model_path, check_ru
 from biped_slope_env.eval.outputs import output_folder, write_report
 from biped_slope_env.eval.runner import Task, run_tasks
 from biped_slope_env.policies.registry import make_policy
-from biped_slope_env.training.provenance import command_line, versions
+from biped_slope_env.provenance import command_line, versions
 
 DEFAULT_SLOPES = (-10.0, -5.0, 0.0, 5.0, 10.0)
 DEFAULT_MULTIPLES = (1.0, 2.0)

@@ -13,7 +13,7 @@ from pathlib import Path
 import tyro
 
 from biped_slope_env.eval import options as opt
-from biped_slope_env.training.provenance import command_line
+from biped_slope_env.provenance import command_line
 from biped_slope_env.training.run import export_model, train_ppo
 
 

@@ -23,6 +23,7 @@ from biped_slope_env.errors import UsageError
 from biped_slope_env.eval import options as opt
 from biped_slope_env.eval.outputs import output_folder
 from biped_slope_env.eval.runner import Episode, EpisodeHooks, build_policy, run_episode
+from biped_slope_env.validation import check_int
 
 # Side view from the robot's right side (the walk goes to the right), nearly level so that the tilted
 # floor shows the gradient; a tracking camera that follows the hip structure's subtree CoM.
@@ -44,6 +45,48 @@ def _make(policy: str, env_kwargs: dict[str, Any] | None = None):
     it was trained on, in the world of ``env_kwargs``: the evaluation's rule, every policy meets the same
     floor); UsageError naming the allowed specs otherwise."""
     return build_policy(policy, env_kwargs)
+
+
+def _video_path(out: str | Path | None, gif: bool) -> tuple[Path, bool]:
+    """(the file, whether it is a GIF): ``out`` (default a fresh run folder's walk.mp4 or .gif), a GIF
+    with ``gif`` or a .gif suffix; UsageError for another suffix than .mp4/.m4v/.mov."""
+    if out is None:
+        out = output_folder(None, "video") / ("walk.gif" if gif else "walk.mp4")
+    out = Path(out)
+    gif = bool(gif) or out.suffix.lower() == ".gif"
+    if gif and out.suffix.lower() != ".gif":
+        out = out.with_suffix(".gif")
+    if not gif and out.suffix.lower() not in (".mp4", ".m4v", ".mov"):
+        raise UsageError(f"out must end in .mp4 (or .gif with --gif), got {str(out)!r}")
+    return out, gif
+
+
+def _check_frame(width: Any, height: Any, colors: Any, gif: bool) -> None:
+    for name, v in (("width", width), ("height", height)):
+        check_int(name, v, 64, 1280)
+    check_int("colors", colors, 2, 256)
+    if not gif and (width % 2 or height % 2):
+        raise UsageError(f"MP4 needs an even width and height, got {width} x {height}")
+
+
+def _write_clip(out: Path, frames: list[np.ndarray], fps: float, gif: bool, colors: int) -> None:
+    """The frames as a GIF (one palette of ``colors``) or an H.264 MP4 at ``fps``."""
+    out.parent.mkdir(parents=True, exist_ok=True)
+    if gif:
+        write_gif(out, frames, fps, colors)
+        return
+    import imageio.v3 as iio
+
+    iio.imwrite(
+        out,
+        np.stack(frames),
+        extension=out.suffix,
+        plugin="FFMPEG",
+        fps=fps,
+        codec="libx264",
+        quality=6,
+        macro_block_size=2,
+    )
 
 
 def record_video(
@@ -96,30 +139,14 @@ def record_video(
     Raises:
         UsageError: a bad argument (the message names what is allowed).
     """
-    if out is None:
-        out = output_folder(None, "video") / ("walk.gif" if gif else "walk.mp4")
+    out, gif = _video_path(out, gif)
     os.environ.setdefault("MUJOCO_GL", "egl")
-    out = Path(out)
-    gif = bool(gif) or out.suffix.lower() == ".gif"
-    if gif and out.suffix.lower() != ".gif":
-        out = out.with_suffix(".gif")
-    if not gif and out.suffix.lower() not in (".mp4", ".m4v", ".mov"):
-        raise UsageError(f"out must end in .mp4 (or .gif with --gif), got {str(out)!r}")
     slope_deg = _check("slope", slope_deg, -30.0, 30.0)
     cross_slope_deg = _check("cross slope", cross_slope_deg, -30.0, 30.0)
     seconds = _check("seconds", seconds, 0.1, 600.0)
     fps = _check("fps", fps, 1.0, 60.0)
     speed = _check("speed", speed, 0.1, 20.0)
-    for name, v in (("width", width), ("height", height)):
-        if isinstance(v, bool) or not isinstance(v, int) or not 64 <= v <= 1280:
-            raise UsageError(f"{name} must be an integer in [64, 1280] pixels, got {v!r}")
-    if isinstance(colors, bool) or not isinstance(colors, int) or not 2 <= colors <= 256:
-        raise UsageError(f"colors must be an integer in [2, 256], got {colors!r}")
-    if not gif and (width % 2 or height % 2):
-        raise UsageError(f"MP4 needs an even width and height, got {width} x {height}")
-
-    import imageio.v3 as iio
-
+    _check_frame(width, height, colors, gif)
     if terrain not in ("plane", "ramps"):
         raise UsageError(f"terrain must be 'plane' or 'ramps', got {terrain!r}")
     if terrain == "ramps":  # a profile drawn from the seed, its gradients within +-|slope|
@@ -138,20 +165,7 @@ def record_video(
     frames = [
         np.concatenate([c["frames"][min(i, len(c["frames"]) - 1)] for c in clips], axis=1) for i in range(n)
     ]
-    out.parent.mkdir(parents=True, exist_ok=True)
-    if gif:
-        write_gif(out, frames, fps, colors)
-    else:
-        iio.imwrite(
-            out,
-            np.stack(frames),
-            extension=out.suffix,
-            plugin="FFMPEG",
-            fps=fps,
-            codec="libx264",
-            quality=6,
-            macro_block_size=2,
-        )
+    _write_clip(out, frames, fps, gif, colors)
     result = {
         "out": str(out),
         "policy": policy,

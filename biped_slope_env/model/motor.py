@@ -87,6 +87,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from biped_slope_env.validation import check_int
+
 # maxon RE25, 20 W, 24 V winding (order no. 118752), catalogue data sheet.
 K_T = 23.5e-3  # torque constant [N m / A]
 R_TERMINAL = 2.32  # terminal resistance [ohm]
@@ -339,8 +341,7 @@ class WindingThermalModel:
     """
 
     def __init__(self, n: int, dt: float, params: ThermalParameters | None = None):
-        if isinstance(n, bool) or not isinstance(n, int) or n < 1:
-            raise ValueError(f"n must be a positive integer, got {n!r}")
+        check_int("n", n, 1)
         if not (math.isfinite(dt) and dt > 0):
             raise ValueError(f"dt must be a finite number > 0 s, got {dt!r}")
         self.params = p = params or ThermalParameters()

@@ -13,6 +13,7 @@ from biped_slope_env.control.gait_batch import GaitRow, WalkingGaitBatch
 from biped_slope_env.model import constants as C
 from biped_slope_env.model.params import RobotParams, robot_params
 from biped_slope_env.policies.env_info import env_drive, env_dt
+from biped_slope_env.validation import check_int
 
 __all__ = ["N_PHASE_FEATURES", "CoPWalkingPolicy"]
 
@@ -61,8 +62,7 @@ class CoPWalkingPolicy:
             raise ValueError(f"gait must be a GaitConfig or None, got {type(gait).__name__}")
         if gains is not None and not isinstance(gains, WalkingGains):
             raise ValueError(f"gains must be a WalkingGains or None, got {type(gains).__name__}")
-        if isinstance(vectorize_from, bool) or not isinstance(vectorize_from, int) or vectorize_from < 2:
-            raise ValueError(f"vectorize_from must be an integer >= 2, got {vectorize_from!r}")
+        check_int("vectorize_from", vectorize_from, 2)
         self.vectorize_from = vectorize_from
         self.dt = env_dt(env)
         self.drive = env_drive(env)

@@ -254,6 +254,30 @@ def saved_model_path(spec: str | os.PathLike[str] | PolicySpec) -> Path | None:
     return None if r.path is None else Path(r.path)
 
 
+def check_saved(spec: str | os.PathLike[str] | PolicySpec) -> None:
+    """UsageError unless ``spec`` resolves to a saved model whose files read and whose spaces are its
+    env's (the saved loader's ``check_saved_model``: the weights are not loaded), or to a kind built by
+    name (nothing to check)."""
+    r = resolve(spec)
+    if r.path is not None:
+        try:
+            SAVED.module().check_saved_model(r.path)
+        except UsageError:
+            raise
+        except ValueError as e:  # not a model folder, run folder or .zip
+            raise UsageError(str(e)) from None
+
+
+def trained_env(spec: str | os.PathLike[str] | PolicySpec) -> tuple[str, dict[str, Any]] | None:
+    """(env id, env kwargs) a saved model was trained on (its ``meta.json``, read by the saved loader's
+    ``resolve_model_files``), None for a kind built by name."""
+    r = resolve(spec)
+    if r.path is None:
+        return None
+    _, _, meta = SAVED.module().resolve_model_files(r.path)
+    return meta["env_id"], dict(meta.get("env_kwargs") or {})
+
+
 def policy_key(spec: str | os.PathLike[str] | PolicySpec) -> tuple:
     """What a policy built from ``spec`` depends on: () for a kind built by name, the model file and
     its modification time for a saved model (the saved loader's ``model_key``)."""
@@ -314,9 +338,9 @@ def resolve_policies(
     """[(label, spec)] of the available policies, and {label: why it is left out} of the others.
 
     ``names``: a sequence, a comma-separated string, or None for :data:`DEFAULT_POLICIES`; ``residual``,
-    ``scratch``: the folders of those two names. A saved model is loaded to check it (a corrupt or
-    incompatible one is left out, named) into the process's cache, so that the job's episodes in this
-    process do not load it again.
+    ``scratch``: the folders of those two names. A saved model is checked without loading its weights
+    (``check_saved_model``: a missing, corrupt or incompatible one is left out, named); the job's
+    episodes load it, once per process.
     """
     names = DEFAULT_POLICIES if names is None else names
     names = names.split(",") if isinstance(names, str) else list(names)
@@ -334,7 +358,7 @@ def resolve_policies(
         if name not in KNOWN and not path.exists():
             raise UsageError(f"unknown policy {name!r}: use {list(KNOWN)} or the folder of a trained model")
         try:
-            SAVED.builder()(path)
+            SAVED.module().check_saved_model(path)
         except (ValueError, OSError) as e:
             skipped[name] = f"no model at {str(path)!r} ({e}){_hint(name)}"
             continue

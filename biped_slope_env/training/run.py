@@ -35,6 +35,7 @@ from typing import Any
 
 import numpy as np
 
+from biped_slope_env.provenance import versions
 from biped_slope_env.training.callbacks import CheckpointEvery, CurriculumSchedule, EpisodeLogger
 from biped_slope_env.training.checkpoint import (
     Checkpoint,
@@ -58,7 +59,6 @@ from biped_slope_env.training.config import (
     validate,
 )
 from biped_slope_env.training.ppo import build_model, make_vec_env, per_env_curriculum
-from biped_slope_env.training.provenance import versions
 from biped_slope_env.training.saved_policy import META_FILE, MODEL_FILE, VECNORMALIZE_FILE
 
 # Keys that may change when a run is resumed (the rest define the run and stay as they were).
@@ -147,6 +147,48 @@ def _write_meta(run_dir: Path, cfg: TrainConfig, config: str | None, **figures: 
     return meta
 
 
+def _record_start(run_dir: Path, config: str | Path | None, ckpt: Any, command: str) -> str | None:
+    """Appends the start (or the resume) to the run's ``command.txt``; returns the config's name (on a
+    resume: the one the run started with)."""
+    with open(run_dir / "command.txt", "a") as f:
+        what = f"resume from step {ckpt.step}" if ckpt is not None else "start"
+        f.write(f"{_dt.datetime.now().isoformat(timespec='seconds')}\t{what}\t{command}\n")
+    config_name = str(config) if config is not None else None
+    if ckpt is not None:
+        old = json.loads((run_dir / META_FILE).read_text()) if (run_dir / META_FILE).is_file() else {}
+        config_name = old.get("config", config_name)
+    return config_name
+
+
+def _learn(model: Any, steps: int, callbacks: list, fresh: bool, progress_bar: bool, run_dir: Path) -> None:
+    """``model.learn`` for ``steps`` more steps; on Ctrl-C says how to resume, then re-raises."""
+    try:
+        model.learn(
+            total_timesteps=steps,
+            callback=callbacks,
+            reset_num_timesteps=fresh,
+            tb_log_name="PPO",
+            progress_bar=progress_bar,
+        )
+    except KeyboardInterrupt:
+        last = latest_checkpoint(run_dir)
+        print(
+            f"\ninterrupted; `biped-slope train --resume {run_dir}` continues from step "
+            f"{last.step if last else 0}",
+            file=sys.stderr,
+        )
+        raise
+
+
+def _publish_final(run_dir: Path) -> None:
+    """The newest checkpoint's model and VecNormalize statistics as the run's final files (each written
+    to a temporary name, then renamed: a reader never sees half a file)."""
+    final = latest_checkpoint(run_dir)
+    for src, name in ((final.model_path, MODEL_FILE), (final.vecnormalize_path, VECNORMALIZE_FILE)):
+        shutil.copyfile(src, run_dir / f".{name}.tmp")
+        os.replace(run_dir / f".{name}.tmp", run_dir / name)
+
+
 def train_ppo(
     config: str | Path | None = None,
     overrides: list[str] | tuple[str, ...] = (),
@@ -173,13 +215,7 @@ def train_ppo(
     start_step = ckpt.step if ckpt is not None else 0
     prior_wall = float(ckpt.state.get("wall_s", 0.0)) if ckpt is not None else 0.0
     prior_episodes = int(ckpt.state.get("episodes", 0)) if ckpt is not None else 0
-    with open(run_dir / "command.txt", "a") as f:
-        what = f"resume from step {start_step}" if ckpt is not None else "start"
-        f.write(f"{_dt.datetime.now().isoformat(timespec='seconds')}\t{what}\t{command}\n")
-    config_name = str(config) if config is not None else None
-    if ckpt is not None:
-        old = json.loads((run_dir / META_FILE).read_text()) if (run_dir / META_FILE).is_file() else {}
-        config_name = old.get("config", config_name)
+    config_name = _record_start(run_dir, config, ckpt, command)
     _write_meta(run_dir, cfg, config_name, steps=start_step, wall_s=prior_wall, command=command)
 
     torch.set_num_threads(cfg.torch_threads)
@@ -217,31 +253,12 @@ def train_ppo(
             flush=True,
         )
         if remaining > 0:
-            try:
-                model.learn(
-                    total_timesteps=remaining,
-                    callback=[logger_cb, ckpt_cb],
-                    reset_num_timesteps=ckpt is None,
-                    tb_log_name="PPO",
-                    progress_bar=cfg.progress_bar,
-                )
-            except KeyboardInterrupt:
-                last = latest_checkpoint(run_dir)
-                print(
-                    f"\ninterrupted; `biped-slope train --resume {run_dir}` continues from step "
-                    f"{last.step if last else 0}",
-                    file=sys.stderr,
-                )
-                raise
+            _learn(model, remaining, [logger_cb, ckpt_cb], ckpt is None, cfg.progress_bar, run_dir)
         wall = prior_wall + time.monotonic() - t0
         steps = int(model.num_timesteps)
         if ckpt_cb.last_step != steps:
             save_checkpoint(run_dir, model, venv, steps, extra=extra_state(), keep=cfg.keep_checkpoints)
-        final = latest_checkpoint(run_dir)
-        shutil.copyfile(final.model_path, run_dir / f".{MODEL_FILE}.tmp")
-        os.replace(run_dir / f".{MODEL_FILE}.tmp", run_dir / MODEL_FILE)
-        shutil.copyfile(final.vecnormalize_path, run_dir / f".{VECNORMALIZE_FILE}.tmp")
-        os.replace(run_dir / f".{VECNORMALIZE_FILE}.tmp", run_dir / VECNORMALIZE_FILE)
+        _publish_final(run_dir)
         meta = _write_meta(
             run_dir,
             cfg,

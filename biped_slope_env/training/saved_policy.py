@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import json
 import pickle
+import zipfile
 from pathlib import Path
 from typing import Any
 
@@ -78,6 +79,47 @@ def model_key(path: str | Path) -> tuple[str, int]:
     [ns]: what a loaded model is cached by (a model written anew is loaded anew)."""
     model, _, _ = resolve_model_files(path)
     return str(model.resolve()), model.stat().st_mtime_ns
+
+
+def check_saved_model(path: str | Path) -> None:
+    """A saved model checked without loading its weights: its files resolve (:func:`resolve_model_files`),
+    ``model.zip`` is a readable SB3 archive (every member's CRC) whose saved observation and action
+    spaces are those of the env its ``meta.json`` names, and the VecNormalize statistics unpickle;
+    ModelFileError (a UsageError) naming the file otherwise. What a job's main process runs on a spec
+    that its workers will load."""
+    from stable_baselines3.common.save_util import json_to_data
+
+    model, vn, meta = resolve_model_files(path)
+    try:
+        with zipfile.ZipFile(model) as z:
+            broken = z.testzip()
+            data = json_to_data(z.read("data").decode())
+        spaces = {what: data[what] for what in ("observation_space", "action_space")}
+    except Exception as e:  # a corrupt or foreign zip raises many kinds; name the file once
+        what = f"{type(e).__name__}: {e}"
+        raise ModelFileError(f"{str(model)!r} is not a readable SB3 model ({what})") from None
+    if broken is not None:
+        raise ModelFileError(f"{str(model)!r} is corrupt: member {broken!r} fails its CRC")
+    try:
+        env = gym.make(meta["env_id"], **dict(meta["env_kwargs"]))
+    except Exception as e:  # an unknown id or a kwarg this version lacks
+        raise ModelFileError(f"{str(model)!r} names an env this version cannot make ({e})") from None
+    try:
+        for what, saved in spaces.items():
+            want, got = getattr(env, what).shape, getattr(saved, "shape", None)
+            if want != got:
+                raise ModelFileError(
+                    f"{str(model)!r} is incompatible with the env: {what} of shape {got}, the env has {want}"
+                )
+    finally:
+        env.close()
+    if vn is not None:
+        try:
+            with open(vn, "rb") as f:
+                pickle.load(f)
+        except Exception as e:  # unpickling a corrupt file can raise almost anything
+            what = f"{type(e).__name__}: {e}"
+            raise ModelFileError(f"{str(vn)!r} is not loadable VecNormalize statistics ({what})") from None
 
 
 class SavedPolicy:

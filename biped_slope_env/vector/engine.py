@@ -47,7 +47,15 @@ from gymnasium.wrappers import OrderEnforcing, PassiveEnvChecker, RecordEpisodeS
 from stable_baselines3.common.vec_env import DummyVecEnv
 from stable_baselines3.common.vec_env.base_vec_env import VecEnvStepReturn
 
-ENV_IDS = ("BipedSlope-v0", "BipedSlopeResidual-v0", "BipedSlopeGait-v0", "BipedSlopeLoco-v0")
+from biped_slope_env.validation import check_int
+
+ENV_IDS = (
+    "BipedSlope-v0",
+    "BipedSlopeResidual-v0",
+    "BipedSlopeGait-v0",
+    "BipedSlopeLoco-v0",
+    "BipedSlopeLoco-v1",
+)
 
 
 def usable_cores() -> int:
@@ -56,14 +64,6 @@ def usable_cores() -> int:
         return len(os.sched_getaffinity(0))
     except AttributeError:  # not Linux
         return os.cpu_count() or 1
-
-
-def _check_int(name: str, value: Any, low: int, high: int | None = None) -> int:
-    if isinstance(value, bool) or not isinstance(value, int | np.integer) or value < low:
-        raise ValueError(f"{name} must be an integer >= {low}, got {value!r}")
-    if high is not None and value > high:
-        raise ValueError(f"{name} must be an integer in [{low}, {high}], got {value!r}")
-    return int(value)
 
 
 def split_blocks(n_envs: int, n_blocks: int) -> list[range]:
@@ -85,10 +85,10 @@ class EnvThreads:
     """
 
     def __init__(self, n_envs: int, n_threads: int | None = None):
-        n_envs = _check_int("num_envs", n_envs, 1)
+        n_envs = check_int("num_envs", n_envs, 1)
         if n_threads is None:
             n_threads = min(n_envs, usable_cores())
-        self.n_threads = _check_int("n_threads", n_threads, 1, n_envs)
+        self.n_threads = check_int("n_threads", n_threads, 1, n_envs)
         self.blocks = split_blocks(n_envs, self.n_threads)
         self._pool = (
             ThreadPoolExecutor(self.n_threads - 1, thread_name_prefix="env") if self.n_threads > 1 else None
@@ -272,7 +272,7 @@ def _env_fns(env_id: str, num_envs: int, max_episode_steps: int | None, env_kwar
         disable_env_checker=True,
         **env_kwargs,
     )
-    return [fn] * _check_int("num_envs", num_envs, 1)
+    return [fn] * check_int("num_envs", num_envs, 1)
 
 
 class BipedSlopeVecEnv(ThreadedVecEnv):
@@ -298,9 +298,9 @@ class BipedSlopeVecEnv(ThreadedVecEnv):
         **env_kwargs: Any,
     ):
         if max_episode_steps is not None:
-            _check_int("max_episode_steps", max_episode_steps, 1)
+            check_int("max_episode_steps", max_episode_steps, 1)
         if seed is not None:
-            _check_int("seed", seed, 0)
+            check_int("seed", seed, 0)
         fns = _env_fns(env_id, num_envs, max_episode_steps, env_kwargs)
         super().__init__(fns, n_threads=n_threads, phases=phases)
         self.env_id = env_id
@@ -418,8 +418,9 @@ def make_vector_env(
     return ThreadedSyncVectorEnv(fns, n_threads=n_threads, autoreset_mode=autoreset_mode)
 
 
-# The vector entry points of the two ids (biped_slope_env/__init__.py registers them).
+# The vector entry points of the ids (biped_slope_env/__init__.py registers them).
 make_biped_slope_vector_env = functools.partial(make_vector_env, "BipedSlope-v0")
 make_biped_slope_residual_vector_env = functools.partial(make_vector_env, "BipedSlopeResidual-v0")
 make_biped_slope_gait_vector_env = functools.partial(make_vector_env, "BipedSlopeGait-v0")
 make_biped_slope_loco_vector_env = functools.partial(make_vector_env, "BipedSlopeLoco-v0")
+make_biped_slope_loco_v1_vector_env = functools.partial(make_vector_env, "BipedSlopeLoco-v1")

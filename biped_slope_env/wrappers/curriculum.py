@@ -9,6 +9,7 @@ import numpy as np
 
 from biped_slope_env.envs.biped_slope_gait_v0 import MAX_COMMAND_MPS
 from biped_slope_env.envs.biped_slope_v0 import check_range
+from biped_slope_env.validation import check_int
 
 
 class SlopeCurriculum(gym.Wrapper):
@@ -115,8 +116,7 @@ class CommandCurriculum(gym.Wrapper):
                 "CommandCurriculum needs an env with a commanded speed: BipedSlopeGait-v0 with "
                 "command_speed_range=(lo, hi)"
             )
-        if isinstance(levels, bool) or not isinstance(levels, int) or levels < 1:
-            raise ValueError(f"levels must be an integer >= 1, got {levels!r}")
+        check_int("levels", levels, 1)
         if not (0 <= slope_start_deg <= slope_max_deg <= 30 and 0 <= cross_start_deg <= cross_max_deg <= 30):
             raise ValueError("curriculum angles need 0 <= start <= max <= 30 degrees")
         if not 0 <= command_min_mps <= command_start_mps <= command_max_mps <= MAX_COMMAND_MPS:

@@ -82,7 +82,7 @@ def test_bad_input_raises_value_error():
         pi.predict(rows)
     with pytest.raises(ValueError, match="one flag per observation"):
         pi.predict(np.stack([obs] * 3), episode_start=[True, False])
-    with pytest.raises(ValueError, match="n must be a positive integer"):
+    with pytest.raises(ValueError, match="n must be an integer >= 1"):
         WalkingGaitBatch(0, 0.01, pi.params)
 
 

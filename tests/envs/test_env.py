@@ -188,7 +188,7 @@ def test_bad_reset_options_raise(env, options, match):
         ({"frame_skip": 0}, "frame_skip"),
         ({"frame_skip": 2.5}, "frame_skip"),
         ({"timestep": -0.001}, "timestep"),
-        ({"timestep": 1e-300}, ">= 1e-5 s"),
+        ({"timestep": 1e-300}, r"timestep must be a number in \[1e-05, 0.005\]"),
         ({"ctrl_cost_weight": -1}, "ctrl_cost_weight"),
     ],
 )

@@ -313,20 +313,67 @@ def test_per_env_curriculum_drives_its_command():
     assert 0.0 <= info["command_speed_mps"] <= 0.1 and "curriculum_level" in info
 
 
-def test_shipped_config_interface_is_the_env_default():
-    """Every env kwarg of configs/ppo_loco.yaml below its "interface" line is the env's default, so a model
-    trained on it runs in a plain gym.make(ID)."""
-    text = CONFIG.read_text()
+@pytest.mark.parametrize("config", [CONFIG, CONFIG.with_name("ppo_loco_v1.yaml")], ids=lambda p: p.name)
+def test_shipped_config_interface_is_the_env_default(config):
+    """Every env kwarg of the config below its "interface" line is its id's default (the class's, or the
+    registration's kwargs), so a model trained on it runs in a plain gym.make(env_id)."""
+    text = config.read_text()
     cfg = yaml.safe_load(text)
+    env_id = cfg["env_id"]
     interface = text.split("# interface")[1].split("max_episode_steps")[0]
     keys = [line.split(":")[0].strip() for line in interface.splitlines()[1:] if ":" in line]
     assert keys, "no interface keys found"
     params = inspect.signature(BipedSlopeLocoEnv.__init__).parameters
+    defaults = {k: p.default for k, p in params.items()} | gym.spec(env_id).kwargs
     for k in keys:
-        default = params[k].default
         value = cfg["env_kwargs"][k]
-        assert (tuple(value) if isinstance(value, list) else value) == default, k
-    trained = gym.make(ID, **cfg["env_kwargs"])
-    plain = gym.make(ID)
+        assert (tuple(value) if isinstance(value, list) else value) == tuple_or(defaults[k]), k
+    trained = gym.make(env_id, **cfg["env_kwargs"])
+    plain = gym.make(env_id)
     assert trained.observation_space == plain.observation_space
     assert trained.action_space == plain.action_space
+
+
+def tuple_or(value):
+    return tuple(value) if isinstance(value, list) else value
+
+
+def test_v1_observes_the_last_action_and_a_history_of_encoders_and_actions():
+    env = gym.make("BipedSlopeLoco-v1")
+    u = env.unwrapped
+    assert (u.previous_action_delay, u.history_steps) == (1, 3)
+    groups = u.observation_groups()
+    assert list(groups)[-1] == "history" and groups["history"][1] - groups["history"][0] == 3 * 18
+    v0 = gym.make(ID)
+    assert env.observation_space.shape[0] == v0.observation_space.shape[0] + 54
+    prev, hist = slice(*groups["previous_action"]), slice(*groups["history"])
+    enc = np.r_[C.OBS_ENCODER_POS, C.OBS_ENCODER_VEL]
+    o0, _ = env.reset(seed=0)
+    frame0 = np.concatenate([o0[enc], np.zeros(6)])
+    assert np.array_equal(o0[hist], np.tile(frame0, 3))  # at reset: every frame is the reset's
+    rng = np.random.default_rng(0)
+    acts, obs = [], [o0]
+    for _ in range(5):
+        a = rng.uniform(-1, 1, 6).astype(np.float32)
+        o, *_ = env.step(a)
+        acts.append(a.astype(np.float64))
+        obs.append(o)
+        assert np.array_equal(o[prev], acts[-1])  # the last action
+    o = obs[-1]  # o_5, after a_0 ... a_4
+    frames = o[hist].reshape(3, 18)
+    for j in range(1, 4):  # frame j: o_{5-j}'s encoders and the action a_{5-j-1} before it
+        assert np.array_equal(frames[j - 1], np.concatenate([obs[5 - j][enc], acts[5 - j - 1]])), j
+    assert env.observation_space.contains(o)
+    # v0 keeps the action before the last (its shipped models were trained on it)
+    v0.reset(seed=0)
+    v0.step(acts[0].astype(np.float32))
+    o, *_ = v0.step(acts[1].astype(np.float32))
+    assert np.array_equal(o[slice(*v0.unwrapped.observation_groups()["previous_action"])], acts[0])
+
+
+@pytest.mark.parametrize(
+    "kw", [{"history_steps": -1}, {"history_steps": 11}, {"history_steps": 2.0}, {"previous_action_delay": 3}]
+)
+def test_bad_history_arguments_raise(kw):
+    with pytest.raises(ValueError, match=next(iter(kw))):
+        gym.make(ID, **kw)

@@ -131,3 +131,21 @@ def test_saved_model_loads_once_per_evaluate(tmp_path, monkeypatch):
     os.utime(model / "model.zip", ns=(mtime, mtime + 10**9))  # written anew: loaded anew
     make_policy(model)
     assert len(loads) == 2
+
+
+def test_checking_a_saved_model_does_not_load_its_weights(monkeypatch):
+    """A job's main process checks a spec that its workers will load: the check reads the archive and
+    builds the env, and never loads the model (a SavedPolicy built here would fail the test)."""
+    from biped_slope_env.eval.checks import check_model_path
+    from biped_slope_env.policies.registry import check_saved, resolve_policies
+    saved_policy = sp
+
+    def no_load(*args, **kwargs):
+        raise AssertionError("the check loaded the model")
+
+    monkeypatch.setattr(saved_policy.SavedPolicy, "__init__", no_load)
+    monkeypatch.setattr(saved_policy, "load_saved_policy", no_load)  # nor from the process's cache
+    check_model_path("models/residual")
+    check_saved("dynamic")
+    use, skipped = resolve_policies("cop,residual,dynamic", "models/residual", "models/scratch")
+    assert [label for label, _ in use] == ["cop", "residual", "dynamic"] and skipped == {}

@@ -8,7 +8,7 @@ from pathlib import Path
 
 import biped_slope_env  # noqa: F401  (registers the env ids)
 from biped_slope_env.policies import make_policy
-from biped_slope_env.training.provenance import versions
+from biped_slope_env.provenance import versions
 
 OUT = Path(__file__).resolve().parent / "motor_strength.json"
 policy = make_policy("models/dynamic")

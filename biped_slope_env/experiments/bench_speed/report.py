@@ -1,5 +1,6 @@
 """The markdown of a ``biped-slope bench-speed`` result: a table per measurement of
-:mod:`biped_slope_env.eval.speed`, the prose around them, and the targets against the run."""
+:mod:`biped_slope_env.experiments.bench_speed.measure`, the prose around them, and the targets against
+the run."""
 
 from __future__ import annotations
 
@@ -7,7 +8,7 @@ from typing import Any
 
 from tabulate import tabulate
 
-from biped_slope_env.eval.speed import COP_BATCH_SIZES, VECTOR_ENVS, WORKER_KINDS
+from biped_slope_env.experiments.bench_speed.measure import COP_BATCH_SIZES, VECTOR_ENVS, WORKER_KINDS
 
 
 def _ran(part: Any) -> bool:

@@ -3,7 +3,8 @@
     biped-slope bench-speed [--json FILE] [--md FILE] [--seconds S] [--config YAML]
                             [--ppo-override KEY=VALUE ...] [--ppo-rollouts N] [--start-method M]
 
-One run measures, on this machine and in this process (the measurements: :mod:`biped_slope_env.eval.speed`):
+One run measures, on this machine and in this process (the measurements: :mod:`.measure`, their
+markdown: :mod:`.report`):
 
 - **Control loops** (``loops``): ``env.step`` at the default 100 Hz control rate with a zero action, under
   the joint hold (standing), with ``CoPWalkingPolicy`` in the loop (walking), and through the residual
@@ -48,11 +49,12 @@ import torch
 import tyro
 
 from biped_slope_env.eval import options as opt
-from biped_slope_env.eval import speed
-from biped_slope_env.eval.speed_report import to_markdown
+from biped_slope_env.experiments.bench_speed import measure as speed
+from biped_slope_env.experiments.bench_speed.report import to_markdown
 from biped_slope_env.policies.registry import make_policy
+from biped_slope_env.provenance import command_line, versions
 from biped_slope_env.training.config import TrainConfig
-from biped_slope_env.training.provenance import command_line, versions
+from biped_slope_env.validation import check_int
 
 START_METHODS = ("fork", "forkserver", "spawn")
 RAMPS_KWARGS = {"terrain": "ramps", "slope_range_deg": (-10.0, 10.0)}
@@ -205,8 +207,7 @@ def bench_speed(
     """
     if not (isinstance(seconds, int | float) and math.isfinite(seconds) and seconds > 0):
         raise ValueError(f"seconds must be a finite number > 0, got {seconds!r}")
-    if isinstance(ppo_rollouts, bool) or not isinstance(ppo_rollouts, int) or ppo_rollouts < 1:
-        raise ValueError(f"ppo_rollouts must be a positive integer, got {ppo_rollouts!r}")
+    check_int("ppo_rollouts", ppo_rollouts, 1)
     if start_method is not None and start_method not in START_METHODS:
         raise ValueError(f"start_method must be one of {START_METHODS} or None, got {start_method!r}")
     torch.set_num_threads(1)
