@@ -15,8 +15,8 @@ EPISODE_STEPS = 2000  # 20 s at the default 100 Hz control rate
 # BipedSlope-v0 driven by a policy that modulates the paper's walking gait (clock rate, step angle, CoP
 # references, clearance) and adds a torque residual; BipedSlopeLoco-v0 is the clock-driven locomotion task
 # (joint targets through a servo, a gait clock, a commanded speed) with no analytic gait underneath;
-# BipedSlopeLoco-v1 is v0 whose observation has the last action and a history of 3 frames, with commands
-# to 0.25 m/s (the class's "Version History"): its registered kwargs.
+# BipedSlopeLoco-v1 is v0 whose observation has the last action and a history of 3 frames (the class's
+# "Version History"): its registered kwargs.
 _REGISTRATIONS = (
     ("BipedSlope-v0", "BipedSlopeEnv", "make_biped_slope_vector_env", {}),
     ("BipedSlopeResidual-v0", "BipedSlopeResidualEnv", "make_biped_slope_residual_vector_env", {}),
@@ -26,7 +26,7 @@ _REGISTRATIONS = (
         "BipedSlopeLoco-v1",
         "BipedSlopeLocoEnv",
         "make_biped_slope_loco_v1_vector_env",
-        {"previous_action_delay": 1, "history_steps": 3, "command_speed_range": (0.0, 0.25)},
+        {"previous_action_delay": 1, "history_steps": 3},
     ),
 )
 

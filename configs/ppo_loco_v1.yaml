@@ -1,24 +1,23 @@
-# PPO on BipedSlopeLoco-v1: configs/ppo_loco.yaml's recipe (read its header for the task, the servo and the
-# reward) on the v1 observation and on the ranges the targets name, trained from scratch:
-# - the actor sees the last action (v0's observation has the one before it) and a history of 3 frames of
-#   encoder angles, rates and actions, so it can tell how its drives answer (a weak drive, a delay):
-#   models/dynamic fell under the motor-strength term, a drive 20 % weaker, and saw no history;
-# - commands 0-0.25 m/s (8x the analytic gait is about 0.23 m/s), the curriculum to slope +-15 deg and
-#   cross slope +-10 deg (the grid's extremes), every randomisation term in 40 % of the episodes.
+# PPO on BipedSlopeLoco-v1: configs/ppo_loco.yaml's recipe, ranges and budget (read its header for the
+# task, the servo, the reward and the curriculum) on the v1 observation, trained from scratch. What
+# differs is what the actor sees: the last action (v0's observation has the one before it) and a history
+# of 3 frames of encoder angles, rates and actions, so that it can tell how its drives answer its
+# commands. models/dynamic (v0) falls under the motor-strength term (a drive 20 % weaker fells it in
+# under 2 s, docs/results/dynamic/finetune/) and sees no history.
 #   biped-slope train --config configs/ppo_loco_v1.yaml --export models/dynamic_v1
 env_id: BipedSlopeLoco-v1
 env_kwargs:
-  randomization: default           # every term, in 40 % of the episodes (the rest nominal)
-  randomization_share: 0.4
+  randomization: default           # every term, in 30 % of the episodes (the rest nominal)
+  randomization_share: 0.3
   housing_temp_range_c: [25.0, 60.0]
   # interface (the id's defaults):
   action_scale: 0.25
   servo_kp: 1.5
   servo_kd: 0.0
   pd_rate: physics
-  command_speed_range: [0.0, 0.25] # [m/s] v1's default
-  previous_action_delay: 1         # v1's default: the last action
-  history_steps: 3                 # v1's default
+  command_speed_range: [0.0, 0.2]  # [m/s]
+  previous_action_delay: 1         # v1's: the last action
+  history_steps: 3                 # v1's
   observe_slope: true              # critic only
   observe_randomization: true      # critic only
   observe_temperature: true        # critic only
@@ -54,12 +53,12 @@ curriculum:
   mode: per_env
   levels: 10
   slope_start_deg: 5.0
-  slope_max_deg: 15.0
+  slope_max_deg: 10.0
   cross_start_deg: 0.0
-  cross_max_deg: 10.0
+  cross_max_deg: 5.0
   command_min_mps: 0.0
   command_start_mps: 0.1
-  command_max_mps: 0.25
+  command_max_mps: 0.2
   promote_ratio: 0.8
   demote_ratio: 0.5
   random_share: 0.2

@@ -185,3 +185,12 @@ def test_imports_go_downwards(graph):
         if layer(m) in LAYERS and layer(d) in LAYERS and LAYERS.index(layer(d)) > LAYERS.index(layer(m))
     )
     assert upward == []
+
+
+def test_the_test_folders_are_the_package_folders():
+    """tests/<folder>/ for each folder of the package (and clients/, the peers' use of the whole); no test
+    folder for a folder the package lacks."""
+    package = {p.name for p in PACKAGE.iterdir() if p.is_dir() and (p / "__init__.py").is_file()}
+    tests = PACKAGE.parent / "tests"
+    folders = {p.name for p in tests.iterdir() if p.is_dir() and any(p.glob("test_*.py"))}
+    assert folders == package | {"clients"}

@@ -173,8 +173,7 @@ class BipedSlopeLocoEnv(BipedSlopeEnv):
 
     ## Version History
     * v1: the observation's `previous_action` is the last action (`previous_action_delay=1`) and the
-      observation ends with a history of 3 frames (`history_steps=3`); commands range over 0-0.25 m/s
-      (`command_speed_range=(0, 0.25)`); everything else as v0.
+      observation ends with a history of 3 frames (`history_steps=3`); everything else as v0.
     * v0: initial version.
     """
 
@@ -342,11 +341,13 @@ class BipedSlopeLocoEnv(BipedSlopeEnv):
 
     def _push_history(self, obs: np.ndarray, action_before: list[float], reset: bool = False) -> None:
         """Makes (``obs``'s encoders, ``action_before``) the current frame; the one it replaces becomes
-        the history's first (at reset: every frame is the new one)."""
+        the history's first (at reset: every frame is the new one). Nothing without a history."""
+        if not self.history_steps:
+            return
         frame = np.concatenate([obs[C.OBS_ENCODER_POS], obs[C.OBS_ENCODER_VEL], action_before])
         if reset:
             self._history = [frame] * self.history_steps
-        elif self.history_steps:
+        else:
             self._history = [self._frame, *self._history[:-1]]
         self._frame = frame
 

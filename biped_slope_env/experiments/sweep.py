@@ -43,6 +43,7 @@ import math
 import shutil
 import sys
 import time
+from dataclasses import asdict, dataclass
 from pathlib import Path
 from typing import Any
 
@@ -60,6 +61,7 @@ from biped_slope_env.provenance import command_line
 from biped_slope_env.training.checkpoint import atomic_write_bytes, atomic_write_json, latest_checkpoint
 from biped_slope_env.training.config import ConfigError, load_config
 from biped_slope_env.training.run import train_ppo
+from biped_slope_env.validation import check_int
 
 SWEEP_KEYS = {
     "base_config",
@@ -83,6 +85,35 @@ EVAL_DEFAULTS: dict[str, Any] = {
     "bands": {"gentle": [0.0, 5.0], "moderate": [5.0, 10.0], "steep": [10.0, 15.0]},
     "success_distance": None,
 }
+
+
+@dataclass
+class SweepEval:
+    """The sweep's ``eval`` section: the grid each trained trial is evaluated on, and its bands."""
+
+    slopes: list[float]
+    cross_slopes: list[float]
+    episodes: int
+    seconds: float
+    seed: int
+    bands: dict[str, list[float]]
+    success_distance: float | None
+
+
+@dataclass
+class SweepConfig:
+    """A sweep config (module docstring), checked: every path absolute, every value of its type."""
+
+    base_config: str
+    out: str
+    search: str
+    n_samples: int
+    sample_seed: int
+    parameters: dict[str, list[Any]]
+    overrides: list[str]
+    workers: int
+    cpus_per_trial: float
+    eval: SweepEval
 
 
 def _positive_int(key: str, v: Any, low: int = 1) -> int:
@@ -125,7 +156,7 @@ def _check_eval(ev: dict[str, Any]) -> dict[str, Any]:
     return ev
 
 
-def load_sweep(path: str | Path) -> dict[str, Any]:
+def load_sweep(path: str | Path) -> SweepConfig:
     """Read and validate a sweep config; every error names the key. Paths come back absolute."""
     path = Path(path)
     if not path.is_file():
@@ -136,37 +167,22 @@ def load_sweep(path: str | Path) -> dict[str, Any]:
     unknown = sorted(set(raw) - SWEEP_KEYS)
     if unknown:
         raise ConfigError(f"unknown sweep config keys {unknown}; allowed: {sorted(SWEEP_KEYS)}")
-    cfg: dict[str, Any] = {
-        "base_config": raw.get("base_config"),
-        "out": raw.get("out", f"runs/{path.stem}"),
-        "search": raw.get("search", "grid"),
-        "n_samples": raw.get("n_samples", 4),
-        "sample_seed": raw.get("sample_seed", 0),
-        "parameters": raw.get("parameters", {}),
-        "overrides": raw.get("overrides", []) or [],
-        "workers": raw.get("workers", 1),
-        "cpus_per_trial": raw.get("cpus_per_trial", 1),
-    }
-    base = cfg["base_config"]
+    base = raw.get("base_config")
     if not isinstance(base, str) or not Path(base).is_file():
         raise ConfigError(f"sweep key 'base_config' must name an existing train config, got {base!r}")
-    cfg["base_config"] = str(Path(base).resolve())
-    if not isinstance(cfg["out"], str) or not cfg["out"]:
-        raise ConfigError(f"sweep key 'out' must be a folder path, got {cfg['out']!r}")
-    cfg["out"] = str(Path(cfg["out"]).resolve())
-    if cfg["search"] not in ("grid", "random"):
-        raise ConfigError(f"sweep key 'search' must be 'grid' or 'random', got {cfg['search']!r}")
-    for key in ("n_samples", "workers"):
-        _positive_int(key, cfg[key])
-    _positive_int("sample_seed", cfg["sample_seed"], low=0)
-    cfg["cpus_per_trial"] = _number("cpus_per_trial", cfg["cpus_per_trial"], positive=True)
-    params = cfg["parameters"]
+    out = raw.get("out", f"runs/{path.stem}")
+    if not isinstance(out, str) or not out:
+        raise ConfigError(f"sweep key 'out' must be a folder path, got {out!r}")
+    search = raw.get("search", "grid")
+    if search not in ("grid", "random"):
+        raise ConfigError(f"sweep key 'search' must be 'grid' or 'random', got {search!r}")
+    params = raw.get("parameters", {})
     if not isinstance(params, dict) or not params:
         raise ConfigError("sweep key 'parameters' must map config keys to non-empty lists of values")
     for k, v in params.items():
         if not isinstance(v, list) or not v:
             raise ConfigError(f"sweep key 'parameters.{k}' must be a non-empty list, got {v!r}")
-    ov = cfg["overrides"]
+    ov = raw.get("overrides", []) or []
     if not isinstance(ov, list) or not all(isinstance(o, str) and "=" in o for o in ov):
         raise ConfigError(f"sweep key 'overrides' must be a list of 'key=value' strings, got {ov!r}")
     ev = raw.get("eval", {}) or {}
@@ -177,11 +193,21 @@ def load_sweep(path: str | Path) -> dict[str, Any]:
         raise ConfigError(
             f"unknown sweep config keys {['eval.' + k for k in unknown]}; allowed: {sorted(EVAL_KEYS)}"
         )
-    cfg["eval"] = _check_eval(dict(ev))
+    cfg = SweepConfig(
+        base_config=str(Path(base).resolve()),
+        out=str(Path(out).resolve()),
+        search=search,
+        n_samples=_positive_int("n_samples", raw.get("n_samples", 4)),
+        sample_seed=_positive_int("sample_seed", raw.get("sample_seed", 0), low=0),
+        parameters=params,
+        overrides=ov,
+        workers=_positive_int("workers", raw.get("workers", 1)),
+        cpus_per_trial=_number("cpus_per_trial", raw.get("cpus_per_trial", 1), positive=True),
+        eval=SweepEval(**_check_eval(dict(ev))),
+    )
     # Validate every trial's overrides against the train config now, so a typo fails before any training.
-
     for trial in trials(cfg):
-        load_config(cfg["base_config"], cfg["overrides"] + trial["overrides"])
+        load_config(cfg.base_config, cfg.overrides + trial["overrides"])
     return cfg
 
 
@@ -189,15 +215,15 @@ def _fmt_value(v: Any) -> str:
     return f"{v:g}" if isinstance(v, float) else str(v)
 
 
-def trials(cfg: dict[str, Any]) -> list[dict[str, Any]]:
+def trials(cfg: SweepConfig) -> list[dict[str, Any]]:
     """The trials of a sweep: name, parameters and overrides, in a fixed order."""
-    keys = list(cfg["parameters"])
-    values = [cfg["parameters"][k] for k in keys]
-    if cfg["search"] == "grid":
+    keys = list(cfg.parameters)
+    values = [cfg.parameters[k] for k in keys]
+    if cfg.search == "grid":
         combos = list(itertools.product(*values))
     else:
-        rng = np.random.default_rng(cfg["sample_seed"])
-        combos = [tuple(v[int(rng.integers(len(v)))] for v in values) for _ in range(cfg["n_samples"])]
+        rng = np.random.default_rng(cfg.sample_seed)
+        combos = [tuple(v[int(rng.integers(len(v)))] for v in values) for _ in range(cfg.n_samples)]
     out = []
     for i, combo in enumerate(combos):
         params = dict(zip(keys, combo, strict=True))
@@ -219,15 +245,15 @@ def _as_stored(value: Any) -> Any:
     return json.loads(json.dumps(value))
 
 
-def run_trial(sweep: dict[str, Any], trial: dict[str, Any]) -> dict[str, Any]:
+def run_trial(sweep: SweepConfig, trial: dict[str, Any]) -> dict[str, Any]:
     """Train (or resume) and evaluate one trial; returns and stores its result (``result.json``)."""
 
-    out = Path(sweep["out"])
+    out = Path(sweep.out)
     run_dir = out / trial["name"]
     result_path = run_dir / "result.json"
-    overrides = sweep["overrides"] + trial["overrides"]
-    ev = sweep["eval"]
-    ev_json = _as_stored(ev)
+    overrides = sweep.overrides + trial["overrides"]
+    ev = sweep.eval
+    ev_json = _as_stored(asdict(ev))
     if result_path.is_file():
         done = json.loads(result_path.read_text())
         if done.get("overrides") != overrides:
@@ -246,15 +272,15 @@ def run_trial(sweep: dict[str, Any], trial: dict[str, Any]) -> dict[str, Any]:
         else:
             if run_dir.exists():
                 shutil.rmtree(run_dir)  # started but never checkpointed: nothing to keep
-            command = command_line(["biped-slope", "train", "--config", sweep["base_config"], *overrides])
-            train_ppo(sweep["base_config"], overrides, runs_dir=out, run_name=trial["name"], command=command)
-    seconds = float(ev["seconds"])
-    dist = ev["success_distance"] if ev["success_distance"] is not None else default_success_distance(seconds)
+            command = command_line(["biped-slope", "train", "--config", sweep.base_config, *overrides])
+            train_ppo(sweep.base_config, overrides, runs_dir=out, run_name=trial["name"], command=command)
+    seconds = float(ev.seconds)
+    dist = ev.success_distance if ev.success_distance is not None else default_success_distance(seconds)
     tasks = [
-        Task(str(run_dir), float(s), float(c), int(ev["seed"]) + k)
-        for s in ev["slopes"]
-        for c in ev["cross_slopes"]
-        for k in range(ev["episodes"])
+        Task(str(run_dir), float(s), float(c), int(ev.seed) + k)
+        for s in ev.slopes
+        for c in ev.cross_slopes
+        for k in range(ev.episodes)
     ]
     t_eval = time.monotonic()
     records = run_tasks(tasks, seconds, dist, workers=1, desc=trial["name"])
@@ -265,7 +291,7 @@ def run_trial(sweep: dict[str, Any], trial: dict[str, Any]) -> dict[str, Any]:
         "params": trial["params"],
         "overrides": overrides,
         "eval": ev_json,
-        "success_by_band": _success_by_band(records, ev["bands"]),
+        "success_by_band": _success_by_band(records, ev.bands),
         "success_overall": float(np.mean([r["success"] for r in records])),
         "flat_speed_mps": float(np.mean(walked)) if walked else None,
         "train_wall_s": meta.get("wall_s"),
@@ -296,31 +322,31 @@ def _spread(values: list[float | None]) -> str:
     return f"{100 * np.mean(v):.0f} ± {100 * sd:.0f} % (min {lo:.0f}, max {hi:.0f}, n {len(v)})"
 
 
-def table(sweep: dict[str, Any], results: list[dict[str, Any]]) -> str:
+def table(sweep: SweepConfig, results: list[dict[str, Any]]) -> str:
     """Markdown: one row per trial (its parameters, success by band, speed, wall time), then the spread."""
-    bands = list(sweep["eval"]["bands"])
-    head = ["trial", *sweep["parameters"], *(f"success {b}" for b in bands), "flat speed [cm/s]*"]
+    bands = list(sweep.eval.bands)
+    head = ["trial", *sweep.parameters, *(f"success {b}" for b in bands), "flat speed [cm/s]*"]
     head += ["train steps", "train wall [s]"]
     lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
     for r in results:
         sb = r["success_by_band"]
-        row = [r["trial"], *(_fmt_value(r["params"][k]) for k in sweep["parameters"])]
+        row = [r["trial"], *(_fmt_value(r["params"][k]) for k in sweep.parameters)]
         row += ["-" if sb[b] is None else f"{100 * sb[b]:.0f} %" for b in bands]
         row += ["-" if r["flat_speed_mps"] is None else f"{100 * r['flat_speed_mps']:.2f}"]
         row += [str(r["train_steps"]), str(r["train_wall_s"])]
         lines.append("| " + " | ".join(row) + " |")
-    ev = sweep["eval"]
+    ev = sweep.eval
     lines += [
         "",
-        f"Evaluation: slopes {ev['slopes']} deg x cross slopes {ev['cross_slopes']} deg, {ev['episodes']} "
-        f"episodes of {ev['seconds']:g} s each (seeds from {ev['seed']}); \\* mean over the episodes on "
+        f"Evaluation: slopes {ev.slopes} deg x cross slopes {ev.cross_slopes} deg, {ev.episodes} "
+        f"episodes of {ev.seconds:g} s each (seeds from {ev.seed}); \\* mean over the episodes on "
         "flat ground without a fall.",
         "",
         "Spread across trials (mean ± sd):",
         "",
     ]
     for b in bands:
-        lo, hi = ev["bands"][b]
+        lo, hi = ev.bands[b]
         lines.append(
             f"- {b} (|slope| {lo:g}-{hi:g} deg): {_spread([r['success_by_band'][b] for r in results])}"
         )
@@ -341,14 +367,12 @@ def sweep(
 
     cfg = load_sweep(config)
     if workers is not None:
-        if isinstance(workers, bool) or not isinstance(workers, int) or workers < 1:
-            raise ConfigError(f"--workers must be an integer >= 1, got {workers!r}")
-        cfg["workers"] = workers
-    out = Path(cfg["out"])
+        cfg.workers = check_int("workers", workers, 1)
+    out = Path(cfg.out)
     out.mkdir(parents=True, exist_ok=True)
     atomic_write_bytes(out / "sweep.yaml", Path(config).read_bytes())
     ts = trials(cfg)
-    ev_json = _as_stored(cfg["eval"])
+    ev_json = _as_stored(asdict(cfg.eval))
 
     def finished(t) -> bool:  # has a result of this evaluation (run_trial skips it)
         path = out / t["name"] / "result.json"
@@ -358,28 +382,28 @@ def sweep(
             return False
 
     done = sum(finished(t) for t in ts)
-    if not wants_ray(cfg["workers"], address):
+    if not wants_ray(cfg.workers, address):
         how = "one after the other in this process"
     elif ray_address(address):
         how = f"as Ray tasks on the cluster at {ray_address(address)}"
     else:
-        how = f"{cfg['workers']} at a time on a local Ray"
+        how = f"{cfg.workers} at a time on a local Ray"
     print(f"sweep {out}: {len(ts)} trials ({done} done), {how}", file=sys.stderr, flush=True)
     t0 = time.monotonic()
     try:
         results = parallel_map(
             run_trial,
             [(cfg, t) for t in ts],
-            workers=cfg["workers"],
+            workers=cfg.workers,
             address=address,
-            num_cpus_per_task=cfg["cpus_per_trial"],
+            num_cpus_per_task=cfg.cpus_per_trial,
         )
     except ImportError as e:  # Ray asked for but not installed: the message says how to install it
         raise UsageError(str(e)) from None
     md = table(cfg, results)
     command = command_line(argv)
     summary = [{k: v for k, v in r.items() if k not in ("summary", "episodes")} for r in results]
-    shown = {**cfg, "base_config": _relative(cfg["base_config"]), "out": _relative(cfg["out"])}
+    shown = {**asdict(cfg), "base_config": _relative(cfg.base_config), "out": _relative(cfg.out)}
     atomic_write_json(
         out / "sweep.json",
         {

@@ -138,6 +138,7 @@ def test_checking_a_saved_model_does_not_load_its_weights(monkeypatch):
     builds the env, and never loads the model (a SavedPolicy built here would fail the test)."""
     from biped_slope_env.eval.checks import check_model_path
     from biped_slope_env.policies.registry import check_saved, resolve_policies
+
     saved_policy = sp
 
     def no_load(*args, **kwargs):
