@@ -246,7 +246,6 @@ class BipedSlopeGaitEnv(BipedSlopeEnv):
         self._speed_alpha = 1.0 - math.exp(-dt / tracking_tau_s)
         self._inv_tau_c = (1.0 / TORQUE_CONTINUOUS).tolist()
         self._observe_temp = observe_temperature
-        self._housing_range = world.housing_temp_range_c
         # The analytic gait, built on the plain env's spaces (it reads the 30 sensor values).
         self.base = CoPWalkingPolicy(self)
         self.sensor_observation_space = inner = self.observation_space
@@ -308,7 +307,7 @@ class BipedSlopeGaitEnv(BipedSlopeEnv):
             self._command = reset_command(own, self._command_range, self.np_random)
             info["command_speed_mps"] = self._command
             info["speed_mps"] = 0.0
-        start_temperatures(self._thermal, self.np_random, self._housing_range, info)
+        start_temperatures(self._thermal, self.np_random, self.world.housing_temp_range_c, info)
         self._sensor_obs = obs
         self._episode_start = True
         self._phase = [0.0, 1.0, 0.0]  # START, phase 0

@@ -251,7 +251,6 @@ class BipedSlopeLocoEnv(BipedSlopeEnv):
         dt = self.dt
         self._speed_alpha = 1.0 - math.exp(-dt / tracking_tau_s)
         self._inv_tau_c = (1.0 / TORQUE_CONTINUOUS).tolist()  # reward_overload's (BipedSlopeGaitEnv's)
-        self._housing_range = world.housing_temp_range_c
         self._physics_pd = pd_rate == "physics"
 
         self.sensor_observation_space = self.observation_space
@@ -357,7 +356,7 @@ class BipedSlopeLocoEnv(BipedSlopeEnv):
         own = {k: options.pop(k) for k in RESET_OPTIONS if k in options}
         obs, info = super().reset(seed=seed, options=options)
         command = reset_command(own, self._command_range, self.np_random)  # drawn before the temperatures
-        start_temperatures(self._thermal, self.np_random, self._housing_range, info)
+        start_temperatures(self._thermal, self.np_random, self.world.housing_temp_range_c, info)
         # The drives' own axis angles and rates (the servo's, at the physics rate): views of MjData.
         self._axis_q, self._axis_qd = self.data.actuator_length, self.data.actuator_velocity
         self._start_episode(command, self._axis_q.tolist())

@@ -288,15 +288,10 @@ class BipedSlopeEnv(MujocoEnv, utils.EzPickle):
     ):
         world = self.WORLD.of(world, **world_fields)  # checks every field (envs.world)
         self.world = world
-        self._terrain_kind = world.terrain
         self._ramps = world.terrain == "ramps"
-        self._ramp_length_m = world.ramp_length_m
         thermal = motor.ThermalParameters(ambient=world.ambient_temp_c)
-        self._truncate_on_overheat = world.truncate_on_overheat
         self.drive = motor.Drive(world.drive, world.supply_voltage)
         self._current_drive = self.drive.mode == "current"
-        self._slope_range_deg = world.slope_range_deg
-        self._cross_slope_range_deg = world.cross_slope_range_deg
         self._observe_slope = bool(observe_slope)
         # <= 5 ms for stable contacts; below 1e-5 s the control rate (render_fps) is no longer a number
         timestep = check_number("timestep", timestep, 1e-5, 0.005)
@@ -310,9 +305,7 @@ class BipedSlopeEnv(MujocoEnv, utils.EzPickle):
                 f"{self._reset_noise_scale}"
             )
         self._cos_max_tilt = math.cos(math.radians(self._max_tilt_deg))
-        self._rand = world.randomization
         self._observe_rand = check_flag("observe_randomization", observe_randomization)
-        self._rand_share = world.randomization_share
         if render_mode == "human":
             require_display()
 
@@ -379,7 +372,7 @@ class BipedSlopeEnv(MujocoEnv, utils.EzPickle):
             self.index.joint_dof,
         )
         self._sensors = SensorPipeline(
-            self._rand, self._dt, C.OBS_LOAD_CELLS, C.OBS_ENCODER_POS, C.OBS_ENCODER_VEL
+            self.world.randomization, self._dt, C.OBS_LOAD_CELLS, C.OBS_ENCODER_POS, C.OBS_ENCODER_VEL
         )
         self._actions = ActionPipeline()
         self._sample = None
@@ -414,18 +407,19 @@ class BipedSlopeEnv(MujocoEnv, utils.EzPickle):
     @property
     def terrain_kind(self) -> str:
         """The ``terrain`` kwarg: "plane" or "ramps"."""
-        return self._terrain_kind
+        return self.world.terrain
 
     def set_ranges(self, slope_range_deg: Any = None, cross_slope_range_deg: Any = None) -> None:
         """New ``slope_range_deg`` / ``cross_slope_range_deg`` (None: unchanged) for the next resets; on
-        ramps the slope range is that of the segments' gradients (a curriculum widens them so)."""
+        ramps the slope range is that of the segments' gradients (a curriculum widens them so). The env's
+        ``world`` is what changes: every read of a range is a read of it."""
+        changes = {}
         if slope_range_deg is not None:
-            self._slope_range_deg = check_range("slope_range_deg", slope_range_deg)
+            changes["slope_range_deg"] = check_range("slope_range_deg", slope_range_deg)
         if cross_slope_range_deg is not None:
-            self._cross_slope_range_deg = check_range("cross_slope_range_deg", cross_slope_range_deg)
-        ranges = self._slope_range_deg, self._cross_slope_range_deg
-        if ranges != (self.world.slope_range_deg, self.world.cross_slope_range_deg):  # env.world follows
-            self.world = self.world.replace(slope_range_deg=ranges[0], cross_slope_range_deg=ranges[1])
+            changes["cross_slope_range_deg"] = check_range("cross_slope_range_deg", cross_slope_range_deg)
+        if any(getattr(self.world, k) != v for k, v in changes.items()):
+            self.world = self.world.replace(**changes)
 
     @property
     def terrain(self) -> RampTerrain | None:
@@ -455,7 +449,7 @@ class BipedSlopeEnv(MujocoEnv, utils.EzPickle):
             profile = check_profile(options["profile"])
         super(MujocoEnv, self).reset(seed=seed)
         if not self._ramps:
-            slope = self._option_angle(options, "slope_deg", self._slope_range_deg)
+            slope = self._option_angle(options, "slope_deg", self.world.slope_range_deg)
             steepest = slope
         else:
             if "profile" not in options:
@@ -463,10 +457,12 @@ class BipedSlopeEnv(MujocoEnv, utils.EzPickle):
                     self._option_angle(options, "slope_deg", (0.0, 0.0))  # checks it
                     profile = ((FLOOR_AHEAD_M, float(options["slope_deg"])),)
                 else:
-                    profile = sample_profile(self.np_random, self._slope_range_deg, self._ramp_length_m)
+                    profile = sample_profile(
+                        self.np_random, self.world.slope_range_deg, self.world.ramp_length_m
+                    )
             slope = math.radians(profile[0][1])
             steepest = math.radians(max((g for _, g in profile), key=abs))
-        cross = self._option_angle(options, "cross_slope_deg", self._cross_slope_range_deg)
+        cross = self._option_angle(options, "cross_slope_deg", self.world.cross_slope_range_deg)
         if self._views.data is not self.data:
             self._bind_views()
         mujoco.mj_resetData(self.model, self.data)
@@ -537,7 +533,11 @@ class BipedSlopeEnv(MujocoEnv, utils.EzPickle):
         if self._ramps:
             self._track_segment(views.ankles_of(xpos))
         termination_reason, truncation_reason = self._check(sensors, xpos)
-        if self._truncate_on_overheat and truncation_reason is None and max(windings) > self._t_max_winding:
+        if (
+            self.world.truncate_on_overheat
+            and truncation_reason is None
+            and max(windings) > self._t_max_winding
+        ):
             truncation_reason = "overheated"
         self._termination_reason = termination_reason
         reward, terms = self._get_rew()
@@ -649,13 +649,15 @@ class BipedSlopeEnv(MujocoEnv, utils.EzPickle):
         ``slope``: the gradient at the start [rad]; ``steepest``: the steepest one of the floor (for the
         friction check; = slope on the plane)."""
         self._clear_push()
-        cfg = self._rand
+        cfg = self.world.randomization
         s = sample(cfg, self.np_random, self._model_rand.nominal_friction, steepest, cross)
         self._friction_insufficient = s.friction_insufficient
         if not cfg.active:
             self._sample, self._perturbed = None, False
             return
-        if self._rand_share < 1.0 and self.np_random.random() >= self._rand_share:  # a nominal episode
+        if (
+            self.world.randomization_share < 1.0 and self.np_random.random() >= self.world.randomization_share
+        ):  # a nominal episode
             nominal = sample(
                 Randomization(), self.np_random, self._model_rand.nominal_friction, steepest, cross
             )
