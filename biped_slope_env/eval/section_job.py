@@ -6,7 +6,6 @@ resolve the policies, run the section, write ``<job>.json`` and ``<job>.md``.
 
 from __future__ import annotations
 
-import json
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import asdict, dataclass
 from pathlib import Path
@@ -14,7 +13,7 @@ from typing import Annotated, Any
 
 import tyro
 
-from biped_slope_env.eval.outputs import output_folder
+from biped_slope_env.eval.outputs import output_folder, write_files
 from biped_slope_env.eval.sections import Execution
 from biped_slope_env.policies.registry import DEFAULT_POLICIES, available_policies
 from biped_slope_env.provenance import command_line, versions
@@ -115,7 +114,7 @@ class SectionJob:
         result = {"meta": meta, name: section} if self.layout is None else self.layout(section, meta)
         folder = output_folder(out, name)
         paths = [folder / f"{name}.json", folder / f"{name}.md"]
-        paths[0].write_text(json.dumps(result, indent=1) + "\n")
+        write_files(result, None, paths[0])
         head = f"# {self.title}{'' if full else ' (quick)'}\n\nCommand: `{command}`\n\n"
         head += f"{left_out_lines(skipped)}\n"
         if self.figure is not None:
@@ -124,7 +123,7 @@ class SectionJob:
             plot(section, paths[-1])
             head += f"![{caption}]({file})\n\n"
         text = self.markdown(section)
-        paths[1].write_text(head + text)
+        write_files(md=head + text, md_path=paths[1])
         print(text)
         print("wrote " + ", ".join(map(str, paths)))
         return result

@@ -66,7 +66,7 @@ from biped_slope_env.eval import push as pr
 from biped_slope_env.eval import robustness as rb
 from biped_slope_env.eval.checks import check_angles, check_backend, check_run_args
 from biped_slope_env.eval.metrics import DEFINITIONS, default_success_distance
-from biped_slope_env.eval.outputs import output_folder
+from biped_slope_env.eval.outputs import output_folder, write_files
 from biped_slope_env.eval.report import markdown_table
 from biped_slope_env.eval.runner import Task, run_tasks
 from biped_slope_env.eval.sections import Execution
@@ -625,7 +625,7 @@ def benchmark(
         "seeds": seed_sections,
     }
     out = output_folder(out, "benchmark")
-    (out / "benchmark.json").write_text(json.dumps(result, indent=1) + "\n")
+    write_files(result, None, out / "benchmark.json")
     plot_success(summary, labels, out / "success_vs_slope.png")
     skipped_md = "".join(f"- `{k}` left out: {v}\n" for k, v in skipped.items())
     sections = ""
@@ -657,7 +657,7 @@ def benchmark(
         f"{markdown_table(summary, with_policy=True)}"
         f"{sections}"
     )
-    (out / "benchmark.md").write_text(md)
+    write_files(md=md, md_path=out / "benchmark.md")
     print(success_matrix(summary, labels, cells))
     print(_overall_table(totals))
     print(bands_table(band_rows))

@@ -10,7 +10,6 @@ command) and ``envelope.md``.
 
 from __future__ import annotations
 
-import json
 import sys
 from pathlib import Path
 from typing import Any
@@ -19,7 +18,7 @@ from biped_slope_env.eval import options as opt
 from biped_slope_env.eval.checks import check_backend, check_run_args
 from biped_slope_env.eval.envelope import markdown, run_envelope
 from biped_slope_env.eval.metrics import default_success_distance
-from biped_slope_env.eval.outputs import output_folder
+from biped_slope_env.eval.outputs import output_folder, write_files
 from biped_slope_env.provenance import command_line, versions
 
 
@@ -79,9 +78,8 @@ def envelope(
         "episodes": records,
     }
     out = output_folder(out, "envelope")
-    (out / "envelope.json").write_text(json.dumps(result, indent=1) + "\n")
     md = markdown(result)
-    (out / "envelope.md").write_text(md)
+    write_files(result, md, out / "envelope.json", out / "envelope.md")
     print(md)
     print(f"wrote {out / 'envelope.json'}, {out / 'envelope.md'}", file=sys.stderr)
     return result

@@ -42,7 +42,6 @@ from __future__ import annotations
 import json
 import math
 from collections.abc import Sequence
-from pathlib import Path
 from typing import Any
 
 from biped_slope_env.envs.biped_slope_gait_v0 import MAX_COMMAND_MPS
@@ -56,6 +55,7 @@ from biped_slope_env.eval.checks import (
     check_run_args,
 )
 from biped_slope_env.eval.metrics import DEFINITIONS, default_success_distance
+from biped_slope_env.eval.outputs import write_files
 from biped_slope_env.eval.report import markdown_table
 from biped_slope_env.eval.runner import Task, run_tasks
 from biped_slope_env.eval.stats import summarize
@@ -218,16 +218,12 @@ def evaluate(
     }
     table = markdown_table(summary)
     print(table)
-    if json_path is not None:
-        Path(json_path).parent.mkdir(parents=True, exist_ok=True)
-        Path(json_path).write_text(json.dumps(result, indent=1) + "\n")
-    if md_path is not None:
-        rand = "" if randomization is None else f" Randomisation: `{json.dumps(randomization)}`."
-        Path(md_path).parent.mkdir(parents=True, exist_ok=True)
-        Path(md_path).write_text(
-            f"# Evaluation of `{policy}`\n\n{episodes} episodes of {seconds:g} s per cell, seeds {seed}.."
-            f"{seed + episodes - 1}; success = no fall and >= {success_distance:g} m along the slope.{rand} "
-            "± is the half-width of the 95 % t interval; success intervals are Wilson's.\n\n"
-            f"Command: `{result['meta']['command']}`\n\n{table}"
-        )
+    rand = "" if randomization is None else f" Randomisation: `{json.dumps(randomization)}`."
+    md = (
+        f"# Evaluation of `{policy}`\n\n{episodes} episodes of {seconds:g} s per cell, seeds {seed}.."
+        f"{seed + episodes - 1}; success = no fall and >= {success_distance:g} m along the slope.{rand} "
+        "± is the half-width of the 95 % t interval; success intervals are Wilson's.\n\n"
+        f"Command: `{result['meta']['command']}`\n\n{table}"
+    )
+    write_files(result, md, json_path, md_path)
     return result

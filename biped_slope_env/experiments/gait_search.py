@@ -35,7 +35,7 @@ import tyro
 from biped_slope_env.control.gait import GaitConfig
 from biped_slope_env.eval import options as opt
 from biped_slope_env.eval.distributed import parallel_map
-from biped_slope_env.eval.outputs import output_folder
+from biped_slope_env.eval.outputs import output_folder, write_files
 from biped_slope_env.eval.runner import EPISODE_BATCH, NO_TIME_LIMIT, run_episodes
 from biped_slope_env.model import motor
 from biped_slope_env.policies.registry import make_policy
@@ -209,8 +209,7 @@ def gait_search(
         "checks": checks,
         "winner": winner,
     }
-    (folder / "gait_search.json").write_text(json.dumps(result, indent=1) + "\n")
-    (folder / "gait_search.md").write_text(markdown(result))
+    write_files(result, markdown(result), folder / "gait_search.json", folder / "gait_search.md")
     print(markdown(result))
     print(f"wrote {folder}/gait_search.json, .md")
     return result

@@ -31,7 +31,6 @@ only.
 
 from __future__ import annotations
 
-import json
 import math
 from collections.abc import Callable, Sequence
 from dataclasses import asdict, dataclass, replace
@@ -54,7 +53,7 @@ from biped_slope_env.control.stability import (
 from biped_slope_env.envs import BipedSlopeEnv
 from biped_slope_env.errors import UsageError
 from biped_slope_env.eval import options as opt
-from biped_slope_env.eval.outputs import output_folder
+from biped_slope_env.eval.outputs import output_folder, write_files
 from biped_slope_env.eval.runner import EpisodeHooks, run_episode
 from biped_slope_env.model import constants as C
 from biped_slope_env.policies.balance import BalancePolicy
@@ -384,8 +383,7 @@ def reproduce_fig5(
     out = output_folder(out, "fig5")
     stem = f"fig5_{gains}"
     _plot_fig5(trials, rows, g, out / f"{stem}.png")
-    (out / f"{stem}.json").write_text(json.dumps(result, indent=2) + "\n")
-    (out / f"{stem}.md").write_text(_fig5_markdown(result, ref.label))
+    write_files(result, _fig5_markdown(result, ref.label), out / f"{stem}.json", out / f"{stem}.md", indent=2)
     print(f"wrote {out / stem}.png, .json, .md")
     return result
 
@@ -553,8 +551,7 @@ def reproduce_fig6(
     )
     out = output_folder(out, "fig6")
     _plot_fig6(trials, grounds, K_p, out / "fig6.png")
-    (out / "fig6.json").write_text(json.dumps(result, indent=2) + "\n")
-    (out / "fig6.md").write_text(_fig6_markdown(result))
+    write_files(result, _fig6_markdown(result), out / "fig6.json", out / "fig6.md", indent=2)
     print(f"wrote {out / 'fig6'}.png, .json, .md")
     return result
 

@@ -29,7 +29,6 @@ Writes the blocks, both checks and the run's settings to ``--json``.
 
 from __future__ import annotations
 
-import json
 import os
 import platform
 import sys
@@ -44,6 +43,7 @@ import numpy as np
 from biped_slope_env.errors import UsageError
 from biped_slope_env.eval import options as opt
 from biped_slope_env.eval.checks import check_randomization
+from biped_slope_env.eval.outputs import write_files
 from biped_slope_env.eval.runner import NO_TIME_LIMIT, Episode, EpisodeHooks, run_episodes
 from biped_slope_env.policies.registry import KINDS, NAMED_POLICIES, NamedPolicy, make_policy
 from biped_slope_env.provenance import command_line, versions
@@ -295,7 +295,5 @@ def soak(
         f"({'flat' if speed_ok else 'NOT flat'}); {episodes} episodes, {len(errors)} errors",
         flush=True,
     )
-    if json_path is not None:
-        Path(json_path).parent.mkdir(parents=True, exist_ok=True)
-        Path(json_path).write_text(json.dumps(result, indent=1) + "\n")
+    write_files(result, None, json_path)
     return 0 if result["ok"] else 1

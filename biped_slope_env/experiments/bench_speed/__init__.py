@@ -39,7 +39,6 @@ A part that cannot run is reported as ``"not available: <why>"`` rather than fai
 from __future__ import annotations
 
 import functools
-import json
 import math
 from pathlib import Path
 from typing import Annotated, Any, Literal
@@ -49,6 +48,7 @@ import torch
 import tyro
 
 from biped_slope_env.eval import options as opt
+from biped_slope_env.eval.outputs import write_files
 from biped_slope_env.experiments.bench_speed import measure as speed
 from biped_slope_env.experiments.bench_speed.report import to_markdown
 from biped_slope_env.policies.registry import make_policy
@@ -243,8 +243,5 @@ def bench_speed(
 
     md = to_markdown(res, RAMPS_KWARGS["slope_range_deg"])
     print(md, end="")
-    if json_path:
-        Path(json_path).write_text(json.dumps(res, indent=2) + "\n")
-    if md_path:
-        Path(md_path).write_text(md)
+    write_files(res, md, json_path or None, md_path or None, indent=2)
     return res
