@@ -5,7 +5,7 @@ from gymnasium.envs.registration import register, registry
 from biped_slope_env.envs import BipedSlopeEnv, BipedSlopeGaitEnv, BipedSlopeLocoEnv, BipedSlopeResidualEnv
 from biped_slope_env.policies.cop_walking import CoPWalkingPolicy
 
-__version__ = "0.4.0"
+__version__ = "0.5.0"
 
 EPISODE_STEPS = 2000  # 20 s at the default 100 Hz control rate
 
