@@ -4,7 +4,9 @@
 # of 3 frames of encoder angles, rates and actions, so that it can tell how its drives answer its
 # commands. models/dynamic (v0) falls under the motor-strength term (a drive 20 % weaker fells it in
 # under 2 s, docs/results/dynamic/finetune/) and sees no history.
-#   biped-slope train --config configs/ppo_loco_v1.yaml --export models/dynamic_v1
+# Result (seed 0, 3.0 M steps, 2,689 s): worse than models/dynamic on every protocol measured, not
+# shipped (docs/results/dynamic/v1/README.md; the model is docs/results/dynamic/v1/model/).
+#   biped-slope train --config configs/ppo_loco_v1.yaml --run-name loco_v1_s0
 env_id: BipedSlopeLoco-v1
 env_kwargs:
   randomization: default           # every term, in 30 % of the episodes (the rest nominal)

@@ -24,8 +24,8 @@ class PolicyChoice:
     """The policies a job runs.
 
     Args:
-        policies: comma-separated: cop, cop_fast, residual, residual_rand, scratch, fast, hold, zero, or
-            model folders (a model that is not there is left out)
+        policies: comma-separated policy names (the kinds built by name, the shipped models of
+            `policies.registry.SHIPPED`) or model folders (a model that is not there is left out)
         residual: folder of the shipped residual model
         scratch: folder of the shipped from-scratch model
     """

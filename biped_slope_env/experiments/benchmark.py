@@ -486,9 +486,9 @@ def benchmark(
     Args:
         quick: the small grid and sections (the default)
         out: folder for JSON, markdown and PNG (default: a fresh runs/benchmark/<time>)
-        policies: comma-separated: cop, cop_fast, residual, residual_rand, scratch, fast, dynamic, hold,
-            zero, or model folders (default: cop,cop_fast,residual,residual_rand,scratch,fast,dynamic; a
-            model that is not there is left out)
+        policies: comma-separated policy names (the kinds built by name, the shipped models of
+            `policies.registry.SHIPPED`) or model folders (default: cop, cop_fast and every shipped model;
+            a model that is not there is left out)
         residual: folder of the shipped residual model
         scratch: folder of the shipped from-scratch model
         slopes: override the slope sweep [deg]

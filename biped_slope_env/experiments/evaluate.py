@@ -136,7 +136,7 @@ def evaluate(
     Args:
         policy: cop (the CoP-feedback walking gait), cop_fast (it with the fastest hand-tuned
             GaitConfig), hold, zero, or the folder of a model saved by train (or a shipped model's
-            name: residual, residual_rand, scratch, fast, dynamic).
+            name: one of `policies.registry.SHIPPED`).
         slopes: slopes along the walk [deg]
         cross_slopes: slopes across it [deg]
         episodes: episodes (seeds) per (slope, cross slope)

@@ -1,7 +1,7 @@
 """A saved model with every drive's motor strength (torque constant) scaled by one factor: 3 seeds of 20 s
 at 0.15 m/s on flat ground per factor (the protocol of ../finetune/motor_strength.py, models/dynamic);
 prints and writes motor_strength.json beside this file. Run from the checkout's root:
-    python docs/results/dynamic/v1/motor_strength.py [MODEL_FOLDER]   (default models/dynamic_v1)
+    python docs/results/dynamic/v1/motor_strength.py [MODEL_FOLDER]   (default docs/results/dynamic/v1/model)
 """
 
 import json
@@ -13,7 +13,7 @@ from biped_slope_env.policies import make_policy
 from biped_slope_env.provenance import command_line, versions
 
 OUT = Path(__file__).resolve().parent / "motor_strength.json"
-MODEL = sys.argv[1] if len(sys.argv) > 1 else "models/dynamic_v1"
+MODEL = sys.argv[1] if len(sys.argv) > 1 else "docs/results/dynamic/v1/model"
 policy = make_policy(MODEL)
 rows = []
 for s in (0.8, 0.85, 0.9, 1.1):
