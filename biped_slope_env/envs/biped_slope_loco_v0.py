@@ -120,6 +120,7 @@ class BipedSlopeLocoEnv(BipedSlopeEnv):
     | `reward_action_rate` | `action_rate_weight * sum((a_t - a_{t-1})^2)` (cost)               |
     | `reward_heading`     | `heading_weight * (1 - cos psi)` (cost)                            |
     | `reward_overload`    | `overload_cost_weight * sum(max(0, abs(tau) / tau_c - 1)^2)` (cost) |
+    | `reward_current_limit` | `current_limit_weight * n_limit / 6` (cost; 0 by default)        |
     | `reward_termination` | `termination_penalty` on the step that ends in a fall (cost)      |
 
     with `s = max(tracking_sigma_rel v_cmd, tracking_sigma_floor_mps)`, F_swing the load on the foot
@@ -128,7 +129,8 @@ class BipedSlopeLocoEnv(BipedSlopeEnv):
     (the walking direction is world +x on every slope; the policy senses psi through the IMU's
     quaternion). Without the heading term the robot walks its gait in a slow curve: 25 deg in 20 s.
     `reward = forward + healthy + tracking - ctrl - swing_load - action_rate - heading - overload -
-    termination`.
+    current_limit - termination`; n_limit is the number of drives whose force the actuator's force
+    range (the peak torque) clipped on the step's last physics step.
     F_L, F_R are the sums of each sole's four load cells (the true forces, not the noisy observation;
     the share is 0 without load); tau_c is each drive's continuous torque (`TORQUE_CONTINUOUS`), so the
     overload term charges torque the windings cannot carry for long. The tracking width scales with the
@@ -193,6 +195,12 @@ class BipedSlopeLocoEnv(BipedSlopeEnv):
             "overload",
             "overload_cost_weight",
             "w sum(max(0, |tau| / tau_c - 1)^2), tau_c the continuous torque",
+            cost=True,
+        ),
+        RewardTerm(
+            "current_limit",
+            "current_limit_weight",
+            "w x the share of the drives at their current limit (peak torque)",
             cost=True,
         ),
         RewardTerm("termination", "termination_penalty", "w on the step of a fall", cost=True),
@@ -446,6 +454,15 @@ class BipedSlopeLocoEnv(BipedSlopeEnv):
 
     reward_overload = BipedSlopeGaitEnv.reward_overload
     reward_termination = BipedSlopeGaitEnv.reward_termination
+
+    def reward_current_limit(self, w: float) -> float:
+        """The drives at their current limit: w n / 6, n the drives whose force this step's last physics
+        step clipped at the actuator's force range (the peak torque, motor strength included)."""
+        limits = self.model.actuator_forcerange[:, 1]
+        n = 0
+        for f, lim in zip(self._views.actuator_force.tolist(), limits.tolist(), strict=True):
+            n += abs(f) >= lim * (1.0 - 1e-9)
+        return w * n / C.N_ACTUATORS
 
     def reward_swing_load(self, w: float) -> float:
         """The clock's periodic foot term: w F_swing / (F_L + F_R), the swing foot's share of the load."""

@@ -225,6 +225,8 @@ class LocoWorld(GaitWorld):
     """Cost of a fall, paid once [-] (40 steps of the alive bonus)."""
     overload_cost_weight: float = _field(0.1, _weight)
     """Weight of the torque-over-continuous-rating cost [-]."""
+    current_limit_weight: float = _field(0.0, _weight)
+    """Weight of the cost on drives at their current limit (peak torque) [-]; 0 by default."""
 
     # --- reward weights, the locomotion task's own ------------------------------------------------
     swing_load_weight: float = _field(0.5, _weight)

@@ -377,3 +377,21 @@ def test_v1_observes_the_last_action_and_a_history_of_encoders_and_actions():
 def test_bad_history_arguments_raise(kw):
     with pytest.raises(ValueError, match=next(iter(kw))):
         gym.make(ID, **kw)
+
+
+def test_current_limit_term_counts_the_drives_at_their_peak():
+    env = gym.make(ID, current_limit_weight=1.0)
+    env.reset(seed=0)
+    u = env.unwrapped
+    rng = np.random.default_rng(0)
+    seen = set()
+    for _ in range(100):
+        _, _, term, trunc, info = env.step(rng.uniform(-1, 1, 6).astype(np.float32))
+        force, limit = u.data.actuator_force, u.model.actuator_forcerange[:, 1]
+        n = int(np.sum(np.abs(force) >= limit * (1 - 1e-9)))
+        assert info["reward_current_limit"] == pytest.approx(n / 6)
+        seen.add(n)
+        if term or trunc:
+            break
+    assert len(seen) > 1  # full-range random actions reach the limit on some steps, not on others
+    assert gym.make(ID).unwrapped.world.current_limit_weight == 0.0  # off by default
