@@ -10,4 +10,4 @@ ev v20 --policy "$M" --slopes -15 -10 -5 0 5 10 15 --episodes 2
 ev v15 --policy "$M" --slopes -15 -10 -5 0 5 10 15 --episodes 2 --command-speed 0.15
 ev rand_0.15 --policy "$M" --slopes -5 -2.5 0 2.5 5 --episodes 8 --command-speed 0.15 --randomization default
 ev term_motor_strength --policy "$M" --slopes 0 2.5 --episodes 4 --command-speed 0.15 --randomization motor_strength
-python "$D/motor_strength.py" "$M"
+python docs/results/dynamic/motor_strength.py "$M" "$D/motor_strength.json"

@@ -1,7 +1,7 @@
 """A saved model with every drive's motor strength (torque constant) scaled by one factor: 3 seeds of 20 s
-at 0.15 m/s on flat ground per factor (the protocol of ../finetune/motor_strength.py, models/dynamic);
-prints and writes motor_strength.json beside this file. Run from the checkout's root:
-    python docs/results/dynamic/v1/motor_strength.py [MODEL_FOLDER]   (default docs/results/dynamic/v1/model)
+at 0.15 m/s on flat ground per factor (the protocol of finetune/motor_strength.py, models/dynamic);
+prints the episodes and writes them to OUT. Run from the checkout's root:
+    python docs/results/dynamic/motor_strength.py MODEL_FOLDER OUT.json
 """
 
 import json
@@ -12,8 +12,9 @@ import biped_slope_env  # noqa: F401  (registers the env ids)
 from biped_slope_env.policies import make_policy
 from biped_slope_env.provenance import command_line, versions
 
-OUT = Path(__file__).resolve().parent / "motor_strength.json"
-MODEL = sys.argv[1] if len(sys.argv) > 1 else "docs/results/dynamic/v1/model"
+if len(sys.argv) != 3:
+    sys.exit("usage: python docs/results/dynamic/motor_strength.py MODEL_FOLDER OUT.json")
+MODEL, OUT = sys.argv[1], Path(sys.argv[2])
 policy = make_policy(MODEL)
 rows = []
 for s in (0.8, 0.85, 0.9, 1.1):
