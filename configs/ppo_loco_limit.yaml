@@ -3,6 +3,8 @@
 # per step. models/dynamic sits at the limit in 6-22 % of the control steps and a drive 15-20 % weaker
 # fells it (docs/results/dynamic/finetune/); the overload term (torque over the continuous rating,
 # squared) did not keep it off the peak.
+# Result (seed 0, 3.0 M steps, 2,427 s): 30 of 40 randomised episodes succeed (models/dynamic: 21), but
+# 4 of 14 grid episodes fall on +10/+15 deg: not shipped (docs/results/dynamic/limit/README.md).
 #   biped-slope train --config configs/ppo_loco_limit.yaml --run-name loco_limit_s0
 env_id: BipedSlopeLoco-v0
 env_kwargs:
