@@ -31,8 +31,15 @@ for s in (0.8, 0.85, 0.9, 1.1):
             obs, _, terminated, truncated, info = env.step(policy.predict(obs)[0])
             steps += 1
             done = terminated or truncated
-        rows.append({"motor_strength": s, "seed": seed, "seconds": steps * env.unwrapped.dt,
-                     "fell": bool(terminated), "distance_m": float(info["distance"])})
+        rows.append(
+            {
+                "motor_strength": s,
+                "seed": seed,
+                "seconds": steps * env.unwrapped.dt,
+                "fell": bool(terminated),
+                "distance_m": float(info["distance"]),
+            }
+        )
         env.close()
         print(rows[-1], flush=True)
 meta = {"model": MODEL, "command": command_line(), "versions": versions()}

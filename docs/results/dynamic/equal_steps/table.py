@@ -17,40 +17,65 @@ hard = json.loads((HERE / "hard" / "hard.json").read_text())["episodes"]
 ONE_M = "dynamic (seed 2, 1.0 M)"
 key = ("slope_deg", "cross_slope_deg", "seed")
 episodes = [r for r in bench["episodes"]] + [{**r, "policy": ONE_M} for r in grid]
-hard_eps = [r for r in bench["hard"]["episodes"]] + [{**r, "policy": ONE_M} for r in hard if r["policy"] != "cop"]
+hard_eps = [r for r in bench["hard"]["episodes"]] + [
+    {**r, "policy": ONE_M} for r in hard if r["policy"] != "cop"
+]
 cop = {tuple(r[k] for k in key): r for r in episodes if r["policy"] == "cop"}
-steps = {label: json.loads((ROOT / spec / "meta.json").read_text())["steps"]
-         for label, spec in bench["meta"]["policies"].items() if spec.startswith("models/")}
+steps = {
+    label: json.loads((ROOT / spec / "meta.json").read_text())["steps"]
+    for label, spec in bench["meta"]["policies"].items()
+    if spec.startswith("models/")
+}
 steps[ONE_M] = json.loads((HERE / "dynamic_1M" / "meta.json").read_text())["steps"]
-envs = {"residual": "BipedSlopeResidual-v0 (residual on cop)", "scratch": "BipedSlope-v0 (torques, from scratch)",
-        "fast": "BipedSlopeGait-v0 (gait modulation + residual, the PMTG route)",
-        "dynamic": "BipedSlopeLoco-v0 (joint targets, gait clock)", ONE_M: "BipedSlopeLoco-v0 (joint targets, gait clock)"}
+envs = {
+    "residual": "BipedSlopeResidual-v0 (residual on cop)",
+    "scratch": "BipedSlope-v0 (torques, from scratch)",
+    "fast": "BipedSlopeGait-v0 (gait modulation + residual, the PMTG route)",
+    "dynamic": "BipedSlopeLoco-v0 (joint targets, gait clock)",
+    ONE_M: "BipedSlopeLoco-v0 (joint targets, gait clock)",
+}
 rows = []
 for label in ("residual", "scratch", ONE_M, "fast", "dynamic"):
     rs = [r for r in episodes if r["policy"] == label]
     both = [(r, cop[tuple(r[k] for k in key)]) for r in rs]
     walked = [(r, c) for r, c in both if not r["fell"] and not c["fell"]]
-    ratio = paired_speed_ratio([r["mean_speed_mps"] for r, _ in walked], [c["mean_speed_mps"] for _, c in walked])
+    ratio = paired_speed_ratio(
+        [r["mean_speed_mps"] for r, _ in walked], [c["mean_speed_mps"] for _, c in walked]
+    )
     cells = sorted({(r["slope_deg"], r["cross_slope_deg"]) for r in rs})
     per_cell = []
     for cell in cells:
         pairs = [(r, c) for r, c in walked if (r["slope_deg"], r["cross_slope_deg"]) == cell]
         if pairs:
-            per_cell.append(sum(r["mean_speed_mps"] for r, _ in pairs) / sum(c["mean_speed_mps"] for _, c in pairs))
+            per_cell.append(
+                sum(r["mean_speed_mps"] for r, _ in pairs) / sum(c["mean_speed_mps"] for _, c in pairs)
+            )
     geo = math.exp(sum(math.log(x) for x in per_cell) / len(per_cell)) if per_cell else None
     h = [r for r in hard_eps if r["policy"] == label]
-    rows.append({
-        "policy": label, "env": envs[label], "steps": steps[label], "grid_success": sum(r["success"] for r in rs),
-        "grid_falls": sum(r["fell"] for r in rs), "grid_n": len(rs), "ratio": ratio["ratio"], "ratio_ci": ratio["ci"],
-        "ratio_geomean_cells": geo, "cells_walked": len(per_cell), "hard_success": sum(r["success"] for r in h),
-        "hard_n": len(h),
-    })
+    rows.append(
+        {
+            "policy": label,
+            "env": envs[label],
+            "steps": steps[label],
+            "grid_success": sum(r["success"] for r in rs),
+            "grid_falls": sum(r["fell"] for r in rs),
+            "grid_n": len(rs),
+            "ratio": ratio["ratio"],
+            "ratio_ci": ratio["ci"],
+            "ratio_geomean_cells": geo,
+            "cells_walked": len(per_cell),
+            "hard_success": sum(r["success"] for r in h),
+            "hard_n": len(h),
+        }
+    )
 (HERE / "table.json").write_text(json.dumps({"rows": rows, "versions": bench["meta"]["versions"]}, indent=1))
 lines = [
     "| policy | env (action) | env steps | grid: success / falls (of 63) | speed / cop, paired [95 % CI] | "
     "geometric mean over cells walked | hard cells (of 160) |",
     "|---|---|---|---|---|---|---|",
 ]
+
+
 def x(v):
     return "-" if v is None else f"{v:.2f}x"
 

@@ -19,4 +19,4 @@ ev rand_0.2_dynamic --policy models/dynamic "${RAND[@]}"
 for t in motor_strength push_impulse action_latency obs_delay friction mass_scale; do
   biped-slope evaluate --policy models/dynamic --slopes 0 2.5 --episodes 4 --seconds 20 --workers 2 --command-speed 0.15 --randomization "$t" --json "$D/term_$t.json" --md "$D/term_$t.md"
 done
-python "$D/motor_strength.py"
+python docs/results/dynamic/motor_strength.py models/dynamic "$D/motor_strength.json"
