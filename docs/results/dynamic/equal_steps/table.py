@@ -84,7 +84,8 @@ for r in rows:
     ci = r["ratio_ci"]
     ratio = x(r["ratio"]) + ("" if ci[0] is None else f" [{ci[0]:.2f}, {ci[1]:.2f}]")
     lines.append(
-        f"| {r['policy']} | {r['env']} | {r['steps'] / 1e6:.2f} M | {r['grid_success']} / {r['grid_falls']} | "
+        f"| {r['policy']} | {r['env']} | {r['steps'] / 1e6:.2f} M | "
+        f"{r['grid_success']} / {r['grid_falls']} | "
         f"{ratio} | {x(r['ratio_geomean_cells'])} ({r['cells_walked']} of 9) | {r['hard_success']} |"
     )
 (HERE / "table.md").write_text("\n".join(lines) + "\n")
