@@ -457,7 +457,10 @@ class BipedSlopeLocoEnv(BipedSlopeEnv):
 
     def reward_current_limit(self, w: float) -> float:
         """The drives at their current limit: w n / 6, n the drives whose force this step's last physics
-        step clipped at the actuator's force range (the peak torque, motor strength included)."""
+        step clipped at the actuator's force range (the peak torque, motor strength included); off (0,
+        the default) it costs no work on the step."""
+        if w == 0.0:
+            return 0.0
         limits = self.model.actuator_forcerange[:, 1]
         n = 0
         for f, lim in zip(self._views.actuator_force.tolist(), limits.tolist(), strict=True):
