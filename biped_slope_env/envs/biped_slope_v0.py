@@ -517,10 +517,15 @@ class BipedSlopeEnv(MujocoEnv, utils.EzPickle):
     def physics(self) -> None:
         """The second phase of :meth:`step`: ``frame_skip`` physics steps (``mj_step`` releases the GIL;
         with ``drive="current"`` the supply's voltage limit at every physics step, sim.drive)."""
+        self._advance(self.frame_skip)
+
+    def _advance(self, n_frames: int) -> None:
+        # The one physics path of this env (step's phase and MujocoEnv.do_simulation): n_frames MuJoCo
+        # steps on the ctrl in MjData; with drive="current", the supply's voltage limit at every one.
         if self._current_drive:
-            drive_sim.step(self.model, self.data, self.drive, self.frame_skip)
+            drive_sim.step(self.model, self.data, self.drive, n_frames)
         else:
-            mujoco.mj_step(self.model, self.data, nstep=self.frame_skip)
+            mujoco.mj_step(self.model, self.data, nstep=n_frames)
 
     def after_physics(self):
         """The last phase of :meth:`step`: sensors, heat, checks, reward, info and observation; returns
@@ -817,10 +822,7 @@ class BipedSlopeEnv(MujocoEnv, utils.EzPickle):
         # steps. The sensors (accelerometer, touch) are computed inside mj_step; no extra
         # rnePostConstraint.
         self._apply_ctrl(ctrl)
-        if self._current_drive:  # the supply's voltage limit at every physics step (sim.drive)
-            drive_sim.step(self.model, self.data, self.drive, n_frames)
-            return
-        mujoco.mj_step(self.model, self.data, nstep=n_frames)
+        self._advance(n_frames)
 
     def _check(self, sensors: list[float], xpos: list[float]) -> tuple[str | None, str | None]:
         """After a step: update the distance; return (termination_reason, truncation_reason).
