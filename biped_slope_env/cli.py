@@ -32,6 +32,7 @@ JOBS: dict[str, tuple[str, str]] = {
     "drives": ("drives:drives", "the drives' torque-speed envelope, top speeds and walking on each drive"),
     "tracking": ("tracking:tracking", "how well a commanded-speed model tracks 1x, 2x and its top command"),
     "gait-search": ("gait_search:gait_search", "the fastest GaitConfig that never falls and stays cool"),
+    "reference-gait": ("reference_gait:reference_gait", "the analytic gait's stride as a clock reference"),
     "hard": ("hard:hard", "every policy in the cells just past the analytic gait's envelope"),
     "compare": ("compare:compare", "re-run a committed benchmark's episodes: identical records, deviations"),
     "soak": ("soak:soak", "a long run with random resets: steps/s and memory over time (not CI)"),

@@ -5,12 +5,14 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping
+from pathlib import Path
 from typing import Any
 
 import mujoco
 import numpy as np
-from gymnasium import spaces
+from gymnasium import logger, spaces
 
+from biped_slope_env.control.reference import ReferenceGait
 from biped_slope_env.control.servo import ServoGains, pd_command
 from biped_slope_env.envs.biped_slope_gait_v0 import (
     MAX_COMMAND_MPS,
@@ -37,6 +39,8 @@ from biped_slope_env.policies.residual import checked_vector
 from biped_slope_env.validation import check_flag, check_int, check_number, check_pair
 
 PD_RATES = ("physics", "control")
+# The analytic gait's stride as a function of the clock's phase (biped-slope reference-gait).
+REFERENCE_GAIT = Path(__file__).resolve().parents[1] / "model" / "assets" / "reference_gait.npz"
 RESET_OPTIONS = frozenset({"command_speed_mps"})
 MAX_ACTION_SCALE = 1.0  # [rad]: targets within +-1 rad of the standing pose (the joint ranges are ~0.5-1)
 MAX_CLOCK_HZ = 5.0  # the clock's largest frequency at any command [Hz]
@@ -46,6 +50,19 @@ _FRAME = C.OBS_ENCODER_POS.stop - C.OBS_ENCODER_POS.start + C.OBS_ENCODER_VEL.st
 _FRAME += C.N_ACTUATORS
 _LEFT_LOAD = slice(C.OBS_LOAD_CELLS.start, C.OBS_LOAD_CELLS.start + 4)
 _RIGHT_LOAD = slice(C.OBS_LOAD_CELLS.start + 4, C.OBS_LOAD_CELLS.stop)
+
+
+def load_reference() -> ReferenceGait:
+    """The shipped reference gait; one line of warning when it was recorded on another MuJoCo release
+    (its table is the analytic gait's stride on that release)."""
+    ref = ReferenceGait.load(REFERENCE_GAIT)
+    made = ref.meta.get("versions", {}).get("mujoco")
+    if made != mujoco.__version__:
+        logger.warn(
+            f"{REFERENCE_GAIT.name} was recorded on mujoco {made}, this is {mujoco.__version__}: re-record "
+            f"it with `biped-slope reference-gait --out {REFERENCE_GAIT}`"
+        )
+    return ref
 
 
 class BipedSlopeLocoEnv(BipedSlopeEnv):
@@ -121,6 +138,7 @@ class BipedSlopeLocoEnv(BipedSlopeEnv):
     | `reward_heading`     | `heading_weight * (1 - cos psi)` (cost)                            |
     | `reward_overload`    | `overload_cost_weight * sum(max(0, abs(tau) / tau_c - 1)^2)` (cost) |
     | `reward_current_limit` | `current_limit_weight * n_limit / 6` (cost; 0 by default)        |
+    | `reward_imitation`   | `imitation_weight * exp(-|q - q_stand - q_ref|^2 / sigma^2)` (0 by default)  |
     | `reward_termination` | `termination_penalty` on the step that ends in a fall (cost)      |
 
     with `s = max(tracking_sigma_rel v_cmd, tracking_sigma_floor_mps)`, F_swing the load on the foot
@@ -128,9 +146,13 @@ class BipedSlopeLocoEnv(BipedSlopeEnv):
     hip structure's heading off the walking direction: the yaw of its x axis in the horizontal plane
     (the walking direction is world +x on every slope; the policy senses psi through the IMU's
     quaternion). Without the heading term the robot walks its gait in a slow curve: 25 deg in 20 s.
-    `reward = forward + healthy + tracking - ctrl - swing_load - action_rate - heading - overload -
-    current_limit - termination`; n_limit is the number of drives whose force the actuator's force
-    range (the peak torque) clipped on the step's last physics step.
+    `reward = forward + healthy + tracking + imitation - ctrl - swing_load - action_rate - heading -
+    overload - current_limit - termination`; n_limit is the number of drives whose force the actuator's force
+    range (the peak torque) clipped on the step's last physics step. q_ref(phase) is the analytic gait's
+    stride (`cop` on flat ground: the axis angles' offsets from its standing pose, each step stretched
+    onto half a stride, `biped_slope_env.control.reference`) at the clock's phase at the end of the step,
+    sigma = `imitation_sigma_rad`: the reference is time-scaled by the command through the clock, and
+    the clock is in the observation, so the policy sees the reference's phase.
     F_L, F_R are the sums of each sole's four load cells (the true forces, not the noisy observation;
     the share is 0 without load); tau_c is each drive's continuous torque (`TORQUE_CONTINUOUS`), so the
     overload term charges torque the windings cannot carry for long. The tracking width scales with the
@@ -203,6 +225,11 @@ class BipedSlopeLocoEnv(BipedSlopeEnv):
             "w x the share of the drives at their current limit (peak torque)",
             cost=True,
         ),
+        RewardTerm(
+            "imitation",
+            "imitation_weight",
+            "w exp(-|q - q_stand - q_ref(phase)|^2 / sigma^2), the analytic gait's stride on the clock",
+        ),
         RewardTerm("termination", "termination_penalty", "w on the step of a fall", cost=True),
     )
 
@@ -267,6 +294,7 @@ class BipedSlopeLocoEnv(BipedSlopeEnv):
         self._sensor_obs: np.ndarray | None = None
         self._history: list[np.ndarray] = []
         self._frame = np.zeros(_FRAME)
+        self._reference: ReferenceGait | None = None  # loaded on the imitation term's first use
         self._start_episode(self._command_range[0], [0.0] * C.N_ACTUATORS)
 
     def _task_observation_space(self, inner: spaces.Box) -> tuple[spaces.Box, dict[str, tuple[int, int]]]:
@@ -466,6 +494,23 @@ class BipedSlopeLocoEnv(BipedSlopeEnv):
         for f, lim in zip(self._views.actuator_force.tolist(), limits.tolist(), strict=True):
             n += abs(f) >= lim * (1.0 - 1e-9)
         return w * n / C.N_ACTUATORS
+
+    def reward_imitation(self, w: float) -> float:
+        """The reference gait: w exp(-sum((q - q_stand - q_ref(phase))^2) / sigma^2), q the six drives'
+        axis angles at the end of the step, q_ref the analytic gait's offsets from its standing pose
+        (``model/assets/reference_gait.npz``, ``biped-slope reference-gait``) at the clock's phase then;
+        off (0, the default) it costs no work on the step."""
+        if w == 0.0:
+            return 0.0
+        if self._reference is None:
+            self._reference = load_reference()
+        ref = self._reference.offsets(self._phase + self._freq * self._dt).tolist()
+        total = 0.0
+        for q, q0, r in zip(self._axis_q.tolist(), self._q_stand, ref, strict=True):
+            e = q - q0 - r
+            total += e * e
+        sigma = self.world.imitation_sigma_rad
+        return w * math.exp(-total / (sigma * sigma))
 
     def reward_swing_load(self, w: float) -> float:
         """The clock's periodic foot term: w F_swing / (F_L + F_R), the swing foot's share of the load."""

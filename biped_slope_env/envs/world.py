@@ -235,6 +235,11 @@ class LocoWorld(GaitWorld):
     """Weight of the squared change of the action between steps [-]."""
     heading_weight: float = _field(1.0, _weight)
     """Weight of the heading error's cost 1 - cos(psi) [-], psi the hip structure's yaw off the walk."""
+    imitation_weight: float = _field(0.0, _weight)
+    """Weight of the reference-gait imitation term [-] (the analytic gait's stride on the clock); 0 by
+    default."""
+    imitation_sigma_rad: float = _field(0.5, functools.partial(check_positive, allow_zero=False))
+    """Width of the imitation term [rad]: exp(-|q - q_ref|^2 / sigma^2) over the six axis angles."""
 
 
 # --- the keywords of an env -------------------------------------------------------------------------

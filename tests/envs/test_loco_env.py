@@ -395,3 +395,22 @@ def test_current_limit_term_counts_the_drives_at_their_peak():
             break
     assert len(seen) > 1  # full-range random actions reach the limit on some steps, not on others
     assert gym.make(ID).unwrapped.world.current_limit_weight == 0.0  # off by default
+
+
+def test_imitation_term_scores_the_axis_angles_against_the_reference_on_the_clock():
+    from biped_slope_env.envs.biped_slope_loco_v0 import load_reference
+
+    env = gym.make(ID, imitation_weight=0.5, imitation_sigma_rad=0.4, command_speed_range=(0.2, 0.2))
+    env.reset(seed=0)
+    u = env.unwrapped
+    q_stand, ref = u.data.actuator_length.copy(), load_reference()
+    values = []
+    for _ in range(60):
+        _, _, term, trunc, info = env.step(np.zeros(6, np.float32))
+        phase = info["clock_phase"] + info["clock_hz"] * u.dt  # the clock at the end of the step
+        e = u.data.actuator_length - q_stand - ref.offsets(phase)
+        assert info["reward_imitation"] == pytest.approx(0.5 * np.exp(-np.sum(e**2) / 0.4**2))
+        values.append(info["reward_imitation"])
+        assert not (term or trunc)
+    assert max(values) > 2 * min(values)  # standing still matches the stride at some phases only
+    assert gym.make(ID).unwrapped.world.imitation_weight == 0.0  # off by default
