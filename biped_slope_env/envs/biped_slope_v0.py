@@ -376,6 +376,8 @@ class BipedSlopeEnv(MujocoEnv, utils.EzPickle):
         )
         self._actions = ActionPipeline()
         self._sample = None
+        self._privileged_of: tuple | None = None  # what _privileged's vector was made of
+        self._privileged_vec = np.zeros(PRIVILEGED_DIM)
         self._friction_insufficient = False
         self._perturbed = False  # latency or a push: step() takes its slower branch
         self._extra_obs = self._observe_slope or self._observe_rand or self._sensors.active
@@ -867,15 +869,19 @@ class BipedSlopeEnv(MujocoEnv, utils.EzPickle):
         return _clip(self._views.obs, self._obs_low, self._obs_high)
 
     def _privileged(self) -> np.ndarray:
-        if self._sample is None:  # randomisation off: the nominal values
-            return sample(
-                Randomization(),
-                np.random.default_rng(0),
-                self._model_rand.nominal_friction,
-                self._slope,
-                self._cross_slope,
-            ).vector()
-        return self._sample.vector()
+        # The randomisation draw's vector: one per episode (and per slope, whose friction check it
+        # holds), made on the first step that needs it and kept while the draw and the slope stand.
+        of, was = (self._sample, self._slope, self._cross_slope), self._privileged_of
+        if was is None or any(a is not b for a, b in zip(of, was, strict=True)):
+            if self._sample is None:  # randomisation off: the nominal values
+                nominal = Randomization()
+                self._privileged_vec = sample(
+                    nominal, np.random.default_rng(0), self._model_rand.nominal_friction, *of[1:]
+                ).vector()
+            else:
+                self._privileged_vec = self._sample.vector()
+            self._privileged_of = of
+        return self._privileged_vec
 
     def _safe_obs(self) -> np.ndarray:
         return np.nan_to_num(self._get_obs(), nan=0.0, posinf=0.0, neginf=0.0)

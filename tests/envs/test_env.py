@@ -222,3 +222,39 @@ def test_render_headless(mode):
     e.close()
     assert frame.shape[:2] == (120, 160)
     assert np.ptp(frame) > 0  # not a blank image
+
+
+@pytest.mark.parametrize("terrain", ["plane", "ramps"])
+def test_privileged_part_follows_each_episode_s_draw_and_slope(terrain):
+    # The randomisation vector is made once per draw and slope (_privileged): across nominal and
+    # randomised episodes and, on ramps, across segments, it must stay what the draw says at each step.
+    from biped_slope_env.envs.biped_slope_v0 import PRIVILEGED_BOUND
+    from biped_slope_env.sim.randomization import PRIVILEGED_DIM, Randomization, sample
+
+    env = gym.make(
+        "BipedSlope-v0",
+        observe_randomization=True,
+        randomization="default",
+        randomization_share=0.5,
+        terrain=terrain,
+        slope_range_deg=(-10.0, 10.0),
+    )
+    u = env.unwrapped
+    kinds, slopes = set(), set()
+    for ep in range(6):
+        obs, _ = env.reset(seed=ep)
+        for _ in range(120):
+            if u._sample is None:  # nominal: the nominal values, the friction check on this slope
+                friction = u._model_rand.nominal_friction
+                draw = sample(Randomization(), np.random.default_rng(0), friction, u._slope, u._cross_slope)
+            else:
+                draw = u._sample
+            bound = PRIVILEGED_BOUND
+            np.testing.assert_array_equal(obs[-PRIVILEGED_DIM:], np.clip(draw.vector(), -bound, bound))
+            kinds.add(u._sample is None)
+            slopes.add(u._slope)
+            obs, _, term, trunc, _ = env.step(np.zeros(6, np.float32))
+            if term or trunc:
+                break
+    assert kinds == {True, False}  # both nominal and randomised episodes were seen
+    assert len(slopes) >= 6

@@ -78,6 +78,11 @@ def test_bench_speed_smoke(tmp_path):
         assert 0 < r["fraction_of_limit"] < 2.0 and 0 < r["cpu_fraction_of_limit"] < 2.0
         assert r["cpu_us_per_env_step"] > 0 and 0 < r["cores_in_use"] <= r["n_threads"] + 0.5
     assert vec["zero_action_one_thread"]["n_threads"] == 1 and vec["thread_scaling"] > 0
+    for env_id, prof in res["phase_profile"].items():
+        phases = prof["before_physics_us"], prof["physics_us"], prof["after_physics_us"]
+        assert all(p > 0 for p in phases) and 0 < prof["python_share"] < 1, env_id
+        assert prof["python_us"] == pytest.approx(prof["step_us"] - prof["physics_us"])
+    assert set(res["phase_profile"]) == {"BipedSlope-v0", "BipedSlopeLoco-v0"}
     cop = res["cop_predict"]
     assert all(cop[str(n)]["vectorised_us"] > 0 and cop[str(n)]["per_row_us"] > 0 for n in (8, 16, 48, 128))
     for ppo, env_id in ((res["ppo"], "BipedSlopeResidual-v0"), (res["ppo_walker2d"], "Walker2d-v5")):
@@ -97,6 +102,7 @@ def test_bench_speed_smoke(tmp_path):
     assert "| zero_action | 100 |" in text and "walker2d_v5" in text and "| subproc |" in text
     assert "| zero_action | BipedSlope-v0 | zero |" in text and "| Walker2d-v5 | 8 envs DummyVecEnv |" in text
     assert "| cop_walking_ramps |" in text and "Terrain cost" in text
+    assert "| BipedSlopeLoco-v0 |" in text and "by phase" in text
 
 
 @pytest.mark.parametrize(

@@ -23,6 +23,9 @@ markdown: :mod:`.report`):
   on all the observations in the calling thread; zero action on one thread (the thread scaling); zero
   action with each env's whole ``step`` per thread instead of the engine's phases. Beside them, the
   ceiling: bare ``mj_step`` on 16 MjData in one thread and in one thread per core (``bare_physics``).
+- **One step by phase** (``phase_profile``): us per control step in ``before_physics``, ``physics`` and
+  ``after_physics`` of one ``BipedSlope-v0`` and one ``BipedSlopeLoco-v0`` (zero action), and the share
+  of the step spent outside the physics (``measure_phase_profile``).
 - **Batched controller** (``cop_predict``): us per ``CoPWalkingPolicy.predict`` call on ``n`` rows of
   walking observations, vectorised over the rows against one ``WalkingGait`` per row.
 - **Workers** (``workers``): total env steps/s of SB3's ``SubprocVecEnv`` and Gymnasium's
@@ -233,6 +236,10 @@ def bench_speed(
     res["controller_us_per_call"] = {"cop_walking": walk["controller_us"] if isinstance(walk, dict) else walk}
     res["vector"] = _vector(seconds)
     res["cop_predict"] = speed.or_not_available(speed.measure_cop_predict)
+    res["phase_profile"] = {
+        env_id: speed.or_not_available(speed.measure_phase_profile, env_id, max(400, round(1000 * seconds)))
+        for env_id in speed.PROFILE_IDS
+    }
     res["terrain_cost"] = speed.terrain_cost(walk, res["loops"]["cop_walking_ramps"])
     res["workers"] = speed.measure_worker_scaling(seconds, start_method)
     ppo_args = (config, list(ppo_overrides), ppo_rollouts)

@@ -403,6 +403,52 @@ def measure_vector(
     }
 
 
+# --- one env step by phase -------------------------------------------------------------------------
+PROFILE_IDS = ("BipedSlope-v0", "BipedSlopeLoco-v0")
+
+
+def measure_phase_profile(env_id: str, steps: int = 2000, block: int = 200) -> dict[str, Any]:
+    """us per control step in each phase of one env's step (zero action, reset on a fall, resets not
+    timed): ``before_physics`` (the action into ctrl), ``physics`` (``frame_skip`` mj_step, with the
+    locomotion task's servo at the physics rate), ``after_physics`` (sensors, heat, checks, reward, info,
+    observation), called on the unwrapped env as its ``step`` calls them; medians over blocks."""
+    env = gym.make(env_id)
+    core = env.unwrapped
+    zero = np.zeros(env.action_space.shape, dtype=env.action_space.dtype)
+    env.reset(seed=SEED)
+    pc, rows = time.perf_counter, []
+    for _ in range(max(steps // block, 2) + 1):
+        t = [0.0, 0.0, 0.0]
+        for _ in range(block):
+            t0 = pc()
+            core.before_physics(zero)
+            t1 = pc()
+            core.physics()
+            t2 = pc()
+            _, _, terminated, truncated, _ = core.after_physics()
+            t3 = pc()
+            t[0] += t1 - t0
+            t[1] += t2 - t1
+            t[2] += t3 - t2
+            if terminated or truncated:
+                env.reset()
+        rows.append([1e6 * x / block for x in t])
+    env.close()
+    rows = rows[1:]  # the first block warms the caches up
+    phases = ("before_physics", "physics", "after_physics")
+    out = {f"{p}_us": statistics.median(r[i] for r in rows) for i, p in enumerate(phases)}
+    total = statistics.median(sum(r) for r in rows)
+    out.update(
+        {
+            "step_us": total,
+            "python_us": total - out["physics_us"],
+            "python_share": statistics.median((r[0] + r[2]) / sum(r) for r in rows),
+            "control_steps": len(rows) * block,
+        }
+    )
+    return out
+
+
 # --- the batched controller ------------------------------------------------------------------------
 def measure_cop_predict(sizes: tuple[int, ...] = COP_BATCH_SIZES, steps: int = 200) -> dict[str, Any]:
     """us per ``CoPWalkingPolicy.predict`` call on ``n`` rows: vectorised over the rows, and one

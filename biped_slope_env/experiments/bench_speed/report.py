@@ -49,6 +49,14 @@ COP_COLUMNS = (
     ("one WalkingGait per row us", "per_row_us", 1),
     ("per row / vectorised", "per_row_over_vectorised", 2),
 )
+PROFILE_COLUMNS = (
+    ("before_physics us", "before_physics_us", 1),
+    ("physics us", "physics_us", 1),
+    ("after_physics us", "after_physics_us", 1),
+    ("step us", "step_us", 1),
+    ("Python us", "python_us", 1),
+    ("Python share", "python_share", 3),
+)
 PPO_COLUMNS = (
     ("vec env", "vec", 0),
     ("env steps", "env_steps", 0),
@@ -170,6 +178,14 @@ def to_markdown(res: dict[str, Any], ramps_slope_deg: tuple[float, float]) -> st
             f"vectorised gait from {cop['vectorize_from']} rows):",
             "",
             *_table("rows", COP_COLUMNS, {str(n): cop[str(n)] for n in COP_BATCH_SIZES}),
+        ]
+    if "phase_profile" in res:  # results made before 0.6.0 have no profile
+        lines += [
+            "",
+            "One env's step by phase, us per control step (zero action; the Python share is the step outside "
+            "`physics`, which runs under the GIL):",
+            "",
+            *_table("env", PROFILE_COLUMNS, res["phase_profile"]),
         ]
     ppo_rows = {  # by env id, the vec env and its size in the column "vec"
         p["env_id"] if _ran(p) else name: {**p, "vec": f"{p['n_envs']} envs {p['vec_env']}"} if _ran(p) else p

@@ -1,6 +1,7 @@
 """The learned policies at equal env steps, on the benchmark's grid and hard cells: a table from the
-committed benchmark's records (docs/results/benchmark/benchmark.json) and this folder's evaluations of
-models/dynamic's seed-2 run at 1.0 M steps (grid*.json, hard/). Run by make.sh."""
+committed benchmark's records (docs/results/benchmark/benchmark.json), this folder's evaluations of
+models/dynamic's seed-2 run at 1.0 M steps (grid*.json, hard/) and those of the runs in EVALUATED
+(../protocol.sh). Run by make.sh."""
 
 import json
 import math
@@ -11,31 +12,51 @@ from biped_slope_env.eval.stats import paired_speed_ratio
 
 HERE = Path(__file__).resolve().parent
 ROOT = HERE.parents[3]
-bench = json.loads((ROOT / "docs/results/benchmark/benchmark.json").read_text())
-grid = [r for f in ("grid.json", "grid_cross.json") for r in json.loads((HERE / f).read_text())["episodes"]]
-hard = json.loads((HERE / "hard" / "hard.json").read_text())["episodes"]
+LOCO = "BipedSlopeLoco-v0 (joint targets, gait clock)"
 ONE_M = "dynamic (seed 2, 1.0 M)"
+# Runs evaluated outside the benchmark: label -> (folder with grid.json, grid_cross.json and hard/, the
+# model's folder, its env). A folder not yet made is left out.
+EVALUATED = {
+    ONE_M: (HERE, HERE / "dynamic_1M", LOCO),
+    "dynamic + limit cost, +-15/+-10 deg (seed 0)": (
+        HERE.parent / "limit_wide",
+        HERE.parent / "limit_wide" / "model",
+        LOCO,
+    ),
+    "the same + reference gait (seed 0)": (
+        HERE.parent / "imitation",
+        HERE.parent / "imitation" / "model",
+        LOCO + " + imitation of cop's stride",
+    ),
+}
+EVALUATED = {k: v for k, v in EVALUATED.items() if (v[0] / "grid.json").is_file()}
+bench = json.loads((ROOT / "docs/results/benchmark/benchmark.json").read_text())
 key = ("slope_deg", "cross_slope_deg", "seed")
-episodes = [r for r in bench["episodes"]] + [{**r, "policy": ONE_M} for r in grid]
-hard_eps = [r for r in bench["hard"]["episodes"]] + [
-    {**r, "policy": ONE_M} for r in hard if r["policy"] != "cop"
-]
+episodes = list(bench["episodes"])
+hard_eps = list(bench["hard"]["episodes"])
+for label, (folder, _, _) in EVALUATED.items():
+    for f in ("grid.json", "grid_cross.json"):
+        episodes += [{**r, "policy": label} for r in json.loads((folder / f).read_text())["episodes"]]
+    hard = json.loads((folder / "hard" / "hard.json").read_text())["episodes"]
+    hard_eps += [{**r, "policy": label} for r in hard if r["policy"] != "cop"]
 cop = {tuple(r[k] for k in key): r for r in episodes if r["policy"] == "cop"}
 steps = {
     label: json.loads((ROOT / spec / "meta.json").read_text())["steps"]
     for label, spec in bench["meta"]["policies"].items()
     if spec.startswith("models/")
 }
-steps[ONE_M] = json.loads((HERE / "dynamic_1M" / "meta.json").read_text())["steps"]
 envs = {
     "residual": "BipedSlopeResidual-v0 (residual on cop)",
     "scratch": "BipedSlope-v0 (torques, from scratch)",
     "fast": "BipedSlopeGait-v0 (gait modulation + residual, the PMTG route)",
-    "dynamic": "BipedSlopeLoco-v0 (joint targets, gait clock)",
-    ONE_M: "BipedSlopeLoco-v0 (joint targets, gait clock)",
+    "dynamic": LOCO,
 }
+for label, (_, model, env) in EVALUATED.items():
+    steps[label] = json.loads((model / "meta.json").read_text())["steps"]
+    envs[label] = env
 rows = []
-for label in ("residual", "scratch", ONE_M, "fast", "dynamic"):
+order = ["residual", "scratch", ONE_M, "fast", "dynamic", *(k for k in EVALUATED if k != ONE_M)]
+for label in (k for k in order if k in envs):
     rs = [r for r in episodes if r["policy"] == label]
     both = [(r, cop[tuple(r[k] for k in key)]) for r in rs]
     walked = [(r, c) for r, c in both if not r["fell"] and not c["fell"]]
