@@ -1,16 +1,15 @@
-# configs/ppo_loco_limit_wide.yaml (read configs/ppo_loco.yaml's header: the task, the servo, the reward,
-# the curriculum, PPO) with one change: the reference-gait imitation term,
-# imitation_weight x exp(-|q - q_stand - q_ref(phase)|^2 / sigma^2) per step, q_ref the analytic gait's
-# stride (cop on flat ground, biped_slope_env/model/assets/reference_gait.npz, made by
-# `biped-slope reference-gait`) on the task's clock, so time-scaled by the command. The pair of runs is
-# the task from scratch with and without the reference, at the same steps, seed and world.
+# configs/ppo_loco.yaml (read its header: the task, the servo, the reward, the curriculum, PPO) with one
+# change: the reference-gait imitation term, imitation_weight x exp(-|q - q_stand - q_ref(phase)|^2 /
+# sigma^2) per step, q_ref the analytic gait's stride (cop on flat ground,
+# biped_slope_env/model/assets/reference_gait.npz, made by `biped-slope reference-gait`) on the task's
+# clock, so time-scaled by the command. With models/dynamic (this recipe without the term, seed 0,
+# 3.0 M steps) it is the pair "the task from scratch / with the reference" at equal env steps.
 #   biped-slope train --config configs/ppo_loco_imitation.yaml --run-name loco_imitation_s0
 env_id: BipedSlopeLoco-v0
 env_kwargs:
   randomization: default           # every term, in 30 % of the episodes (the rest nominal)
   randomization_share: 0.3
   housing_temp_range_c: [25.0, 60.0]
-  current_limit_weight: 0.3        # as configs/ppo_loco_limit_wide.yaml
   imitation_weight: 0.5            # the change (LocoWorld's default: 0): the reference gait
   imitation_sigma_rad: 0.5         # LocoWorld's default
   # interface (the env's defaults):
@@ -54,9 +53,9 @@ curriculum:
   mode: per_env
   levels: 10
   slope_start_deg: 5.0
-  slope_max_deg: 15.0            # as configs/ppo_loco_limit_wide.yaml
+  slope_max_deg: 10.0
   cross_start_deg: 0.0
-  cross_max_deg: 10.0            # as configs/ppo_loco_limit_wide.yaml
+  cross_max_deg: 5.0
   command_min_mps: 0.0
   command_start_mps: 0.1
   command_max_mps: 0.2
