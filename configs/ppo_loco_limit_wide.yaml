@@ -5,6 +5,9 @@
 # 2. the curriculum's slope to +-15 deg and 3. its cross slope to +-10 deg: the grid's extremes, where
 #    models/dynamic (trained to +-10 and +-5) falls in 7 of 63 benchmark episodes (all at cross +10).
 # The command range, randomisation share, network, PPO and budget are configs/ppo_loco.yaml's.
+# Result (seed 0, 3.0 M steps, 3,704 s): the envs' mean curriculum level reached 7.5 of 9 (the levels couple
+# slope, cross slope and command), and the model falls in the launch at 0.2 m/s on every slope: 56 of 63
+# grid falls, 10 of 160 hard cells; not shipped (docs/results/dynamic/limit_wide/README.md).
 #   biped-slope train --config configs/ppo_loco_limit_wide.yaml --run-name loco_limit_wide_s0
 env_id: BipedSlopeLoco-v0
 env_kwargs:
