@@ -195,3 +195,15 @@ def test_typed_config_is_the_schema():
     assert TrainConfig.from_dict(cfg.to_dict()) == cfg
     with pytest.raises(ConfigError, match="config key 'curriculum.levels'"):
         TrainConfig.from_dict({"env_id": "BipedSlope-v0", "curriculum": {"levels": 0}})
+
+
+@pytest.mark.parametrize("path", sorted(CONFIGS.glob("ppo_*.yaml")), ids=lambda p: p.name)
+def test_every_training_config_validates_and_makes_its_env(path):
+    import gymnasium as gym
+
+    import biped_slope_env  # noqa: F401  (registers the ids)
+
+    cfg = load_config(path)
+    env = gym.make(cfg["env_id"], **cfg["env_kwargs"])
+    env.reset(seed=0)
+    env.close()
