@@ -4,6 +4,8 @@
 # biped_slope_env/model/assets/reference_gait.npz, made by `biped-slope reference-gait`) on the task's
 # clock, so time-scaled by the command. With models/dynamic (this recipe without the term, seed 0,
 # 3.0 M steps) it is the pair "the task from scratch / with the reference" at equal env steps.
+# Result (seed 0, 3.0 M steps, 4,330 s): 25 of 63 grid falls (models/dynamic: 7), 5.4x cop (6.0x), 33 of
+# 160 hard cells (84), 22 of 40 randomised (21); not shipped (docs/results/dynamic/imitation/README.md).
 #   biped-slope train --config configs/ppo_loco_imitation.yaml --run-name loco_imitation_s0
 env_id: BipedSlopeLoco-v0
 env_kwargs:

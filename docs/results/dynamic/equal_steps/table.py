@@ -18,12 +18,12 @@ ONE_M = "dynamic (seed 2, 1.0 M)"
 # model's folder, its env). A folder not yet made is left out.
 EVALUATED = {
     ONE_M: (HERE, HERE / "dynamic_1M", LOCO),
-    "dynamic + limit cost, +-15/+-10 deg (seed 0)": (
+    "limit cost 0.3, curriculum to +-15/+-10 deg (seed 0)": (
         HERE.parent / "limit_wide",
         HERE.parent / "limit_wide" / "model",
         LOCO,
     ),
-    "the same + reference gait (seed 0)": (
+    "dynamic + reference gait (seed 0)": (
         HERE.parent / "imitation",
         HERE.parent / "imitation" / "model",
         LOCO + " + imitation of cop's stride",
