@@ -1,5 +1,7 @@
 """biped-slope-env: the six-actuator slope-walking biped of the paper, as Gymnasium environments."""
 
+import warnings
+
 from gymnasium.envs.registration import register, registry
 
 from biped_slope_env.envs import BipedSlopeEnv, BipedSlopeGaitEnv, BipedSlopeLocoEnv, BipedSlopeResidualEnv
@@ -44,6 +46,12 @@ def _register() -> None:
 
 
 _register()
+# BipedSlopeLoco-v1 is a variant of v0, not its successor: models/dynamic runs on v0, and v1's model is a
+# negative result (docs/results/dynamic/v1/). Gymnasium's "out of date ... consider upgrading to version
+# `v1`" on every make of v0 would send users to the wrong id.
+warnings.filterwarnings(
+    "ignore", message=r"(?s).*BipedSlopeLoco-v0 is out of date", category=DeprecationWarning
+)
 
 __all__ = [
     "BipedSlopeEnv",

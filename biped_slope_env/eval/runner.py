@@ -31,7 +31,7 @@ from biped_slope_env.model import motor
 from biped_slope_env.policies.registry import NAMED_POLICIES, make_policy, policy_key, resolve
 from biped_slope_env.sim import fixed_order
 from biped_slope_env.validation import check_int
-from biped_slope_env.vector.engine import EnvThreads, usable_cores
+from biped_slope_env.vector.engine import EnvSteps, EnvThreads, usable_cores
 
 
 def run_episode(
@@ -143,9 +143,10 @@ class Episode:
             self.meter.start()
         return obs
 
-    def step(self, action: np.ndarray, steps: int) -> np.ndarray:
-        obs, reward, terminated, truncated, info = self.env.step(action)
-        self.last = (obs, reward, terminated, truncated, info)
+    def take(self, result: tuple, steps: int) -> np.ndarray:
+        """Account for one step's ``(obs, reward, terminated, truncated, info)``; returns its obs."""
+        obs, reward, terminated, truncated, info = result
+        self.last = result
         self.t += 1
         self.ret += float(reward)
         if self.meter is not None:
@@ -231,7 +232,8 @@ def run_episodes(
     Each env runs one episode at a time, taking the next job when its episode ends; every control step,
     one batched ``policy.predict`` on the observations of all the envs (``episode_start`` true on a
     row's first observation of an episode; an idle row's action is not used), then the running envs
-    step, in ``n_threads`` threads (:class:`biped_slope_env.vector.engine.EnvThreads`). Each episode is what
+    step, in ``n_threads`` threads (the vector engine's step loop,
+    :class:`biped_slope_env.vector.engine.EnvSteps`: by phases where the envs allow it). Each episode is what
     :func:`run_episode` alone gives for its job (the env reset with the job's seed, the policy's row
     restarted): bit for bit for a policy whose rows are independent (the analytic controllers, and a
     saved network, whose forward pass runs on fixed blocks of rows). Returns the records in job order.
@@ -258,11 +260,8 @@ def run_episodes(
     for i in range(len(rows)):
         next_job(i)
     threads = EnvThreads(len(rows), min(n_threads, len(rows)))
+    loop = EnvSteps(envs, threads)
     actions = np.zeros((len(rows), *envs[0].action_space.shape))
-
-    def step(i: int) -> None:
-        if rows[i].job is not None and not rows[i].done:
-            obs[i] = rows[i].step(actions[i], steps)
 
     try:
         while any(r.job is not None for r in rows):
@@ -272,10 +271,12 @@ def run_episodes(
                 for i, r in enumerate(rows):
                     if r.job is not None and hooks.before_step(r, obs[i], actions[i]) is False:
                         r.stop()
-            threads.run(step)
+            results = loop.step(actions, [r.job is not None and not r.done for r in rows])
             for i, r in enumerate(rows):
                 if r.job is None:
                     continue
+                if results[i] is not None:
+                    obs[i] = r.take(results[i], steps)
                 if hooks is not None and r.last is not None:
                     if hooks.on_step(r, obs[i], actions[i], *r.last[1:]) is False:
                         r.stop()

@@ -4,14 +4,14 @@
 several cores at once, without the pickling and process wake-ups of a process per env. A BipedSlope env's
 ``step`` is three phases (``before_physics``: the action into ``ctrl``; ``physics``: ``mj_step(model,
 data, nstep=frame_skip)``; ``after_physics``: sensors, checks, reward, info, observation), and the engine
-runs them apart (:class:`PhasedSteps`): each thread takes its contiguous block of envs, runs every
-env's first phase, then the physics of the whole block with no env Python between the ``mj_step``
-calls, then every env's last phase, whose result the env's own ``step`` returns through its wrappers
-(time limit, statistics, curricula). Envs under a wrapper that changes the action (:func:`phased`) are
-stepped whole instead, each block's ``env.step`` calls in its thread. Either way every env is the
-ordinary single env, stepped exactly as it would be alone, so env ``i`` seeded ``s`` gives
-bit-identical observations and rewards to a single env seeded ``s`` with the same actions
-(``tests/vector/``).
+runs them apart (:class:`EnvSteps`, the one step loop of every N-env path): each thread takes its
+contiguous block of envs, runs every env's first phase, then the physics of the whole block with no
+env Python between the ``mj_step`` calls, then every env's last phase, whose result the env's own
+``step`` returns through its wrappers (time limit, statistics, curricula). Envs under a wrapper that
+changes the action (:func:`phased`) are stepped whole instead, each block's ``env.step`` calls in its
+thread. Either way every env is the ordinary single env, stepped exactly as it would be alone, so env
+``i`` seeded ``s`` gives bit-identical observations and rewards to a single env seeded ``s`` with the
+same actions (``tests/vector/``).
 
 - :class:`ThreadedVecEnv`: SB3's ``DummyVecEnv`` (auto-reset with ``terminal_observation`` and
   ``TimeLimit.truncated`` in the info, seeding ``seed(s)`` -> env ``i`` gets ``s + i``, options,
@@ -147,31 +147,51 @@ def phased(envs: Sequence[gym.Env]) -> list[Any] | None:
     return cores
 
 
-class PhasedSteps:
-    """One control step of N envs in three phases (:func:`phased`). Each thread takes its block of envs:
-    every env's ``before_physics``, then the physics of the whole block with no env Python between the
-    ``mj_step`` calls (``mj_step`` releases the GIL, so the other threads run meanwhile), then every
-    env's ``after_physics``, whose result its core hands to the env's own ``step`` (``take_step``),
-    called through its wrappers as usual (time limit, statistics, curriculum). Each env runs exactly the
-    code of its own ``step``, in the same order, so env ``i`` is bit-identical to the single env
-    (``tests/vector``)."""
+class EnvSteps:
+    """One control step of N envs: the step loop of every N-env path (:class:`ThreadedVecEnv`,
+    :class:`ThreadedSyncVectorEnv`, the evaluation runner's
+    :func:`~biped_slope_env.eval.runner.run_episodes`).
 
-    def __init__(self, envs: Sequence[gym.Env], cores: Sequence[Any], threads: EnvThreads):
-        self.envs, self.cores, self.threads = list(envs), list(cores), threads
+    Each thread takes its block of envs. By phases (where :func:`phased` allows it and ``phases`` is
+    true): every env's ``before_physics``, then the physics of the whole block with no env Python between
+    the ``mj_step`` calls (``mj_step`` releases the GIL, so the other threads run meanwhile), then every
+    env's ``after_physics``, whose result its core hands to the env's own ``step`` (``take_step``),
+    called through its wrappers as usual (time limit, statistics, curriculum). Otherwise each env's whole
+    ``step`` in its thread. Each env runs exactly the code of its own ``step``, in the same order, so env
+    ``i`` is bit-identical to the single env either way (``tests/vector``). What a done env does next
+    (autoreset, a new episode) is the caller's.
+    """
+
+    def __init__(self, envs: Sequence[gym.Env], threads: EnvThreads, phases: bool = True):
+        self.envs, self.threads = list(envs), threads
+        self.cores = phased(self.envs) if phases else None
+
+    @property
+    def by_phases(self) -> bool:
+        """Whether the envs step by phases (else each env's whole ``step``)."""
+        return self.cores is not None
 
     def step(self, actions: Sequence[Any], active: Sequence[bool] | None = None) -> list[tuple | None]:
         """``(obs, reward, terminated, truncated, info)`` of every env (None where ``active`` is false:
         that env does not step)."""
-        cores = self.cores
-        stepping = [i for i in range(len(cores)) if active is None or active[i]]
+        envs, cores = self.envs, self.cores
+        out: list[tuple | None] = [None] * len(envs)
+        if cores is None:
+
+            def block(indices: range) -> None:  # this thread's block of envs, each stepped whole
+                for i in indices:
+                    if active is None or active[i]:
+                        out[i] = envs[i].step(actions[i])
+
+            self.threads.run_blocks(block)
+            return out
         a = np.asarray(actions)
         if a.dtype.kind == "f" and not np.isfinite(a).all():  # the env's own error, before any env steps
             for i in np.flatnonzero(~np.isfinite(a.reshape(len(a), -1)).all(axis=1)):
-                if i in stepping:
+                if active is None or active[i]:
                     cores[i].before_physics(actions[i])
-        out: list[tuple | None] = [None] * len(cores)
 
-        def block(indices: range) -> None:  # this thread's block of envs
+        def phases(indices: range) -> None:  # this thread's block of envs, by phases
             mine = [i for i in indices if active is None or active[i]]
             for i in mine:
                 cores[i].before_physics(actions[i])
@@ -179,9 +199,9 @@ class PhasedSteps:
                 cores[i].physics()
             for i in mine:
                 cores[i].take_step(cores[i].after_physics())
-                out[i] = self.envs[i].step(actions[i])  # through the wrappers, to the result taken
+                out[i] = envs[i].step(actions[i])  # through the wrappers, to the result taken
 
-        self.threads.run_blocks(block)
+        self.threads.run_blocks(phases)
         return out
 
 
@@ -201,8 +221,7 @@ class ThreadedVecEnv(DummyVecEnv):
         # The rewards as the envs return them (float64, as SubprocVecEnv stacks them; DummyVecEnv rounds
         # them to float32): a run on it is the same run as on SubprocVecEnv.
         self.buf_rews = np.zeros(self.num_envs, dtype=np.float64)
-        cores = phased(self.envs) if phases else None
-        self.phases = None if cores is None else PhasedSteps(self.envs, cores, self.threads)
+        self.steps = EnvSteps(self.envs, self.threads, phases)
 
     @property
     def n_threads(self) -> int:
@@ -223,32 +242,16 @@ class ThreadedVecEnv(DummyVecEnv):
         self.actions = actions
 
     def step_wait(self) -> VecEnvStepReturn:
-        envs, actions, infos = self.envs, self.actions, [{}] * self.num_envs
+        envs, infos = self.envs, [{}] * self.num_envs
         rews, dones = self.buf_rews, self.buf_dones
-        if self.phases is not None:  # the envs' phases, the physics in GIL-free blocks
-            for i, (obs, rews[i], terminated, truncated, info) in enumerate(self.phases.step(actions)):
-                dones[i] = done = terminated or truncated
-                info["TimeLimit.truncated"] = truncated and not terminated
-                if done:
-                    info["terminal_observation"] = obs
-                    obs, self.reset_infos[i] = envs[i].reset()
-                self._save_obs(i, obs)
-                infos[i] = info
-            self.buf_infos = infos
-            return self._obs_from_buf(), np.copy(rews), np.copy(dones), list(infos)
-
-        def step(i: int) -> None:  # DummyVecEnv.step_wait's loop body, env i
-            env = envs[i]
-            obs, rews[i], terminated, truncated, info = env.step(actions[i])
-            dones[i] = done = terminated or truncated
+        for i, (obs, rews[i], terminated, truncated, info) in enumerate(self.steps.step(self.actions)):
+            dones[i] = done = terminated or truncated  # DummyVecEnv.step_wait's loop body, env i
             info["TimeLimit.truncated"] = truncated and not terminated
             if done:
                 info["terminal_observation"] = obs
-                obs, self.reset_infos[i] = env.reset()
+                obs, self.reset_infos[i] = envs[i].reset()
             self._save_obs(i, obs)
             infos[i] = info
-
-        self.threads.run(step)
         self.buf_infos = infos  # a new list of the envs' new dicts each step: no copy needed
         return self._obs_from_buf(), np.copy(rews), np.copy(dones), list(infos)
 
@@ -283,7 +286,7 @@ class BipedSlopeVecEnv(ThreadedVecEnv):
     keyword argument of the id: slopes, randomisation, ``residual_scale`` ...; ``max_episode_steps``
     defaults to the registration's). ``seed``: env ``i``'s first reset is seeded ``seed + i`` (SB3's
     ``VecEnv.seed``). ``n_threads``: threads stepping the physics, default the usable cores.
-    ``phases``: step by phases (:class:`PhasedSteps`, the default), or each env's whole ``step`` in a
+    ``phases``: step by phases (:class:`EnvSteps`, the default), or each env's whole ``step`` in a
     thread.
     """
 
@@ -324,8 +327,7 @@ class ThreadedSyncVectorEnv(SyncVectorEnv):
         env_fns = list(env_fns)
         self.threads = EnvThreads(len(env_fns), n_threads)
         super().__init__(env_fns, **kwargs)
-        cores = phased(self.envs) if phases else None
-        self.phases = None if cores is None else PhasedSteps(self.envs, cores, self.threads)
+        self.steps = EnvSteps(self.envs, self.threads, phases)
 
     def step(self, actions):
         mode = self.autoreset_mode
@@ -349,37 +351,21 @@ class ThreadedSyncVectorEnv(SyncVectorEnv):
         final: list[tuple[Any, dict[str, Any]] | None] = [None] * self.num_envs
         obs, rews, terms, truncs = self._env_obs, self._rewards, self._terminations, self._truncations
 
-        def step(i: int) -> None:  # SyncVectorEnv.step's loop body, env i
-            env = self.envs[i]
-            if mode == AutoresetMode.NEXT_STEP and self._autoreset_envs[i]:
-                obs[i], env_infos[i] = env.reset()
+        if mode == AutoresetMode.DISABLED and self._autoreset_envs.any():  # before any env steps
+            i = int(np.flatnonzero(self._autoreset_envs)[0])
+            raise RuntimeError(f"env {i} is done: reset it before stepping (autoreset mode DISABLED)")
+        resetting = mode == AutoresetMode.NEXT_STEP and self._autoreset_envs
+        active = None if not np.any(resetting) else ~resetting
+        results = self.steps.step(actions, active)
+        for i in range(self.num_envs):  # SyncVectorEnv.step's loop body, env i
+            if results[i] is None:  # NEXT_STEP: this env resets instead
+                obs[i], env_infos[i] = self.envs[i].reset()
                 rews[i], terms[i], truncs[i] = 0.0, False, False
-                return
-            if mode == AutoresetMode.DISABLED and self._autoreset_envs[i]:
-                raise RuntimeError(f"env {i} is done: reset it before stepping (autoreset mode DISABLED)")
-            obs[i], rews[i], terms[i], truncs[i], env_infos[i] = env.step(actions[i])
+                continue
+            obs[i], rews[i], terms[i], truncs[i], env_infos[i] = results[i]
             if mode == AutoresetMode.SAME_STEP and (terms[i] or truncs[i]):
                 final[i] = (obs[i], env_infos[i])
-                obs[i], env_infos[i] = env.reset()
-
-        if self.phases is None:
-            self.threads.run(step)
-        else:  # the envs' phases, the physics in GIL-free blocks; resets as step() does them
-            if mode == AutoresetMode.DISABLED and self._autoreset_envs.any():
-                i = int(np.flatnonzero(self._autoreset_envs)[0])
-                raise RuntimeError(f"env {i} is done: reset it before stepping (autoreset mode DISABLED)")
-            resetting = mode == AutoresetMode.NEXT_STEP and self._autoreset_envs
-            active = None if not np.any(resetting) else ~resetting
-            results = self.phases.step(actions, active)
-            for i in range(self.num_envs):
-                if results[i] is None:  # NEXT_STEP: this env resets instead
-                    obs[i], env_infos[i] = self.envs[i].reset()
-                    rews[i], terms[i], truncs[i] = 0.0, False, False
-                    continue
-                obs[i], rews[i], terms[i], truncs[i], env_infos[i] = results[i]
-                if mode == AutoresetMode.SAME_STEP and (terms[i] or truncs[i]):
-                    final[i] = (obs[i], env_infos[i])
-                    obs[i], env_infos[i] = self.envs[i].reset()
+                obs[i], env_infos[i] = self.envs[i].reset()
         infos: dict[str, Any] = {}
         for i in range(self.num_envs):  # merged in env order, as SyncVectorEnv does
             if final[i] is not None:

@@ -6,6 +6,8 @@ from __future__ import annotations
 
 import inspect
 import math
+import subprocess
+import sys
 from pathlib import Path
 
 import gymnasium as gym
@@ -414,3 +416,13 @@ def test_imitation_term_scores_the_axis_angles_against_the_reference_on_the_cloc
         assert not (term or trunc)
     assert max(values) > 2 * min(values)  # standing still matches the stride at some phases only
     assert gym.make(ID).unwrapped.world.imitation_weight == 0.0  # off by default
+
+
+def test_v0_is_made_without_a_warning_to_upgrade_to_v1():
+    """v1 is a variant (a history in the observation), not v0's successor: Gymnasium's "out of date"
+    warning is silenced for v0 alone (every warning shown, -W default)."""
+    code = "import gymnasium as gym, biped_slope_env; gym.make('BipedSlopeLoco-v0')"
+    out = subprocess.run(
+        [sys.executable, "-W", "default", "-c", code], capture_output=True, text=True, check=True
+    )
+    assert "out of date" not in out.stderr, out.stderr

@@ -3,6 +3,7 @@
 from pathlib import Path
 
 import gymnasium as gym
+import numpy as np
 import pytest
 
 import biped_slope_env  # noqa: F401
@@ -21,6 +22,31 @@ def test_more_jobs_than_envs_give_the_single_episodes_bit_for_bit():
     env = gym.make("BipedSlope-v0", max_episode_steps=NO_TIME_LIMIT)
     single = [run_episode(env, CoPWalkingPolicy(env), s, c, seed, 150, 0.0) for s, c, seed in jobs]
     assert batched == single
+
+
+def test_an_episode_is_the_plain_gymnasium_loop():
+    """The runner steps by phases (the vector engine's loop): the episode is env.step's, bit for bit."""
+    env = gym.make("BipedSlopeLoco-v0", max_episode_steps=NO_TIME_LIMIT)
+    rng = np.random.default_rng(3)
+    actions = rng.uniform(-1, 1, (120, 6))
+
+    class Replay:  # the same actions for both loops, whatever the observation
+        t = 0
+
+        def predict(self, obs, state=None, episode_start=None, deterministic=True):
+            a = actions[self.t % len(actions)][None].repeat(len(obs), 0)
+            self.t += 1
+            return a, None
+
+    rec = run_episode(env, Replay(), 4.0, 1.0, 7, 120, 0.0)
+    env.reset(seed=7, options={"slope_deg": 4.0, "cross_slope_deg": 1.0})
+    ret, n = 0.0, 0
+    for a in actions:
+        _, r, term, trunc, info = env.step(a)
+        ret, n = ret + float(r), n + 1
+        if term or trunc:
+            break
+    assert rec["steps"] == n and rec["return"] == ret and rec["distance_m"] == float(info["distance"])
 
 
 @pytest.mark.parametrize("spec", ["cop", "hold", "zero"])

@@ -36,7 +36,7 @@ def test_the_engines_envs_step_by_phases_the_same_run(env_id):
     runs = []
     for phases in (True, False):
         venv = ThreadedVecEnv([fn] * 4, n_threads=2, phases=phases)
-        assert (venv.phases is not None) is phases
+        assert venv.steps.by_phases is phases
         venv.seed(3)
         runs.append(_run(venv, actions))
     for x, y in zip(*runs, strict=True):
@@ -46,9 +46,9 @@ def test_the_engines_envs_step_by_phases_the_same_run(env_id):
 def test_wrappers_that_change_the_action_step_whole_envs():
     clip = ClipAction(gym.make("BipedSlope-v0"))
     assert phased([gym.make("BipedSlope-v0")]) is not None and phased([clip]) is None
-    assert ThreadedVecEnv([lambda: ClipAction(gym.make("BipedSlope-v0"))]).phases is None
-    assert BipedSlopeVecEnv(2).phases is not None
-    assert make_vector_env("BipedSlopeResidual-v0", num_envs=2).phases is not None
+    assert ThreadedVecEnv([lambda: ClipAction(gym.make("BipedSlope-v0"))]).steps.by_phases is False
+    assert BipedSlopeVecEnv(2).steps.by_phases
+    assert make_vector_env("BipedSlopeResidual-v0", num_envs=2).steps.by_phases
 
 
 def test_training_envs_step_by_phases_the_same_run():
@@ -62,7 +62,7 @@ def test_training_envs_step_by_phases_the_same_run():
     runs = []
     for phases in (True, False):
         venv = ThreadedVecEnv([fn] * 3, n_threads=2, phases=phases)
-        assert (venv.phases is not None) is phases
+        assert venv.steps.by_phases is phases
         venv.seed(0)
         out = [venv.reset()]
         for a in actions:
