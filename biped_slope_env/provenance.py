@@ -39,6 +39,20 @@ def versions() -> dict[str, str]:
     }
 
 
+# What a saved model's actions depend on: the simulator, the env API and the learning stack (not the
+# package's own release, whose changes to the env the goldens and `biped-slope compare` catch).
+MODEL_DEPENDENCIES = ("mujoco", "gymnasium", "numpy", "stable_baselines3", "torch")
+
+
+def version_notice(made: dict[str, str], what: str) -> str | None:
+    """One line naming the releases ``what`` was made with that differ from this process's, or None."""
+    now = versions()
+    diff = [f"{k} {made[k]} (now {now[k]})" for k in MODEL_DEPENDENCIES if k in made and made[k] != now[k]]
+    if not diff:
+        return None
+    return f"{what} was made with {', '.join(diff)}: its figures may not reproduce bit for bit"
+
+
 def cpu() -> dict[str, str | list[str]]:
     """The processor a result was made on: its model name, architecture and the vector extensions NumPy
     found (the records do not depend on them: docs/architecture.md, "Results that do not depend on the

@@ -1,5 +1,5 @@
-# An experiment, not the recipe of a shipped model: models/dynamic (configs/ppo_loco.yaml, 3 M steps from
-# scratch; its return was still rising) fine-tuned for 2 M more steps on wider ranges, with the same task,
+# An experiment, not the recipe of a shipped model: models/dynamic_base/seed0 (configs/ppo_loco.yaml,
+# 3 M steps from scratch; models/dynamic until it was fine-tuned by ppo_loco_cross.yaml; its return was still rising) fine-tuned for 2 M more steps on wider ranges, with the same task,
 # reward and network, to reach 8x the analytic gait on every cell. It did not: the figures are in
 # docs/results/dynamic/finetune/ (made by its make.sh from the run folder this config writes).
 # What it changes, and why (the first stage's misses on the quick benchmark and the hard cells):
@@ -12,7 +12,7 @@
 #   pushes up to 1.0 N s (the default range's 0.4, the hard cells' 1.55-1.7);
 # - a lower learning rate (1.5e-4, was 3e-4: the first stage ended with a clip fraction of 0.59).
 # The PPO step count, optimizer and RNGs start anew; the policy weights and the observation statistics
-# come from models/dynamic (init_from). The command range is not the env's default (0-0.2 m/s), so its
+# come from models/dynamic_base/seed0 (init_from). The command range is not the env's default (0-0.2 m/s), so its
 # model needs command_speed_range=(0, 0.3) on gym.make.
 #   biped-slope train --config configs/ppo_loco_wide.yaml --run-name loco_wide_s0
 env_id: BipedSlopeLoco-v0
@@ -42,7 +42,7 @@ env_kwargs:
   observe_randomization: true      # critic only
   observe_temperature: true        # critic only
 max_episode_steps: 2000          # 20 s episodes
-init_from: models/dynamic
+init_from: models/dynamic_base/seed0
 policy: MlpPolicy
 policy_kwargs:
   net_arch: {pi: [64, 64], vf: [128, 128]}

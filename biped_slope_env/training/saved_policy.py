@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import json
 import pickle
+import warnings
 import zipfile
 from pathlib import Path
 from typing import Any
@@ -22,6 +23,7 @@ import gymnasium as gym
 import numpy as np
 
 from biped_slope_env.errors import UsageError
+from biped_slope_env.provenance import version_notice
 from biped_slope_env.training.checkpoint import latest_checkpoint
 from biped_slope_env.training.fixed_forward import FixedOrderActor
 
@@ -137,6 +139,9 @@ class SavedPolicy:
         self.path = Path(path)
         self.env_id: str = self.meta["env_id"]
         self.env_kwargs: dict[str, Any] = dict(self.meta["env_kwargs"])
+        notice = version_notice(self.meta.get("versions", {}), f"the model in {str(self.path)!r}")
+        if notice is not None:
+            warnings.warn(notice, stacklevel=2)
         # Schedules are not needed to act; replacing them avoids unpickling training-only closures.
         custom = {"learning_rate": 0.0, "lr_schedule": lambda _: 0.0, "clip_range": lambda _: 0.0}
         try:

@@ -1,13 +1,13 @@
 #!/usr/bin/env bash
 # The protocol every candidate for models/dynamic runs (its tables beside models/dynamic's in ..):
-#   bash docs/results/dynamic/protocol.sh DIR      (from the checkout's root; the model in DIR/model)
+#   bash docs/results/dynamic/protocol.sh DIR [MODEL]   (from the checkout's root; MODEL defaults to DIR/model)
 # the benchmark's grid (slopes -15...15 deg and cross slopes +-10 deg, seeds 0-6, the top command; the
 # same episodes as docs/results/benchmark/), every randomisation term on, the motor-strength term alone
 # and one motor strength on every drive, tracking at 0.03/0.12/0.2 m/s on -10/0/+10 deg, and the hard
 # cells (the model alone: cop's are ../hard/). equal_steps/table.py reads grid*.json and hard/.
 set -euo pipefail
 D=$1
-M=$D/model
+M=${2:-$D/model}
 ev() { name=$1; shift; biped-slope evaluate --seconds 20 --workers 2 --json "$D/$name.json" --md "$D/$name.md" "$@"; }
 ev grid --policy "$M" --slopes -15 -10 -5 0 5 10 15 --episodes 7
 ev grid_cross --policy "$M" --slopes 0 --cross-slopes -10 10 --episodes 7

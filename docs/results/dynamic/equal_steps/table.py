@@ -1,7 +1,7 @@
 """The learned policies at equal env steps, on the benchmark's grid and hard cells: a table from the
 committed benchmark's records (docs/results/benchmark/benchmark.json), this folder's evaluations of
-models/dynamic's seed-2 run at 1.0 M steps (grid*.json, hard/) and those of the runs in EVALUATED
-(../protocol.sh). Run by make.sh."""
+configs/ppo_loco.yaml's seed-2 run (models/dynamic_base/seed2) at 1.0 M steps (grid*.json, hard/) and
+those of the runs in EVALUATED (../protocol.sh). Run by make.sh."""
 
 import json
 import math
@@ -16,8 +16,10 @@ LOCO = "BipedSlopeLoco-v0 (joint targets, gait clock)"
 ONE_M = "dynamic (seed 2, 1.0 M)"
 # Runs evaluated outside the benchmark: label -> (folder with grid.json, grid_cross.json and hard/, the
 # model's folder, its env). A folder not yet made is left out.
+BASE = "dynamic's base (seed 1, configs/ppo_loco.yaml)"
 EVALUATED = {
     ONE_M: (HERE, HERE / "dynamic_1M", LOCO),
+    BASE: (HERE.parent / "cross" / "base", ROOT / "models/dynamic_base/seed1", LOCO),
     "limit cost 0.3, curriculum to +-15/+-10 deg (seed 0)": (
         HERE.parent / "limit_wide",
         HERE.parent / "limit_wide" / "model",
@@ -40,8 +42,16 @@ for label, (folder, _, _) in EVALUATED.items():
     hard = json.loads((folder / "hard" / "hard.json").read_text())["episodes"]
     hard_eps += [{**r, "policy": label} for r in hard if r["policy"] != "cop"]
 cop = {tuple(r[k] for k in key): r for r in episodes if r["policy"] == "cop"}
+
+
+def total_steps(folder: Path) -> int:
+    """A model's env steps, with those of the model it was fine-tuned from (meta.json's init_from)."""
+    meta = json.loads((folder / "meta.json").read_text())
+    return meta["steps"] + (total_steps(ROOT / meta["init_from"]) if meta.get("init_from") else 0)
+
+
 steps = {
-    label: json.loads((ROOT / spec / "meta.json").read_text())["steps"]
+    label: total_steps(ROOT / spec)
     for label, spec in bench["meta"]["policies"].items()
     if spec.startswith("models/")
 }
@@ -49,13 +59,21 @@ envs = {
     "residual": "BipedSlopeResidual-v0 (residual on cop)",
     "scratch": "BipedSlope-v0 (torques, from scratch)",
     "fast": "BipedSlopeGait-v0 (gait modulation + residual, the PMTG route)",
-    "dynamic": LOCO,
+    "dynamic": LOCO + ", fine-tuned on the grid's full ranges (configs/ppo_loco_cross.yaml)",
 }
 for label, (_, model, env) in EVALUATED.items():
-    steps[label] = json.loads((model / "meta.json").read_text())["steps"]
+    steps[label] = total_steps(model)
     envs[label] = env
 rows = []
-order = ["residual", "scratch", ONE_M, "fast", "dynamic", *(k for k in EVALUATED if k != ONE_M)]
+order = [
+    "residual",
+    "scratch",
+    ONE_M,
+    "fast",
+    BASE,
+    "dynamic",
+    *(k for k in EVALUATED if k not in (ONE_M, BASE)),
+]
 for label in (k for k in order if k in envs):
     rs = [r for r in episodes if r["policy"] == label]
     both = [(r, cop[tuple(r[k] for k in key)]) for r in rs]

@@ -1,0 +1,47 @@
+"""Speed against `cop` per grid cell for each folder of ../protocol.sh's tables (grid.json, grid_cross.json):
+per cell, the sum of the policy's mean speeds over the sum of cop's on the same episodes (the committed
+benchmark's cop records, the same cells and seeds) where neither fell; and the geometric mean over the
+cells walked. Writes ratios.md beside this file. Run by make.sh."""
+
+import json
+import math
+from pathlib import Path
+
+HERE = Path(__file__).resolve().parent
+ROOT = HERE.parents[3]
+FOLDERS = ["s1", "base", "s0", "s2"]
+KEY = ("slope_deg", "cross_slope_deg", "seed")
+bench = json.loads((ROOT / "docs/results/benchmark/benchmark.json").read_text())
+cop = {tuple(r[k] for k in KEY): r for r in bench["episodes"] if r["policy"] == "cop"}
+lines = []
+for name in FOLDERS:
+    episodes = []
+    for f in ("grid.json", "grid_cross.json"):
+        episodes += json.loads((HERE / name / f).read_text())["episodes"]
+    cells: dict[tuple[float, float], list] = {}
+    for r in episodes:
+        cells.setdefault((r["slope_deg"], r["cross_slope_deg"]), []).append(
+            (r, cop[tuple(r[k] for k in KEY)])
+        )
+    ratios = {}
+    for cell, pairs in sorted(cells.items()):
+        walked = [(r, c) for r, c in pairs if not r["fell"] and not c["fell"]]
+        if walked:
+            ratios[cell] = sum(r["mean_speed_mps"] for r, _ in walked) / sum(
+                c["mean_speed_mps"] for _, c in walked
+            )
+    if not lines:
+        lines += [
+            "| folder | falls | geometric mean (cells walked) | "
+            + " | ".join(f"{s:+g}° / {c:+g}°" for s, c in sorted(cells))
+            + " |"
+        ]
+        lines += ["|---" * (len(cells) + 3) + "|"]
+    geo = math.exp(sum(map(math.log, ratios.values())) / len(ratios)) if ratios else float("nan")
+    falls = sum(r["fell"] for r in episodes)
+    per = " | ".join(f"{ratios[c]:.2f}x" if c in ratios else "falls" for c in sorted(cells))
+    lines.append(f"| `{name}/` | {falls} | {geo:.2f}x ({len(ratios)}) | {per} |")
+(HERE / "ratios.md").write_text(
+    "Made by `python docs/results/dynamic/cross/ratios.py`.\n\n" + "\n".join(lines) + "\n"
+)
+print("\n".join(lines))
