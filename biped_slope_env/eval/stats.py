@@ -175,6 +175,21 @@ def paired_speed_ratio(
     return out
 
 
+def cell_speed_ratios(
+    pairs: Iterable[tuple[dict[str, Any], dict[str, Any]]],
+) -> dict[tuple[float, float], float]:
+    """Speed against a reference per cell: ``pairs`` are (record, the reference's record of the same
+    episode); per (slope, cross slope) cell, the sum of the records' mean speeds over the sum of the
+    reference's where neither fell. A cell where every pair has a fall is left out."""
+    sums: dict[tuple[float, float], list[float]] = {}
+    for r, ref in pairs:
+        if not r["fell"] and not ref["fell"]:
+            cell = sums.setdefault((r["slope_deg"], r["cross_slope_deg"]), [0.0, 0.0])
+            cell[0] += r["mean_speed_mps"]
+            cell[1] += ref["mean_speed_mps"]
+    return {c: a / b for c, (a, b) in sorted(sums.items())}
+
+
 def across_seeds(
     scores: dict[str, np.ndarray], reps: int = 2000, seed: int = 0, confidence: float = 0.95
 ) -> dict[str, dict[str, Any]]:

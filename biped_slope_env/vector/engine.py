@@ -78,7 +78,7 @@ def split_blocks(n_envs: int, n_blocks: int) -> list[range]:
 
 
 class EnvThreads:
-    """Runs ``fn(i)`` for every env index ``i``, each block of indices in its own thread.
+    """Runs a function on every block of env indices, each block in its own thread.
 
     ``n_threads`` (default: the usable cores, at most ``n_envs``) threads in all: the calling thread
     runs the first block, a pool of ``n_threads - 1`` the others.
@@ -93,15 +93,6 @@ class EnvThreads:
         self._pool = (
             ThreadPoolExecutor(self.n_threads - 1, thread_name_prefix="env") if self.n_threads > 1 else None
         )
-
-    def run(self, fn: Callable[[int], None]) -> None:
-        """Runs ``fn(i)`` for every env index, each block of indices in its own thread."""
-
-        def block(indices: range) -> None:
-            for i in indices:
-                fn(i)
-
-        self.run_blocks(block)
 
     def run_blocks(self, fn: Callable[[range], None]) -> None:
         """Runs ``fn(block)`` for every block of env indices, each block in its own thread."""

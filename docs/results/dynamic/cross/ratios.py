@@ -7,6 +7,8 @@ import json
 import math
 from pathlib import Path
 
+from biped_slope_env.eval.stats import cell_speed_ratios
+
 HERE = Path(__file__).resolve().parent
 ROOT = HERE.parents[3]
 FOLDERS = ["s1", "base", "s0", "s2"]
@@ -18,18 +20,9 @@ for name in FOLDERS:
     episodes = []
     for f in ("grid.json", "grid_cross.json"):
         episodes += json.loads((HERE / name / f).read_text())["episodes"]
-    cells: dict[tuple[float, float], list] = {}
-    for r in episodes:
-        cells.setdefault((r["slope_deg"], r["cross_slope_deg"]), []).append(
-            (r, cop[tuple(r[k] for k in KEY)])
-        )
-    ratios = {}
-    for cell, pairs in sorted(cells.items()):
-        walked = [(r, c) for r, c in pairs if not r["fell"] and not c["fell"]]
-        if walked:
-            ratios[cell] = sum(r["mean_speed_mps"] for r, _ in walked) / sum(
-                c["mean_speed_mps"] for _, c in walked
-            )
+    pairs = [(r, cop[tuple(r[k] for k in KEY)]) for r in episodes]
+    cells = sorted({(r["slope_deg"], r["cross_slope_deg"]) for r in episodes})
+    ratios = cell_speed_ratios(pairs)
     if not lines:
         lines += [
             "| folder | falls | geometric mean (cells walked) | "

@@ -8,7 +8,7 @@ import math
 import sys
 from pathlib import Path
 
-from biped_slope_env.eval.stats import paired_speed_ratio
+from biped_slope_env.eval.stats import cell_speed_ratios, paired_speed_ratio
 
 HERE = Path(__file__).resolve().parent
 ROOT = HERE.parents[3]
@@ -81,14 +81,7 @@ for label in (k for k in order if k in envs):
     ratio = paired_speed_ratio(
         [r["mean_speed_mps"] for r, _ in walked], [c["mean_speed_mps"] for _, c in walked]
     )
-    cells = sorted({(r["slope_deg"], r["cross_slope_deg"]) for r in rs})
-    per_cell = []
-    for cell in cells:
-        pairs = [(r, c) for r, c in walked if (r["slope_deg"], r["cross_slope_deg"]) == cell]
-        if pairs:
-            per_cell.append(
-                sum(r["mean_speed_mps"] for r, _ in pairs) / sum(c["mean_speed_mps"] for _, c in pairs)
-            )
+    per_cell = list(cell_speed_ratios(both).values())
     geo = math.exp(sum(math.log(x) for x in per_cell) / len(per_cell)) if per_cell else None
     h = [r for r in hard_eps if r["policy"] == label]
     rows.append(
