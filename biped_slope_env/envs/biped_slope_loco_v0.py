@@ -123,8 +123,12 @@ class BipedSlopeLocoEnv(BipedSlopeEnv):
     The speed tracked, v_target, rises from 0 to v_cmd over the first `command_ramp_s` seconds
     (`v_target = v_cmd min(1, t / command_ramp_s)`, `info["target_speed_mps"]`; 0: no ramp), and it is
     what the observation's command is: launching from standing at once to the full speed was what
-    fell most under randomisation (15 of 21 falls in the first 2 s). The measured speed v is the
-    progress along the slope, low-passed with time constant `tracking_tau_s` (`info["speed_mps"]`).
+    fell most under randomisation (15 of 21 falls in the first 2 s). With `climb_power_w` P > 0 the
+    tracking term's target is also capped on a climb, `min(v_target, P / (m g sin s))` for a gradient
+    s > 0 under the ankles (m the nominal mass): the robot is asked no faster than lifting it takes P,
+    so a steep climb does not reward a speed the drives cannot hold; the observed command is not
+    capped. The measured speed v is the progress along the slope, low-passed with time constant
+    `tracking_tau_s` (`info["speed_mps"]`).
 
     ## Rewards
     `BipedSlope-v0`'s terms (`reward_forward`, `reward_healthy`, `reward_ctrl`; by default only the alive
@@ -287,6 +291,8 @@ class BipedSlopeLocoEnv(BipedSlopeEnv):
         self._speed_alpha = 1.0 - math.exp(-dt / tracking_tau_s)
         self._inv_tau_c = (1.0 / TORQUE_CONTINUOUS).tolist()  # reward_overload's (BipedSlopeGaitEnv's)
         self._physics_pd = pd_rate == "physics"
+        # The nominal weight m g [N] (before any randomisation): the climb cap's (climb_power_w).
+        self._weight_n = float(mujoco.mj_getTotalmass(self.model) * -self.model.opt.gravity[2])
 
         self.sensor_observation_space = self.observation_space
         self.observation_space, self._groups = self._task_observation_space(self.observation_space)
@@ -338,6 +344,14 @@ class BipedSlopeLocoEnv(BipedSlopeEnv):
         ``command_ramp_s``."""
         ramp = self.command_ramp_s
         return self._command if ramp <= 0.0 else self._command * min(1.0, n * self._dt / ramp)
+
+    def _climb_capped(self, v: float) -> float:
+        """The tracked speed ``v`` capped on a climb (``climb_power_w`` > 0): at most P / (m g sin s), the
+        speed at which lifting the robot's nominal weight up the gradient s under the ankles takes P."""
+        power, s = self.world.climb_power_w, self._slope
+        if power <= 0.0 or s <= 0.0:
+            return v
+        return min(v, power / (self._weight_n * math.sin(s)))
 
     def _tracking_sigma(self, v: float) -> float:
         s = max(self._sigma_rel * v, self._sigma_floor)
@@ -465,7 +479,7 @@ class BipedSlopeLocoEnv(BipedSlopeEnv):
         v = (self._distance - self._d_prev) / self._dt
         self._speed += self._speed_alpha * (v - self._speed)
         self._steps += 1
-        self._v_target = self._ramped(self._steps)
+        self._v_target = self._climb_capped(self._ramped(self._steps))
         loads = self._views.sensordata
         left = max(float(loads[_LEFT_LOAD].sum()), 0.0)
         right = max(float(loads[_RIGHT_LOAD].sum()), 0.0)

@@ -240,6 +240,11 @@ class LocoWorld(GaitWorld):
     default."""
     imitation_sigma_rad: float = _field(0.5, functools.partial(check_positive, allow_zero=False))
     """Width of the imitation term [rad]: exp(-|q - q_ref|^2 / sigma^2) over the six axis angles."""
+    climb_power_w: float = _field(0.0, _weight)
+    """The climbing power the tracked speed may ask for [W]: on a climb of gradient s > 0 the tracking
+    term's target is at most ``climb_power_w / (m g sin s)``, m the robot's nominal mass (the speed at
+    which lifting it takes that power); 0 (the default): no cap. Reward shaping only: the observed
+    command is not capped."""
 
 
 # --- the keywords of an env -------------------------------------------------------------------------

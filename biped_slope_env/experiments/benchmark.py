@@ -86,6 +86,7 @@ from biped_slope_env.policies.registry import (  # noqa: F401  (KNOWN, resolve_p
     resolve_policies,
 )
 from biped_slope_env.provenance import command_line, cpu, versions
+from biped_slope_env.training.saved_policy import total_steps
 
 
 @dataclass(frozen=True)
@@ -393,7 +394,7 @@ def seed_section(
             {
                 "model": folder,
                 "train_seed": meta.get("seed"),
-                "steps": meta.get("steps"),
+                "steps": total_steps(folder),  # with the steps of the models it was fine-tuned from
                 "wall_s": meta.get("wall_s"),
                 "episodes": len(rs),
                 "success_rate": float(np.mean([r["success"] for r in rs])),

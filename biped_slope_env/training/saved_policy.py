@@ -83,6 +83,26 @@ def model_key(path: str | Path) -> tuple[str, int]:
     return str(model.resolve()), model.stat().st_mtime_ns
 
 
+def total_steps(folder: str | Path, root: str | Path = ".") -> int | None:
+    """A saved model's env steps with those of every model it was fine-tuned from: ``meta.json``'s
+    ``steps``, plus ``total_steps`` of its ``init_from`` (a path relative to ``root``, the checkout the
+    jobs run in). None where a ``meta.json`` of the chain, or its ``steps``, is missing."""
+    seen: set[Path] = set()
+    total, at = 0, Path(folder)
+    while True:
+        meta_path = at / META_FILE
+        if at.resolve() in seen or not meta_path.is_file():  # a cycle, or no record
+            return None
+        seen.add(at.resolve())
+        meta = json.loads(meta_path.read_text())
+        if not isinstance(meta.get("steps"), int):
+            return None
+        total += meta["steps"]
+        if not meta.get("init_from"):
+            return total
+        at = Path(root) / meta["init_from"]
+
+
 def check_saved_model(path: str | Path) -> None:
     """A saved model checked without loading its weights: its files resolve (:func:`resolve_model_files`),
     ``model.zip`` is a readable SB3 archive (every member's CRC) whose saved observation and action

@@ -122,6 +122,22 @@ def test_tracked_speed_ramps_up_to_the_command():
         assert info["reward_tracking"] == pytest.approx(math.exp(-err * err / s**2))
 
 
+@pytest.mark.parametrize("slope_deg", [12.0, 3.0, -12.0])
+def test_climb_power_caps_the_tracked_speed_on_a_climb(slope_deg):
+    env = gym.make(ID, climb_power_w=1.5, command_ramp_s=0.0)
+    c = env.unwrapped.observation_groups()["command"][0]
+    env.reset(seed=0, options={"command_speed_mps": 0.3, "slope_deg": slope_deg})
+    weight = 4.12 * 9.81  # the paper's mass (model.params) and gravity
+    cap = 1.5 / (weight * math.sin(math.radians(slope_deg))) if slope_deg > 0 else math.inf
+    assert (cap < 0.3) == (slope_deg == 12.0)  # 0.153 m/s on +12 deg; 0.73 on +3: no cap
+    for _ in range(5):
+        obs, _, _, _, info = env.step(np.zeros(6))
+        assert info["target_speed_mps"] == pytest.approx(min(0.3, cap), rel=1e-3)
+        assert obs[c] == 0.3  # the observed command is not capped
+        err = info["speed_mps"] - info["target_speed_mps"]
+        assert info["reward_tracking"] == pytest.approx(math.exp(-err * err / (0.4 * 0.3) ** 2))
+
+
 def test_command_drawn_from_its_range():
     env = gym.make(ID, command_speed_range=(0.05, 0.15))
     drawn = {env.reset(seed=s)[1]["command_speed_mps"] for s in range(10)}

@@ -9,6 +9,7 @@ import sys
 from pathlib import Path
 
 from biped_slope_env.eval.stats import cell_speed_ratios, paired_speed_ratio
+from biped_slope_env.training.saved_policy import total_steps
 
 HERE = Path(__file__).resolve().parent
 ROOT = HERE.parents[3]
@@ -44,14 +45,8 @@ for label, (folder, _, _) in EVALUATED.items():
 cop = {tuple(r[k] for k in key): r for r in episodes if r["policy"] == "cop"}
 
 
-def total_steps(folder: Path) -> int:
-    """A model's env steps, with those of the model it was fine-tuned from (meta.json's init_from)."""
-    meta = json.loads((folder / "meta.json").read_text())
-    return meta["steps"] + (total_steps(ROOT / meta["init_from"]) if meta.get("init_from") else 0)
-
-
 steps = {
-    label: total_steps(ROOT / spec)
+    label: total_steps(ROOT / spec, ROOT)
     for label, spec in bench["meta"]["policies"].items()
     if spec.startswith("models/")
 }
@@ -62,7 +57,7 @@ envs = {
     "dynamic": LOCO + ", fine-tuned on the grid's full ranges (configs/ppo_loco_cross.yaml)",
 }
 for label, (_, model, env) in EVALUATED.items():
-    steps[label] = total_steps(model)
+    steps[label] = total_steps(model, ROOT)
     envs[label] = env
 rows = []
 order = [
