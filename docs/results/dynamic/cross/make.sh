@@ -14,4 +14,4 @@ bash $P $D/s1 models/dynamic
 bash $P $D/s0 models/dynamic_seeds/seed0
 bash $P $D/s2 models/dynamic_seeds/seed2
 bash $P $D/base models/dynamic_base/seed1
-python docs/results/dynamic/cross/ratios.py
+python docs/results/dynamic/ratios.py $D s1 base s0 s2
