@@ -337,7 +337,8 @@ class WindingThermalModel:
 
     Exact for a loss held over each step (zero-order hold: x' = A_d x + B_d P with A_d = exp(A dt)), the
     loss taken at the step's start temperature. :meth:`step` works on Python floats: it runs in the
-    env's step, where NumPy's per-call overhead would dwarf these 2 x 6 states.
+    env's step, where NumPy's per-call overhead would dwarf these 2 x 6 states. Its one formula,
+    :meth:`advance`, takes arrays as well (N rows x 6 motors of a batched step, the same bits per row).
     """
 
     def __init__(self, n: int, dt: float, params: ThermalParameters | None = None):
@@ -360,21 +361,19 @@ class WindingThermalModel:
 
     def step(self, currents: Sequence[float]) -> list[float]:
         """Advance one ``dt`` with these motor currents [A] (held over the step); the winding temperatures."""
-        ta, a11, a12, a21, a22, b1, b2 = (
-            self._ambient,
-            self._a11,
-            self._a12,
-            self._a21,
-            self._a22,
-            self._b1,
-            self._b2,
-        )
-        k, alpha, t_ref = self._k, self._alpha, self._t_ref
-        w, h = self.winding, self.housing
+        w, h, advance = self.winding, self.housing, self.advance
         for i, current in enumerate(currents):
-            tw, th = w[i], h[i]
-            p = current * current * k * (1.0 + alpha * (tw - t_ref))  # Joule loss at T_w
-            xw, xh = tw - ta, th - ta
-            w[i] = ta + a11 * xw + a12 * xh + b1 * p
-            h[i] = ta + a21 * xw + a22 * xh + b2 * p
+            w[i], h[i] = advance(w[i], h[i], current)
         return w
+
+    def advance(self, t_winding, t_housing, current) -> tuple:
+        """One ``dt`` of one motor from (T_w, T_h) [deg C] at ``current`` [A]: the new (T_w, T_h). Only + - *
+        on its arguments, so each may also be an array (one entry per motor and row of a batched step),
+        and every entry gets the bits of the float call."""
+        ta = self._ambient
+        p = current * current * self._k * (1.0 + self._alpha * (t_winding - self._t_ref))  # Joule loss at T_w
+        xw, xh = t_winding - ta, t_housing - ta
+        return (
+            ta + self._a11 * xw + self._a12 * xh + self._b1 * p,
+            ta + self._a21 * xw + self._a22 * xh + self._b2 * p,
+        )

@@ -18,19 +18,45 @@ import numpy as np
 from biped_slope_env.model import constants as C
 from biped_slope_env.sim.terrain import slope_rotation
 
-__all__ = ["BipedIndex", "BipedViews", "cop_xy", "dot3", "slope_rotation"]
+__all__ = ["BipedIndex", "BipedViews", "cop_of_sums", "cop_xy", "dot3", "load_sums", "slope_rotation"]
 
 
-# --- Scalar kernels ---------------------------------------------------------------------------
+# --- Kernels, on floats or on rows ------------------------------------------------------------
 # The per-step reads below work on Python floats: for vectors of three to eight elements, NumPy's
 # per-call overhead (about 1 us warm, several us right after mj_step has flushed the caches) is far
 # larger than the arithmetic. They agree with the NumPy expressions named in their docstrings to
-# rounding (tests/envs/test_speed_identity.py, rtol 1e-12).
+# rounding (tests/envs/test_speed_identity.py, rtol 1e-12). Each one is only + - * / on the entries of
+# its arguments, so an entry may also be an array holding that entry for N rows (a column, e.g.
+# ``sensordata[:, i]`` of N stacked rows): the same operations in the same order then give each row the
+# bits of the float call (tests/sim/test_row_kernels.py); a batched step calls them so.
 
 
 def dot3(a: list[float], b: list[float]) -> float:
     """``np.dot(a, b)`` of two 3-vectors."""
     return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+
+
+def load_sums(f, p) -> tuple:
+    """Eq. (D.3)'s total force and eq. (D.2)'s numerator: ``(f_all, x, y, z)`` with ``f_all = sum_i f_i``
+    and ``(x, y, z) = sum_i f_i p_i`` (running sums in cell order); ``f`` the eight cell forces [N],
+    ``p`` their positions ``(x0, y0, z0, x1, ...)`` [m]."""
+    f_all = sum(f)
+    x = y = z = 0.0
+    for i, fi in enumerate(f):
+        x = x + fi * p[3 * i]
+        y = y + fi * p[3 * i + 1]
+        z = z + fi * p[3 * i + 2]
+    return f_all, x, y, z
+
+
+def cop_of_sums(f_all, x, y, z, ankles, r_slope) -> tuple:
+    """The CoP ``P = (x, y, z) / f_all`` minus the ankle midpoint, on the slope frame's x and y axes:
+    ``(x_forward, y_left)`` [m]; ``f_all`` must be > 0 (the caller guards the unloaded cells)."""
+    px = x / f_all - 0.5 * (ankles[0] + ankles[3])  # minus the ankle midpoint
+    py = y / f_all - 0.5 * (ankles[1] + ankles[4])
+    pz = z / f_all - 0.5 * (ankles[2] + ankles[5])
+    r = r_slope
+    return r[0] * px + r[3] * py + r[6] * pz, r[1] * px + r[4] * py + r[7] * pz
 
 
 def cop_xy(
@@ -43,22 +69,14 @@ def cop_xy(
     ``ankles`` the left then the right ankle position [m]; ``r_slope`` the slope frame's rotation,
     flattened row-major. Returns ``(x_forward, y_left)`` [m] of P minus the ankle midpoint, projected
     on the slope frame's x and y axes; NaN when the cells carry no load (f_all <= 1e-9 N).
+    :func:`load_sums` then :func:`cop_of_sums` (on rows, the caller masks the unloaded ones).
 
     ``(f @ p.reshape(8, 3) / f.sum() - 0.5 * (a_l + a_r)) @ r_slope[:, :2]`` in NumPy.
     """
-    f_all = sum(f)  # eq. (D.3)
+    f_all, x, y, z = load_sums(f, p)
     if f_all <= 1e-9:
         return math.nan, math.nan
-    x = y = z = 0.0  # eq. (D.2)'s numerator, sum_i f_i p_i
-    for i, fi in enumerate(f):
-        x += fi * p[3 * i]
-        y += fi * p[3 * i + 1]
-        z += fi * p[3 * i + 2]
-    px = x / f_all - 0.5 * (ankles[0] + ankles[3])  # minus the ankle midpoint
-    py = y / f_all - 0.5 * (ankles[1] + ankles[4])
-    pz = z / f_all - 0.5 * (ankles[2] + ankles[5])
-    r = r_slope
-    return r[0] * px + r[3] * py + r[6] * pz, r[1] * px + r[4] * py + r[7] * pz
+    return cop_of_sums(f_all, x, y, z, ankles, r_slope)
 
 
 class BipedViews:

@@ -29,6 +29,7 @@ import biped_slope_env  # noqa: F401  (registers the ids)
 from biped_slope_env.envs.biped_slope_v0 import _clip
 from biped_slope_env.model import constants as C
 from biped_slope_env.provenance import cpu, versions
+from biped_slope_env.sim.accessors import cop_of_sums, dot3, load_sums
 
 HERE = Path(__file__).resolve().parent
 STEPS = 200  # control steps per repeat
@@ -52,9 +53,7 @@ class Rows:
         self.force = np.zeros((self.n, nu))
         self.qvel = np.zeros((self.n, e0.model.nv))
         self.zz = np.zeros(self.n)  # the hip structure's R[2, 2] (its tilt)
-        th = e0._thermal
-        self.a = (th._a11, th._a12, th._a21, th._a22, th._b1, th._b2)
-        self.k, self.alpha, self.t_ref, self.ta = th._k, th._alpha, th._t_ref, th._ambient
+        self.thermal = e0._thermal  # its advance(): the env's heat formula, on rows
         self.amps = np.array(e0._amps_per_force)
         self.winding = np.array([e._thermal.winding for e in envs])
         self.housing = np.array([e._thermal.housing for e in envs])
@@ -62,6 +61,7 @@ class Rows:
         self.walk = np.array([e._walk_dir for e in envs])
         self.r = np.array([e._r_slope for e in envs])
         self.normal = self.r[:, :, 2]
+        self.r_flat = self.r.reshape(self.n, 9)
         self.distance = np.zeros(self.n)
         self.dt = e0._dt
         self.cos_tilt, self.min_height = e0._cos_max_tilt, e0._min_height
@@ -84,25 +84,18 @@ class Rows:
     def after_physics(self, ctrl: np.ndarray, exact: bool = False) -> dict[str, np.ndarray]:
         """The phase's quantities over the rows, one expression each, in the scalar path's order of
         operations (bit for bit the same values) except the CoP's sums over the eight cells, which take
-        NumPy's reductions unless ``exact`` (then a running sum: the same bits, 30 more expressions)."""
+        NumPy's reductions unless ``exact``: then the env's own kernels (``sim.accessors.load_sums``,
+        ``cop_of_sums``) on the rows' columns, the same bits."""
         s = self.sensors
-        # Heat: the two-node model, zero-order hold, the loss at the step's start temperature.
-        a11, a12, a21, a22, b1, b2 = self.a
+        # Heat: the env's two-node model (motor.WindingThermalModel.advance) on N x 6 arrays.
         current = self.force * self.amps
-        tw, th, ta = self.winding, self.housing, self.ta
-        p = current * current * self.k * (1.0 + self.alpha * (tw - self.t_ref))
-        xw, xh = tw - ta, th - ta
-        self.winding = ta + a11 * xw + a12 * xh + b1 * p
-        self.housing = ta + a21 * xw + a22 * xh + b2 * p
+        self.winding, self.housing = self.thermal.advance(self.winding, self.housing, current)
         # Distance along the walking direction, falls.
         d_prev = self.distance
         c = self.com - self.com0
-        w = self.walk
-        self.distance = w[:, 0] * c[:, 0] + w[:, 1] * c[:, 1] + w[:, 2] * c[:, 2]
+        self.distance = dot3(self.walk.T, c.T)
         finite = np.isfinite(self.qvel).all(axis=1)
-        torso = self.xpos[:, self.torso]
-        n = self.normal
-        height = n[:, 0] * torso[:, 0] + n[:, 1] * torso[:, 1] + n[:, 2] * torso[:, 2]
+        height = dot3(self.normal.T, self.xpos[:, self.torso].T)
         tilt = self.zz < self.cos_tilt
         low = height < self.min_height
         contact = s[:, C.SENSOR_FALL_CONTACTS].any(axis=1)
@@ -113,27 +106,17 @@ class Rows:
         # CoP, eq. (D.2)-(D.3) in 2-D in the slope frame at the ankle midpoint.
         f = s[:, C.OBS_LOAD_CELLS]
         pc = self.site_xpos[:, self.cells]
-        mid = 0.5 * (self.xpos[:, self.feet[0]] + self.xpos[:, self.feet[1]])
-        if exact:  # the scalar path's order of operations: a running sum over the eight cells
-            f_all, num = f[:, 0], f[:, :1] * pc[:, 0]
-            for i in range(1, f.shape[1]):
-                f_all = f_all + f[:, i]
-                num = num + f[:, i : i + 1] * pc[:, i]
+        if exact:  # the env's kernels on columns
+            ankles = np.concatenate([self.xpos[:, self.feet[0]], self.xpos[:, self.feet[1]]], axis=1).T
+            f_all, x, y, z = load_sums(f.T, pc.reshape(self.n, -1).T)
+            loaded = f_all > 1e-9
+            cop = np.stack(cop_of_sums(np.where(loaded, f_all, 1.0), x, y, z, ankles, self.r_flat.T), axis=1)
         else:
+            mid = 0.5 * (self.xpos[:, self.feet[0]] + self.xpos[:, self.feet[1]])
             f_all = f.sum(axis=1)
             num = (f[:, :, None] * pc).sum(axis=1)
-        loaded = f_all > 1e-9
-        rel = num / np.where(loaded, f_all, 1.0)[:, None] - mid
-        if exact:
-            r = self.r
-            cop = np.stack(
-                [
-                    r[:, 0, 0] * rel[:, 0] + r[:, 1, 0] * rel[:, 1] + r[:, 2, 0] * rel[:, 2],
-                    r[:, 0, 1] * rel[:, 0] + r[:, 1, 1] * rel[:, 1] + r[:, 2, 1] * rel[:, 2],
-                ],
-                axis=1,
-            )
-        else:
+            loaded = f_all > 1e-9
+            rel = num / np.where(loaded, f_all, 1.0)[:, None] - mid
             cop = (rel[:, None, :] @ self.r[:, :, :2])[:, 0]
         cop[~loaded] = 0.0
         obs = _clip(s[:, : C.OBS_SENSOR_DIM], self.obs_low, self.obs_high)  # the env's clip
