@@ -388,6 +388,7 @@ class BipedSlopeEnv(MujocoEnv, utils.EzPickle):
         self._d_prev = 0.0
         self._ctrl_list = [0.0] * self.model.nu
         self._taken: tuple | None = None  # a step result handed over by the vector engine (take_step)
+        self.row_episode: tuple | None = None  # the episode's constants of the rows (_reset_on_slope)
         self._termination_reason: str | None = None
 
     # --- properties -------------------------------------------------------------------------------
@@ -605,6 +606,67 @@ class BipedSlopeEnv(MujocoEnv, utils.EzPickle):
             info["segment"] = self._segment
         return info
 
+    # --- the batched step's reads and writes (envs.rows.BaseRows) ------------------------------------
+    @property
+    def views(self):
+        """The per-step views of ``self.data`` (:class:`~biped_slope_env.sim.accessors.BipedViews`)."""
+        return self._views
+
+    @property
+    def thermal(self) -> motor.WindingThermalModel:
+        """The six windings' thermal model (its ``winding`` and ``housing`` lists are the state)."""
+        return self._thermal
+
+    def rows_ready(self) -> bool:
+        """Whether this step's after-physics phase can run as a row of :class:`~biped_slope_env.envs.rows
+        .BaseRows`: the plane, a nominal episode (no randomisation draw, push or latency), no appended
+        observation, no human rendering. The exact class only: a subclass extends the phase."""
+        return not (
+            self._ramps
+            or self._perturbed
+            or self._sample is not None
+            or self._observe_slope
+            or self._observe_rand
+            or self.render_mode == "human"
+        )
+
+    def row_constants(self) -> tuple:
+        """What the rows' math reads that is fixed for the env's life: control period, fall thresholds,
+        reward weights, winding limit and the overheat switch, the drive's amperes per unit of force,
+        the ambient temperature. Envs stepped as rows of one :class:`~biped_slope_env.envs.rows.BaseRows`
+        share it."""
+        w = self.world
+        return (
+            self._dt,
+            self._cos_max_tilt,
+            self._min_height,
+            float(w.forward_reward_weight),
+            float(w.healthy_reward),
+            float(w.ctrl_cost_weight),
+            self._t_max_winding,
+            bool(w.truncate_on_overheat),
+            tuple(self._amps_per_force),
+            float(w.ambient_temp_c),
+        )
+
+    def row_state(self) -> tuple[float, int]:
+        """The distance [m] and MuJoCo's warning count: the step's state the rows read (with the windings,
+        :attr:`thermal`)."""
+        return self._distance, self._warnings
+
+    def set_row_state(self, ctrl: list[float], distance: float, termination_reason: str | None) -> None:
+        """A step run as a row: its clipped action, the new distance and the termination, as
+        :meth:`before_physics` and :meth:`after_physics` leave them (the rows write the windings into
+        :attr:`thermal`)."""
+        self._ctrl_list, self._d_prev = ctrl, self._distance
+        self._distance, self._termination_reason = distance, termination_reason
+
+    def resume_step(self, ctrl: list[float]):
+        """:meth:`after_physics` of a step whose action (clipped, ``ctrl``) the rows put into ``ctrl``:
+        the scalar phase, where the rows leave a row to it (a MuJoCo warning, a diverged state)."""
+        self._ctrl_list, self._d_prev = ctrl, self._distance
+        return self.after_physics()
+
     # --- reward terms -----------------------------------------------------------------------------
     def reward_forward(self, w: float) -> float:
         """Progress along the slope's walking direction: w (d_t - d_{t-1}) / dt."""
@@ -765,6 +827,17 @@ class BipedSlopeEnv(MujocoEnv, utils.EzPickle):
         self._dt = self.dt
         self._distance = 0.0
         self._warnings = 0
+        # What the rows' math (envs.rows) reads that is fixed for the episode on the plane, a new tuple
+        # at every reset: the CoM at reset, the walking direction, the floor normal, the slope frame
+        # (flat, row-major), the slope and cross slope [deg].
+        self.row_episode = (
+            self._com0_list,
+            self._walk_dir_list,
+            self._normal_list,
+            self._r_list,
+            self._slope_deg,
+            self._cross_slope_deg,
+        )
         return self._get_obs()
 
     def _place_ramps(self, profile: tuple[tuple[float, float], ...], cross: float) -> np.ndarray:

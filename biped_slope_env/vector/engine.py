@@ -11,7 +11,9 @@ env Python between the ``mj_step`` calls, then every env's last phase, whose res
 changes the action (:func:`phased`) are stepped whole instead, each block's ``env.step`` calls in its
 thread. Either way every env is the ordinary single env, stepped exactly as it would be alone, so env
 ``i`` seeded ``s`` gives bit-identical observations and rewards to a single env seeded ``s`` with the
-same actions (``tests/vector/``).
+same actions (``tests/vector/``). Where every env is ``BipedSlope-v0`` (``rows``, the default), the
+last phase of the envs in a nominal episode on the plane runs as one array step over their rows
+(:class:`~biped_slope_env.envs.rows.BaseRows`, the same bits), after all the threads' physics.
 
 - :class:`ThreadedVecEnv`: SB3's ``DummyVecEnv`` (auto-reset with ``terminal_observation`` and
   ``TimeLimit.truncated`` in the info, seeding ``seed(s)`` -> env ``i`` gets ``s + i``, options,
@@ -47,6 +49,8 @@ from gymnasium.wrappers import OrderEnforcing, PassiveEnvChecker, RecordEpisodeS
 from stable_baselines3.common.vec_env import DummyVecEnv
 from stable_baselines3.common.vec_env.base_vec_env import VecEnvStepReturn
 
+from biped_slope_env.envs.rows import BaseRows
+from biped_slope_env.model import constants as C
 from biped_slope_env.validation import check_int
 
 ENV_IDS = (
@@ -151,11 +155,21 @@ class EnvSteps:
     ``step`` in its thread. Each env runs exactly the code of its own ``step``, in the same order, so env
     ``i`` is bit-identical to the single env either way (``tests/vector``). What a done env does next
     (autoreset, a new episode) is the caller's.
+
+    With ``rows`` (the default) and every env ``BipedSlope-v0``, the envs that are ``rows_ready()`` at a
+    step (the plane, a nominal episode, the base observation) take their clipped action straight into
+    ``ctrl``, and their after-physics phase runs after all the threads' physics as one
+    :class:`~biped_slope_env.envs.rows.BaseRows` step over their rows; each env's ``step`` then returns
+    its row's result through its wrappers, as above (``tests/envs/test_rows.py``). ``row_steps`` counts
+    the env steps that ran so.
     """
 
-    def __init__(self, envs: Sequence[gym.Env], threads: EnvThreads, phases: bool = True):
+    def __init__(self, envs: Sequence[gym.Env], threads: EnvThreads, phases: bool = True, rows: bool = True):
         self.envs, self.threads = list(envs), threads
         self.cores = phased(self.envs) if phases else None
+        # BipedSlope-v0's after-physics over the rows (envs.rows), where every core is that env
+        self.rows = BaseRows(self.cores) if rows and self.cores and BaseRows.supports(self.cores) else None
+        self.row_steps = 0  # env steps whose after-physics ran as rows (the rest: each env's own)
 
     @property
     def by_phases(self) -> bool:
@@ -182,17 +196,42 @@ class EnvSteps:
                 if active is None or active[i]:
                     cores[i].before_physics(actions[i])
 
+        # The rows: the envs whose after-physics runs as array code (envs.rows), their actions clipped
+        # at once (the env's own clip, elementwise: the same bits).
+        fast, ctrl, rows = [False] * len(envs), None, self.rows
+        if rows is not None and a.shape == (len(envs), C.N_ACTUATORS) and a.dtype.kind in "fiu":
+            fast = [(active is None or active[i]) and c.rows_ready() for i, c in enumerate(cores)]
+            if any(fast):
+                ctrl = np.clip(a.astype(np.float64), -1.0, 1.0)
+
+        def after_rows(idx: list[int]) -> None:  # the after-physics of these envs as rows
+            for i, result in zip(idx, rows.step(idx, ctrl[idx]), strict=True):
+                if result is None:  # left to the env (a MuJoCo warning, a diverged state)
+                    result = cores[i].resume_step(ctrl[i].tolist())
+                else:
+                    self.row_steps += 1
+                cores[i].take_step(result)
+                out[i] = envs[i].step(actions[i])
+
         def phases(indices: range) -> None:  # this thread's block of envs, by phases
             mine = [i for i in indices if active is None or active[i]]
             for i in mine:
-                cores[i].before_physics(actions[i])
+                if fast[i]:
+                    cores[i].views.ctrl[:] = ctrl[i]
+                else:
+                    cores[i].before_physics(actions[i])
             for i in mine:  # no env Python between the mj_step calls
                 cores[i].physics()
             for i in mine:
-                cores[i].take_step(cores[i].after_physics())
-                out[i] = envs[i].step(actions[i])  # through the wrappers, to the result taken
+                if not fast[i]:
+                    if rows is not None:
+                        rows.stale[i] = True  # the env's own step: its state is read again
+                    cores[i].take_step(cores[i].after_physics())
+                    out[i] = envs[i].step(actions[i])  # through the wrappers, to the result taken
 
         self.threads.run_blocks(phases)
+        if ctrl is not None:  # after every thread's physics (measured: faster than a block's rows each)
+            after_rows([i for i, f in enumerate(fast) if f])
         return out
 
 
@@ -204,7 +243,11 @@ class ThreadedVecEnv(DummyVecEnv):
     """
 
     def __init__(
-        self, env_fns: Sequence[Callable[[], gym.Env]], n_threads: int | None = None, phases: bool = True
+        self,
+        env_fns: Sequence[Callable[[], gym.Env]],
+        n_threads: int | None = None,
+        phases: bool = True,
+        rows: bool = True,
     ):
         env_fns = list(env_fns)
         self.threads = EnvThreads(len(env_fns), n_threads)
@@ -212,7 +255,7 @@ class ThreadedVecEnv(DummyVecEnv):
         # The rewards as the envs return them (float64, as SubprocVecEnv stacks them; DummyVecEnv rounds
         # them to float32): a run on it is the same run as on SubprocVecEnv.
         self.buf_rews = np.zeros(self.num_envs, dtype=np.float64)
-        self.steps = EnvSteps(self.envs, self.threads, phases)
+        self.steps = EnvSteps(self.envs, self.threads, phases, rows)
 
     @property
     def n_threads(self) -> int:
@@ -278,7 +321,8 @@ class BipedSlopeVecEnv(ThreadedVecEnv):
     defaults to the registration's). ``seed``: env ``i``'s first reset is seeded ``seed + i`` (SB3's
     ``VecEnv.seed``). ``n_threads``: threads stepping the physics, default the usable cores.
     ``phases``: step by phases (:class:`EnvSteps`, the default), or each env's whole ``step`` in a
-    thread.
+    thread. ``rows``: ``BipedSlope-v0``'s after-physics phase over the rows (``envs.rows``; the default)
+    or each env's own (the same bits).
     """
 
     def __init__(
@@ -289,6 +333,7 @@ class BipedSlopeVecEnv(ThreadedVecEnv):
         n_threads: int | None = None,
         max_episode_steps: int | None = None,
         phases: bool = True,
+        rows: bool = True,
         **env_kwargs: Any,
     ):
         if max_episode_steps is not None:
@@ -296,7 +341,7 @@ class BipedSlopeVecEnv(ThreadedVecEnv):
         if seed is not None:
             check_int("seed", seed, 0)
         fns = _env_fns(env_id, num_envs, max_episode_steps, env_kwargs)
-        super().__init__(fns, n_threads=n_threads, phases=phases)
+        super().__init__(fns, n_threads=n_threads, phases=phases, rows=rows)
         self.env_id = env_id
         if seed is not None:
             self.seed(seed)
@@ -313,12 +358,13 @@ class ThreadedSyncVectorEnv(SyncVectorEnv):
         env_fns: Sequence[Callable[[], gym.Env]],
         n_threads: int | None = None,
         phases: bool = True,
+        rows: bool = True,
         **kwargs: Any,
     ):
         env_fns = list(env_fns)
         self.threads = EnvThreads(len(env_fns), n_threads)
         super().__init__(env_fns, **kwargs)
-        self.steps = EnvSteps(self.envs, self.threads, phases)
+        self.steps = EnvSteps(self.envs, self.threads, phases, rows)
 
     def step(self, actions):
         mode = self.autoreset_mode

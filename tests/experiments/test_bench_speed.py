@@ -78,6 +78,14 @@ def test_bench_speed_smoke(tmp_path):
         assert 0 < r["fraction_of_limit"] < 2.0 and 0 < r["cpu_fraction_of_limit"] < 2.0
         assert r["cpu_us_per_env_step"] > 0 and 0 < r["cores_in_use"] <= r["n_threads"] + 0.5
     assert vec["zero_action_one_thread"]["n_threads"] == 1 and vec["thread_scaling"] > 0
+    # the base id's after-physics ran over the rows, except where the case turns them off
+    assert vec["zero_action"]["rows"] is True and vec["zero_action"]["row_steps"] > 0
+    assert vec["zero_action_env_after_physics"]["rows"] is False
+    assert vec["zero_action_env_after_physics"]["row_steps"] == 0
+    assert vec["cop_gait_in_env"]["row_steps"] == 0  # the residual env: its own phase
+    rows = res["rows_profile"]
+    assert rows["n_envs"] == 16 and rows["rows_us"] > 0 and rows["env_after_physics_us"] > 0
+    assert rows["rows_over_env"] > 0 and "over 16 rows" in md.read_text()
     for env_id, prof in res["phase_profile"].items():
         phases = prof["before_physics_us"], prof["physics_us"], prof["after_physics_us"]
         assert all(p > 0 for p in phases) and 0 < prof["python_share"] < 1, env_id

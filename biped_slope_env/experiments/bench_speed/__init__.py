@@ -21,11 +21,13 @@ markdown: :mod:`.report`):
   (``BipedSlopeResidual-v0`` at zero residual: the gait runs in each env's step, in the env's thread,
   bit for bit the gait on ``BipedSlope-v0``); the CoP gait as one batched ``CoPWalkingPolicy.predict``
   on all the observations in the calling thread; zero action on one thread (the thread scaling); zero
-  action with each env's whole ``step`` per thread instead of the engine's phases. Beside them, the
+  action with each env's whole ``step`` per thread instead of the engine's phases; zero action with each
+  env's own after-physics phase instead of the rows' (``envs.rows``). Beside them, the
   ceiling: bare ``mj_step`` on 16 MjData in one thread and in one thread per core (``bare_physics``).
 - **One step by phase** (``phase_profile``): us per control step in ``before_physics``, ``physics`` and
   ``after_physics`` of one ``BipedSlope-v0`` and one ``BipedSlopeLoco-v0`` (zero action), and the share
-  of the step spent outside the physics (``measure_phase_profile``).
+  of the step spent outside the physics (``measure_phase_profile``); and ``rows_profile``, the
+  after-physics phase over 16 rows against each env's own, us per env step (``measure_rows_profile``).
 - **Batched controller** (``cop_predict``): us per ``CoPWalkingPolicy.predict`` call on ``n`` rows of
   walking observations, vectorised over the rows against one ``WalkingGait`` per row.
 - **Workers** (``workers``): total env steps/s of SB3's ``SubprocVecEnv`` and Gymnasium's
@@ -67,6 +69,7 @@ VECTOR_CASES: dict[str, dict[str, Any]] = {
     "cop_gait_batched_predict": {"batched_cop": True},
     "zero_action_one_thread": {"n_threads": 1},
     "zero_action_whole_steps": {"phases": False},
+    "zero_action_env_after_physics": {"rows": False},
 }
 TARGETS = {
     "fraction_in_physics_with_cop_walking": 0.85,
@@ -240,6 +243,7 @@ def bench_speed(
         env_id: speed.or_not_available(speed.measure_phase_profile, env_id, max(400, round(1000 * seconds)))
         for env_id in speed.PROFILE_IDS
     }
+    res["rows_profile"] = speed.or_not_available(speed.measure_rows_profile)
     res["terrain_cost"] = speed.terrain_cost(walk, res["loops"]["cop_walking_ramps"])
     res["workers"] = speed.measure_worker_scaling(seconds, start_method)
     ppo_args = (config, list(ppo_overrides), ppo_rollouts)

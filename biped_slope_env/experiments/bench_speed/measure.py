@@ -31,6 +31,7 @@ import mujoco
 import numpy as np
 import psutil
 
+from biped_slope_env.envs.rows import BaseRows
 from biped_slope_env.model import constants as C
 from biped_slope_env.policies.cop_walking import VECTORIZE_FROM
 from biped_slope_env.policies.registry import make_policy
@@ -323,10 +324,12 @@ def measure_vector(
     n_threads: int | None = None,
     batched_cop: bool = False,
     phases: bool = True,
+    rows: bool = True,
     **env_kwargs: Any,
 ) -> dict[str, Any]:
     """Env steps/s of ``BipedSlopeVecEnv(n_envs, env_id)`` against the physical limit (``phases``: the
-    engine's three-phase step, or each env's whole ``step`` per thread).
+    engine's three-phase step, or each env's whole ``step`` per thread; ``rows``: ``BipedSlope-v0``'s
+    after-physics phase over the rows, or each env's own).
 
     The limit is ``cores x raw single-thread control steps/s`` (``mj_step(nstep=frame_skip)``), the raw
     rate measured after each timed block on copies of the envs' states at its end (each stepped
@@ -336,7 +339,7 @@ def measure_vector(
     """
 
     venv = BipedSlopeVecEnv(
-        n_envs, env_id=env_id, seed=SEED, n_threads=n_threads, phases=phases, **env_kwargs
+        n_envs, env_id=env_id, seed=SEED, n_threads=n_threads, phases=phases, rows=rows, **env_kwargs
     )
     try:
         obs = venv.reset()
@@ -349,7 +352,7 @@ def measure_vector(
         spec = int(mujoco.mjtState.mjSTATE_INTEGRATION)
         replays = [mujoco.MjData(m) for m in models]
         state = [np.empty(mujoco.mj_stateSize(m, spec)) for m in models]
-        resets, rows, pc, cpu, thread_cpu = 0, [], time.perf_counter, time.process_time, time.thread_time
+        resets, blocks, pc, cpu, thread_cpu = 0, [], time.perf_counter, time.process_time, time.thread_time
         t_end = pc() + seconds
         n_blocks = 0
         while n_blocks <= MIN_BLOCKS or pc() < t_end:
@@ -371,19 +374,21 @@ def measure_vector(
                 # per block: env steps/s, raw control steps/s, CPU s per env step (all threads), CPU s
                 # per raw control step, cores in use (CPU time over wall time)
                 n_vec, n_raw = n_envs * BLOCK, n_envs * RAW_STEPS
-                rows.append((n_vec / t_vec, n_raw / t_raw, c_vec / n_vec, c_raw / n_raw, c_vec / t_vec))
+                blocks.append((n_vec / t_vec, n_raw / t_raw, c_vec / n_vec, c_raw / n_raw, c_vec / t_vec))
             n_blocks += 1
-        threads = venv.n_threads
+        threads, row_steps = venv.n_threads, venv.steps.row_steps
     finally:
         venv.close()
     cores = usable_cores()
-    rates, raw_rates = [r[0] for r in rows], [r[1] for r in rows]
+    rates, raw_rates = [r[0] for r in blocks], [r[1] for r in blocks]
     return {
         "env_id": env_id,
         "env_kwargs": env_kwargs,
         "n_envs": n_envs,
         "n_threads": threads,
         "phases": phases,
+        "rows": rows,
+        "row_steps": row_steps,
         "actions": "CoPWalkingPolicy.predict, batched" if batched_cop else "zero",
         "cores": cores,
         "frame_skip": frame_skip,
@@ -392,14 +397,14 @@ def measure_vector(
         "env_steps_per_s": statistics.median(rates),
         "raw_control_steps_per_s_one_thread": statistics.median(raw_rates),
         "physical_limit_env_steps_per_s": cores * statistics.median(raw_rates),
-        "fraction_of_limit": statistics.median(v / (cores * r) for v, r, *_ in rows),
+        "fraction_of_limit": statistics.median(v / (cores * r) for v, r, *_ in blocks),
         # From CPU time: the CPU per env step of all the threads against the raw CPU per control step,
         # i.e. the fraction of the limit reached with every core free and the threads scaling perfectly;
         # and how many cores the process had (CPU time over wall time).
-        "cpu_us_per_env_step": 1e6 * statistics.median(r[2] for r in rows),
-        "raw_cpu_us_per_control_step": 1e6 * statistics.median(r[3] for r in rows),
-        "cpu_fraction_of_limit": statistics.median(r[3] / r[2] for r in rows),
-        "cores_in_use": statistics.median(r[4] for r in rows),
+        "cpu_us_per_env_step": 1e6 * statistics.median(r[2] for r in blocks),
+        "raw_cpu_us_per_control_step": 1e6 * statistics.median(r[3] for r in blocks),
+        "cpu_fraction_of_limit": statistics.median(r[3] / r[2] for r in blocks),
+        "cores_in_use": statistics.median(r[4] for r in blocks),
     }
 
 
@@ -446,6 +451,47 @@ def measure_phase_profile(env_id: str, steps: int = 2000, block: int = 200) -> d
             "control_steps": len(rows) * block,
         }
     )
+    return out
+
+
+def measure_rows_profile(n_envs: int = VECTOR_ENVS, steps: int = 400) -> dict[str, Any]:
+    """us per env step of ``BipedSlope-v0``'s after-physics phase over ``n_envs`` rows
+    (:class:`~biped_slope_env.envs.rows.BaseRows`: the gather, the rows' math, the infos, the state
+    written back) against each env's own ``after_physics``, on ``n_envs`` envs (zero action, one
+    thread), the two in alternate control steps, each right after that step's physics (the caches as
+    the step leaves them); medians over blocks of 20 steps."""
+    envs = [gym.make("BipedSlope-v0").unwrapped for _ in range(n_envs)]
+    for i, e in enumerate(envs):
+        e.reset(seed=SEED + i)
+    rows, idx = BaseRows(envs), list(range(n_envs))
+    zero = np.zeros((n_envs, envs[0].action_space.shape[0]))
+    pc, blocks = time.perf_counter, []
+    for _ in range(max(steps // 20, 2) + 1):
+        t = [0.0, 0.0]
+        for k in range(20):
+            for e in envs:
+                e.views.ctrl[:] = 0.0
+                e.physics()
+            t0 = pc()
+            if k % 2 == 0:
+                results = rows.step(idx, zero)
+            else:
+                results = [e.resume_step([0.0] * len(zero[0])) for e in envs]
+            t[k % 2] += pc() - t0
+            for i, r in enumerate(results):
+                if r is None or r[2] or r[3]:
+                    envs[i].reset(seed=SEED + i)
+        blocks.append([1e6 * x / (10 * n_envs) for x in t])
+    for e in envs:
+        e.close()
+    blocks = blocks[1:]  # the first block warms the caches up
+    out = {
+        "n_envs": n_envs,
+        "rows_us": statistics.median(b[0] for b in blocks),
+        "env_after_physics_us": statistics.median(b[1] for b in blocks),
+        "rows_over_env": statistics.median(b[0] / b[1] for b in blocks),
+        "control_steps": 20 * len(blocks),
+    }
     return out
 
 

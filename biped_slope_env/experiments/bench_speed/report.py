@@ -37,6 +37,7 @@ VECTOR_COLUMNS = (
     ("raw control steps/s (1 thread)", "raw_control_steps_per_s_one_thread", 0),
     ("cores", "cores", 0),
     ("limit", "physical_limit_env_steps_per_s", 0),
+    ("rows", "rows", 0),
     ("fraction of limit", "fraction_of_limit", 3),
     ("CPU us per env step", "cpu_us_per_env_step", 1),
     ("raw CPU us", "raw_cpu_us_per_control_step", 1),
@@ -186,6 +187,15 @@ def to_markdown(res: dict[str, Any], ramps_slope_deg: tuple[float, float]) -> st
             "`physics`, which runs under the GIL):",
             "",
             *_table("env", PROFILE_COLUMNS, res["phase_profile"]),
+        ]
+    rp = res.get("rows_profile")  # results made before 0.6.0 have none
+    if _ran(rp):
+        lines += [
+            "",
+            f"`BipedSlope-v0`'s after-physics phase over {rp['n_envs']} rows (`envs.rows.BaseRows`: gather, "
+            f"math, infos, state written back) against each env's own `after_physics`, us per env step: "
+            f"{_fmt(rp['rows_us'])} against {_fmt(rp['env_after_physics_us'])} "
+            f"({_fmt(rp['rows_over_env'], 2)}x).",
         ]
     ppo_rows = {  # by env id, the vec env and its size in the column "vec"
         p["env_id"] if _ran(p) else name: {**p, "vec": f"{p['n_envs']} envs {p['vec_env']}"} if _ran(p) else p

@@ -1,0 +1,109 @@
+"""BipedSlope-v0's after-physics phase over rows (envs.rows.BaseRows, run by the vector engine's step loop):
+each row has the bits of the env's own phase, in every value a step returns, and leaves the env's state
+as its own step would."""
+
+from __future__ import annotations
+
+import gymnasium as gym
+import numpy as np
+import pytest
+
+import biped_slope_env  # noqa: F401
+from biped_slope_env.envs.biped_slope_v0 import BipedSlopeEnv
+from biped_slope_env.envs.rows import BaseRows
+from biped_slope_env.vector.engine import EnvSteps, EnvThreads
+
+N, STEPS, EPISODE = 4, 120, 40
+
+
+def _same(x, y) -> bool:
+    """Equal bit for bit (NaN equal to NaN), through tuples, lists and dicts, of the same types."""
+    if isinstance(x, dict):
+        return isinstance(y, dict) and list(x) == list(y) and all(_same(x[k], y[k]) for k in x)
+    if isinstance(x, list | tuple):
+        return type(x) is type(y) and len(x) == len(y) and all(map(_same, x, y))
+    if isinstance(x, np.ndarray):
+        return (
+            isinstance(y, np.ndarray)
+            and x.dtype == y.dtype
+            and x.shape == y.shape
+            and np.array_equal(x.view(np.uint8), y.view(np.uint8))
+        )
+    return type(x) is type(y) and (x == y or (x != x and y != y))
+
+
+def _state(env) -> tuple:
+    core = env.unwrapped
+    return core.row_state(), list(core.thermal.winding), list(core.thermal.housing)
+
+
+def _runs(kwargs, actions, spoil=None):
+    """The same envs and actions stepped by the engine's loop (rows on) and alone: every step's result
+    and each env's state after it. ``spoil(k, envs)`` runs before step k in both."""
+    out = []
+    for by_rows in (True, False):
+        envs = [gym.make("BipedSlope-v0", max_episode_steps=EPISODE, **kwargs) for _ in range(N)]
+        steps = EnvSteps(envs, EnvThreads(N, 2), rows=by_rows)
+        assert (steps.rows is not None) is by_rows
+        run = [[e.reset(seed=5 + i) for i, e in enumerate(envs)]]
+        for k, a in enumerate(actions):
+            if spoil is not None:
+                spoil(k, envs)
+            results = steps.step(a) if by_rows else [e.step(x) for e, x in zip(envs, a, strict=True)]
+            run.append([*results, [_state(e) for e in envs]])
+            for i, r in enumerate(results):
+                if r[2] or r[3]:
+                    run[-1].append(envs[i].reset(seed=100 * k + i))
+        steps.threads.close()
+        out.append((run, steps.row_steps))
+    return out
+
+
+@pytest.mark.parametrize(
+    "kwargs",
+    [
+        {},
+        {"drive": "current", "slope_range_deg": (-12.0, 12.0)},
+        {"randomization": "default", "randomization_share": 0.5},
+        {"ambient_temp_c": 124.0, "truncate_on_overheat": True},
+    ],
+    ids=["nominal", "current-drive", "half-randomised", "overheat"],
+)
+def test_rows_are_the_envs_own_steps_bit_for_bit(kwargs):
+    actions = np.random.default_rng(1).uniform(-1.2, 1.2, (STEPS, N, 6)).astype(np.float32)
+    (by_rows, n_rows), (alone, _) = _runs(kwargs, actions)
+    assert _same(by_rows, alone)
+    assert n_rows > 0  # the rows ran
+    done = [r for step in alone[1:] for r in step[:N] if r[2] or r[3]]
+    assert done  # episodes ended (falls, time limits, or overheating) inside the run
+    if "truncate_on_overheat" in kwargs:
+        assert any(r[4]["truncation_reason"] == "overheated" for r in done)
+    if "randomization" in kwargs:
+        assert n_rows < N * STEPS  # the randomised episodes ran as the envs' own
+
+
+def test_a_row_with_a_mujoco_warning_is_left_to_its_env():
+    def spoil(k, envs):  # a bad velocity: MuJoCo warns and resets the data in the next mj_step
+        if k == 10:
+            envs[2].unwrapped.data.qvel[0] = np.inf
+
+    actions = np.zeros((20, N, 6))
+    (by_rows, n_rows), (alone, _) = _runs({}, actions, spoil)
+    assert _same(by_rows, alone)
+    assert by_rows[11][2][4]["truncation_reason"].startswith("mujoco_warning")
+    assert n_rows == N * 20 - 1
+
+
+def test_rows_need_the_base_env_with_one_set_of_constants():
+    base = [gym.make("BipedSlope-v0").unwrapped for _ in range(2)]
+    assert BaseRows.supports(base)
+    assert not BaseRows.supports([base[0], gym.make("BipedSlope-v0", ctrl_cost_weight=0.5).unwrapped])
+    assert not BaseRows.supports([gym.make("BipedSlopeResidual-v0").unwrapped])
+    with pytest.raises(ValueError, match="BipedSlopeEnv itself"):
+        BaseRows([gym.make("BipedSlopeLoco-v0").unwrapped])
+    assert not gym.make("BipedSlope-v0", terrain="ramps").unwrapped.rows_ready()
+    env = gym.make("BipedSlope-v0").unwrapped
+    env.reset(seed=0)
+    assert env.rows_ready() and isinstance(env, BipedSlopeEnv)
+    env.push([0.1, 0.0, 0.0])
+    assert not env.rows_ready()  # a push runs in the env's own phase
