@@ -89,12 +89,15 @@ def test_env_i_is_the_single_env_seeded_s_plus_i(env_id, kwargs):
     assert resets >= n  # the run crossed episode ends
 
 
-def test_same_run_as_dummy_vec_env():
-    fn = functools.partial(
-        gym.make, "BipedSlopeResidual-v0", max_episode_steps=EPISODE, randomization="default"
-    )
+@pytest.mark.parametrize(
+    "env_id, randomization", [("BipedSlopeResidual-v0", "default"), ("BipedSlope-v0", None)]
+)  # the second: the rows' after-physics (envs.rows)
+def test_same_run_as_dummy_vec_env(env_id, randomization):
+    fn = functools.partial(gym.make, env_id, max_episode_steps=EPISODE, randomization=randomization)
     runs = []
-    for venv in (DummyVecEnv([fn] * 4), ThreadedVecEnv([fn] * 4, n_threads=2)):
+    threaded = ThreadedVecEnv([fn] * 4, n_threads=2)
+    assert (threaded.steps.rows is not None) is (env_id == "BipedSlope-v0")
+    for venv in (DummyVecEnv([fn] * 4), threaded):
         venv.seed(5)
         out = [venv.reset()]
         for a in _actions(4, seed=1):
@@ -159,8 +162,9 @@ def test_an_env_error_reaches_the_caller():
 
 @pytest.mark.parametrize("env_id", IDS)
 @pytest.mark.parametrize("mode", [AutoresetMode.NEXT_STEP, AutoresetMode.SAME_STEP])
-def test_gymnasium_vector_entry_point_is_sync_vector_env_on_threads(env_id, mode):
-    n, kwargs = 3, {"max_episode_steps": EPISODE, "randomization": "default"}
+@pytest.mark.parametrize("randomization", ["default", None])  # None: BipedSlope-v0 steps as rows
+def test_gymnasium_vector_entry_point_is_sync_vector_env_on_threads(env_id, mode, randomization):
+    n, kwargs = 3, {"max_episode_steps": EPISODE, "randomization": randomization}
     venv = gym.make_vec(
         env_id, num_envs=n, vectorization_mode="vector_entry_point", autoreset_mode=mode, **kwargs
     )
@@ -179,3 +183,5 @@ def test_gymnasium_vector_entry_point_is_sync_vector_env_on_threads(env_id, mode
         v.close()
     assert ended >= 2 * n  # episodes ended, in both
     assert _same(*outs)
+    if env_id == "BipedSlope-v0" and randomization is None:
+        assert venv.steps.row_steps > 0
