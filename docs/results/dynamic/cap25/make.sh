@@ -7,13 +7,15 @@
 #   biped-slope train --config configs/ppo_loco_cap25.yaml --run-name loco_cap25_s1 \
 #     --export docs/results/dynamic/cap25/s1/model
 #   (seeds 0, 2: init_from=models/dynamic_seeds/seed<k> seed=<k> --run-name loco_cap25_s<k>
-#    --export docs/results/dynamic/cap25/s<k>/model)
+#    --export docs/results/dynamic/cap25/s<k>/model;
+#    models/dynamic with PPO seeds 2, 3: seed=<k> --run-name loco_cap25_base1_s<k>
+#    --export docs/results/dynamic/cap25/base1_s<k>/model, 1,206 s each side by side)
 set -euo pipefail
 D=docs/results/dynamic/cap25
 TRACK="0.03 0.12 0.25" bash docs/results/dynamic/protocol.sh $D/s1
 ev() { d=$1; name=$2; shift 2; biped-slope evaluate --seconds 20 --workers 2 --json "$d/$name.json" --md "$d/$name.md" "$@"; }
-for k in 0 2; do
-  ev $D/s$k grid --policy $D/s$k/model --slopes -15 -10 -5 0 5 10 15 --episodes 7
-  ev $D/s$k grid_cross --policy $D/s$k/model --slopes 0 --cross-slopes -10 10 --episodes 7
+for k in s0 s2 base1_s2 base1_s3; do
+  ev $D/$k grid --policy $D/$k/model --slopes -15 -10 -5 0 5 10 15 --episodes 7
+  ev $D/$k grid_cross --policy $D/$k/model --slopes 0 --cross-slopes -10 10 --episodes 7
 done
-python docs/results/dynamic/ratios.py $D s1 s0 s2
+python docs/results/dynamic/ratios.py $D s1 s0 s2 base1_s2 base1_s3
