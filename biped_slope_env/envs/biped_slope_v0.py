@@ -631,20 +631,18 @@ class BipedSlopeEnv(MujocoEnv, utils.EzPickle):
         )
 
     def row_constants(self) -> tuple:
-        """What the rows' math reads that is fixed for the env's life: control period, fall thresholds,
-        reward weights, winding limit and the overheat switch, the drive's amperes per unit of force,
-        the ambient temperature. Envs stepped as rows of one :class:`~biped_slope_env.envs.rows.BaseRows`
-        share it."""
+        """What the rows' math reads that is fixed for the env's life: fall thresholds, reward weights
+        (compiled at ``__init__``), winding limit, the drive's amperes per unit of force, the ambient
+        temperature. Envs stepped as rows of one :class:`~biped_slope_env.envs.rows.BaseRows` share it.
+        (The control period is the episode's, ``row_episode``; the overheat switch is read at each step.)"""
         w = self.world
         return (
-            self._dt,
             self._cos_max_tilt,
             self._min_height,
             float(w.forward_reward_weight),
             float(w.healthy_reward),
             float(w.ctrl_cost_weight),
             self._t_max_winding,
-            bool(w.truncate_on_overheat),
             tuple(self._amps_per_force),
             float(w.ambient_temp_c),
         )
@@ -829,7 +827,7 @@ class BipedSlopeEnv(MujocoEnv, utils.EzPickle):
         self._warnings = 0
         # What the rows' math (envs.rows) reads that is fixed for the episode on the plane, a new tuple
         # at every reset: the CoM at reset, the walking direction, the floor normal, the slope frame
-        # (flat, row-major), the slope and cross slope [deg].
+        # (flat, row-major), the slope and cross slope [deg], the control period [s].
         self.row_episode = (
             self._com0_list,
             self._walk_dir_list,
@@ -837,6 +835,7 @@ class BipedSlopeEnv(MujocoEnv, utils.EzPickle):
             self._r_list,
             self._slope_deg,
             self._cross_slope_deg,
+            self._dt,
         )
         return self._get_obs()
 

@@ -54,19 +54,17 @@ class BaseRows:
         if not self.supports(envs):
             raise ValueError(
                 "BaseRows needs envs of the class BipedSlopeEnv itself (BipedSlope-v0) that share their "
-                "row_constants(): the same control period, fall thresholds, reward weights, drive and ambient"
+                "row_constants(): the same fall thresholds, reward weights, drive and ambient"
             )
         self.envs = list(envs)
         e0 = self.envs[0]
         (
-            self.dt,
             self.cos_max_tilt,
             self.min_height,
             self.w_forward,
             self.w_healthy,
             self.w_ctrl,
             self.t_max,
-            self.truncate_on_overheat,
             amps,
             _,
         ) = e0.row_constants()
@@ -86,6 +84,7 @@ class BaseRows:
         self.stale = [True] * n
         self.episode: list[Any] = [None] * n  # the env's row_episode that episode_rows holds
         self.episode_rows = np.zeros((n, 18))
+        self.dt = np.zeros(n)  # each row's control period [s]
         self.distance, self.warnings = np.zeros(n), np.zeros(n)
         self.heat = np.zeros((n, 2 * C.N_ACTUATORS))
         # The gather: the fields the phase reads, each env's views of them, copied in one concatenate.
@@ -111,7 +110,7 @@ class BaseRows:
         for i in [i for i in idx if stale[i] or envs[i].row_episode is not episode[i]]:
             e = envs[i]
             ep = episode[i] = e.row_episode
-            self.episode_rows[i] = [*ep[0], *ep[1], *ep[2], *ep[3]]
+            self.episode_rows[i], self.dt[i] = [*ep[0], *ep[1], *ep[2], *ep[3]], ep[6]
             self.distance[i], self.warnings[i] = e.row_state()
             self.heat[i] = [*e.thermal.winding, *e.thermal.housing]
             stale[i] = False
@@ -150,12 +149,13 @@ class BaseRows:
         tilt = xmat[:, 8] < self.cos_max_tilt
         low = dot3(normal.T, torso) - 0.0 < self.min_height  # the plane's floor offset is 0
         contact = (s[:, C.SENSOR_FALL_CONTACTS] != 0.0).any(axis=1)
+        overheat = [e.world.truncate_on_overheat for e in envs]  # the env reads its world's at each step
         overheated = (
-            (winding > self.t_max).any(axis=1) if self.truncate_on_overheat else np.zeros(len(idx), bool)
+            (winding > self.t_max).any(axis=1) & np.array(overheat) if any(overheat) else np.zeros(n, bool)
         )
         # Reward: -0.0 + forward + healthy - ctrl, each term as BipedSlopeEnv's reward_<name>; the
         # control cost's sum runs from 0.0 in actuator order.
-        forward = self.w_forward * (distance - distance_before) / self.dt
+        forward = self.w_forward * (distance - distance_before) / self.dt[rows]
         ctrl_cost = self.w_ctrl * np.add.accumulate(ctrl * ctrl, axis=1)[:, -1]  # squares: 0.0 + a = a
         reward = forward + self.w_healthy - ctrl_cost  # -0.0 + x is x
         # CoP, eq. (D.2)-(D.3) (sim.accessors.cop_xy, whose load_sums and cop_of_sums these are on rows):

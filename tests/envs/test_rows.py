@@ -107,3 +107,18 @@ def test_rows_need_the_base_env_with_one_set_of_constants():
     assert env.rows_ready() and isinstance(env, BipedSlopeEnv)
     env.push([0.1, 0.0, 0.0])
     assert not env.rows_ready()  # a push runs in the env's own phase
+
+
+def test_the_overheat_switch_and_the_control_period_are_read_as_the_env_reads_them():
+    def spoil(k, envs):  # the world's switch turned on mid-episode; a new timestep from the next reset on
+        if k == 3:
+            for e in envs:
+                e.unwrapped.world = e.unwrapped.world.replace(truncate_on_overheat=True)
+        if k == 0:
+            envs[1].unwrapped.model.opt.timestep = 0.0008
+
+    actions = np.random.default_rng(2).uniform(-1.2, 1.2, (60, N, 6))
+    (by_rows, n_rows), (alone, _) = _runs({"ambient_temp_c": 124.0}, actions, spoil)
+    assert _same(by_rows, alone) and n_rows > 0
+    done = [r for step in alone[1:] for r in step[:N] if r[2] or r[3]]
+    assert any(r[4]["truncation_reason"] == "overheated" for r in done)
