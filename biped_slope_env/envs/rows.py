@@ -2,14 +2,13 @@
 
 :meth:`BipedSlopeEnv.after_physics <biped_slope_env.envs.biped_slope_v0.BipedSlopeEnv.after_physics>`
 reads one MjData into Python floats and does a step's small arithmetic on them: heat, distance, falls,
-reward, CoP, info, observation, about 30 us of Python per env step. :class:`BaseRows` does the same for
-N envs at once: the fields the phase reads are stacked out of the N MjData (one ``np.stack`` per field,
-the only per-row Python besides the info dicts), and each quantity is one NumPy expression over the rows.
-The expressions are the scalar path's own kernels (``sim.accessors.dot3``, ``load_sums``,
-``cop_of_sums``, ``model.motor.WindingThermalModel.advance``) called on columns, or NumPy's elementwise
-operations in the scalar path's order, so that row ``i`` gets the bits of env ``i``'s own phase
-(``tests/envs/test_rows.py``, and every identity test of ``tests/vector``). No reduction over a row
-uses NumPy's pairwise sums.
+reward, CoP, info, observation. :class:`BaseRows` does the same for N envs at once: the fields the phase
+reads are copied out of the N MjData in one ``np.concatenate`` (the only per-row Python besides the info
+dicts and the state written back), and each quantity is one NumPy expression over the rows, in the
+scalar path's order of operations: ``sim.accessors.dot3`` and ``model.motor.WindingThermalModel.advance``
+called on columns, and the sums of ``sim.accessors.load_sums`` and of the control cost as
+``np.add.accumulate`` (sequential, where NumPy's ``sum`` pairs the terms). So row ``i`` gets the bits of
+env ``i``'s own phase (``tests/envs/test_rows.py``, and every identity test of ``tests/vector``).
 
 The envs stay the state's owner: the rows read each env's distance, windings and warning count at the
 step (and the episode's constants, cached until the env resets), and write the new state back, so that
@@ -147,7 +146,7 @@ class BaseRows:
         distance = dot3(walk.T, (com - com0).T)
         torso = xpos[:, 3 * self.torso : 3 * self.torso + 3].T
         tilt = xmat[:, 8] < self.cos_max_tilt
-        low = dot3(normal.T, torso) - 0.0 < self.min_height  # the plane's floor offset is 0
+        low = dot3(normal.T, torso) < self.min_height  # minus the plane's floor offset, 0: x - 0.0 is x
         contact = (s[:, C.SENSOR_FALL_CONTACTS] != 0.0).any(axis=1)
         overheat = [e.world.truncate_on_overheat for e in envs]  # the env reads its world's at each step
         overheated = (
