@@ -127,7 +127,15 @@ class BipedSlopeLocoEnv(BipedSlopeEnv):
     tracking term's target is also capped on a climb, `min(v_target, P / (m g sin s))` for a gradient
     s > 0 under the ankles (m the nominal mass): the robot is asked no faster than lifting it takes P,
     so a steep climb does not reward a speed the drives cannot hold; the observed command is not
-    capped. The measured speed v is the progress along the slope, low-passed with time constant
+    capped. With `tracking_sigma_capped` the tracking width on a climb is that of the capped command,
+    `max(tracking_sigma_rel min(v_cmd, P / (m g sin s)), tracking_sigma_floor_mps)`, so that a capped
+    climb is tracked to the same relative error as any other command. With `command_governor_w` P > 0
+    the command itself is governed so on a climb: the observed command, the clock's frequency and the
+    tracked speed are those of `min(v_cmd, P / (m g sin s))`, s the gradient under the ankles at each
+    step (which a robot reads off its feet: the IMU's attitude and the encoders, soles flat), while
+    `info["command_speed_mps"]` stays the command asked for. A policy shown the full command on a steep
+    climb runs the clock of a speed it cannot climb at; governed, it is asked for the speed it is paid
+    for. The measured speed v is the progress along the slope, low-passed with time constant
     `tracking_tau_s` (`info["speed_mps"]`).
 
     ## Rewards
@@ -189,6 +197,8 @@ class BipedSlopeLocoEnv(BipedSlopeEnv):
     | `clock_hz_per_mps`         | 5.0        | its rise with the command [Hz per m/s]                   |
     | `tracking_sigma_rel`       | 0.4        | tracking width relative to v_cmd [-]                     |
     | `tracking_sigma_floor_mps` | 0.02       | its smallest value [m/s]                                 |
+    | `tracking_sigma_capped`    | False      | the width of the capped command on a climb (text above)  |
+    | `command_governor_w`       | 0.0        | the command's power cap on a climb [W] (text above)      |
     | `tracking_tau_s`           | 0.1        | time constant of the measured speed's low-pass [s]       |
     | `command_ramp_s`           | 1.0        | the tracked speed's ramp from 0 to v_cmd at the start [s] |
     | `observe_slope`            | True       | the slope in the observation (for the critic)            |
@@ -251,6 +261,8 @@ class BipedSlopeLocoEnv(BipedSlopeEnv):
         clock_hz_per_mps: float = 5.0,
         tracking_sigma_rel: float = 0.4,
         tracking_sigma_floor_mps: float = 0.02,
+        tracking_sigma_capped: bool = False,
+        command_governor_w: float = 0.0,
         tracking_tau_s: float = 0.1,
         command_ramp_s: float = 1.0,
         observe_slope: bool = True,
@@ -277,6 +289,8 @@ class BipedSlopeLocoEnv(BipedSlopeEnv):
         self._sigma_floor = check_number(
             "tracking_sigma_floor_mps", tracking_sigma_floor_mps, 0.0, MAX_COMMAND_MPS, open_low=True
         )
+        self.tracking_sigma_capped = check_flag("tracking_sigma_capped", tracking_sigma_capped)
+        self.command_governor_w = check_number("command_governor_w", command_governor_w, 0.0, 100.0)
         tracking_tau_s = check_number("tracking_tau_s", tracking_tau_s, 0.0, 60.0, open_low=True)
         self.command_ramp_s = check_number("command_ramp_s", command_ramp_s, 0.0, 60.0)
         self._observe_temp = check_flag("observe_temperature", observe_temperature)
@@ -323,7 +337,7 @@ class BipedSlopeLocoEnv(BipedSlopeEnv):
         self._steps = 0
         self._v_target = 0.0
         self._sigma_track = self._tracking_sigma(command)
-        self._freq = self._clock_freq(command)
+        self._freq = self._clock_freq(self._governed(command))
         self._q_stand = q_stand
         self._target = list(q_stand)
         self._act = [0.0] * C.N_ACTUATORS
@@ -344,6 +358,14 @@ class BipedSlopeLocoEnv(BipedSlopeEnv):
         ``command_ramp_s``."""
         ramp = self.command_ramp_s
         return self._command if ramp <= 0.0 else self._command * min(1.0, n * self._dt / ramp)
+
+    def _governed(self, v: float) -> float:
+        """The command ``v`` through the governor (``command_governor_w`` > 0): on a climb of gradient s > 0
+        under the ankles at most P / (m g sin s), m the nominal mass."""
+        power, s = self.command_governor_w, self._slope
+        if power <= 0.0 or s <= 0.0:
+            return v
+        return min(v, power / (self._weight_n * math.sin(s)))
 
     def _climb_capped(self, v: float) -> float:
         """The tracked speed ``v`` capped on a climb (``climb_power_w`` > 0): at most P / (m g sin s), the
@@ -381,7 +403,8 @@ class BipedSlopeLocoEnv(BipedSlopeEnv):
     def _observation(self, obs: np.ndarray) -> np.ndarray:
         angle = 2.0 * math.pi * self._phase
         seen = self._prev_act if self.previous_action_delay == 2 else self._act
-        parts = [obs, [math.sin(angle), math.cos(angle)], seen, [self._ramped(self._steps + 1)]]
+        command = self._governed(self._ramped(self._steps + 1))
+        parts = [obs, [math.sin(angle), math.cos(angle)], seen, [command]]
         if self._observe_temp:
             parts.append(observed_temperatures(self._thermal.winding))
         if self.history_steps:
@@ -479,7 +502,9 @@ class BipedSlopeLocoEnv(BipedSlopeEnv):
         v = (self._distance - self._d_prev) / self._dt
         self._speed += self._speed_alpha * (v - self._speed)
         self._steps += 1
-        self._v_target = self._climb_capped(self._ramped(self._steps))
+        self._v_target = self._climb_capped(self._governed(self._ramped(self._steps)))
+        if self.command_governor_w > 0.0:  # the clock of the governed command, under the ankles now
+            self._freq = self._clock_freq(self._governed(self._command))
         loads = self._views.sensordata
         left = max(float(loads[_LEFT_LOAD].sum()), 0.0)
         right = max(float(loads[_RIGHT_LOAD].sum()), 0.0)
@@ -492,6 +517,8 @@ class BipedSlopeLocoEnv(BipedSlopeEnv):
         """Speed tracking: w exp(-(v - v_target)^2 / s^2), v the low-passed speed, v_target the ramped
         command [m/s]."""
         err = self._speed - self._v_target
+        if self.tracking_sigma_capped and self.world.climb_power_w > 0.0:
+            return w * math.exp(-err * err / self._tracking_sigma(self._climb_capped(self._command)))
         return w * math.exp(-err * err / self._sigma_track)
 
     reward_overload = BipedSlopeGaitEnv.reward_overload

@@ -138,6 +138,39 @@ def test_climb_power_caps_the_tracked_speed_on_a_climb(slope_deg):
         assert info["reward_tracking"] == pytest.approx(math.exp(-err * err / (0.4 * 0.3) ** 2))
 
 
+@pytest.mark.parametrize("slope_deg", [12.0, 3.0, -12.0])
+def test_capped_tracking_width_is_the_capped_commands(slope_deg):
+    env = gym.make(ID, climb_power_w=1.5, command_ramp_s=0.0, tracking_sigma_capped=True)
+    env.reset(seed=0, options={"command_speed_mps": 0.3, "slope_deg": slope_deg})
+    cap = 1.5 / (4.12 * 9.81 * math.sin(math.radians(slope_deg))) if slope_deg > 0 else math.inf
+    width = 0.4 * min(0.3, cap)  # 0.061 m/s on +12 deg, 0.12 elsewhere
+    for _ in range(5):
+        _, _, _, _, info = env.step(np.zeros(6))
+        err = info["speed_mps"] - info["target_speed_mps"]
+        assert info["reward_tracking"] == pytest.approx(math.exp(-err * err / width**2), rel=1e-3)
+    with pytest.raises(ValueError, match="tracking_sigma_capped"):
+        gym.make(ID, tracking_sigma_capped="yes")
+
+
+@pytest.mark.parametrize("slope_deg", [12.0, 3.0, -12.0])
+def test_command_governor_caps_the_observed_command_and_the_clock_on_a_climb(slope_deg):
+    env = gym.make(ID, command_governor_w=1.5, command_ramp_s=0.0, clock_hz=1.0, clock_hz_per_mps=5.0)
+    c = env.unwrapped.observation_groups()["command"][0]
+    obs, info = env.reset(seed=0, options={"command_speed_mps": 0.3, "slope_deg": slope_deg})
+    cap = 1.5 / (4.12 * 9.81 * math.sin(math.radians(slope_deg))) if slope_deg > 0 else math.inf
+    governed = min(0.3, cap)  # 0.153 m/s on +12 deg; 0.3 on +3 and -12
+    assert obs[c] == pytest.approx(governed, rel=1e-3)
+    assert info["clock_hz"] == pytest.approx(1.0 + 5.0 * governed, rel=1e-3)
+    for _ in range(5):
+        obs, _, _, _, info = env.step(np.zeros(6))
+        assert obs[c] == pytest.approx(governed, rel=1e-3)
+        assert info["target_speed_mps"] == pytest.approx(governed, rel=1e-3)
+        assert info["clock_hz"] == pytest.approx(1.0 + 5.0 * governed, rel=1e-3)
+        assert info["command_speed_mps"] == 0.3  # the command asked for
+    with pytest.raises(ValueError, match="command_governor_w"):
+        gym.make(ID, command_governor_w=-1.0)
+
+
 def test_command_drawn_from_its_range():
     env = gym.make(ID, command_speed_range=(0.05, 0.15))
     drawn = {env.reset(seed=s)[1]["command_speed_mps"] for s in range(10)}
