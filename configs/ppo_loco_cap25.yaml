@@ -26,7 +26,7 @@ policy_kwargs:
   log_std_init: -1.0
   ortho_init: true
   critic_only: [slope, randomization, temperature]
-init_from: models/dynamic
+init_from: models/dynamic_cross/seed1
 zero_init_actor: false
 hyperparameters:
   learning_rate: !!float 1.5e-4

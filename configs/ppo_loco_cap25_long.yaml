@@ -5,7 +5,7 @@
 # whole grid at 0.25 m/s with no fall, its seeds 0 and 2 fell 36 and 10 times: this asks whether a longer
 # run at the top speed before the slopes widen holds the gait on more seeds.
 #   biped-slope train --config configs/ppo_loco_cap25_long.yaml --run-name loco_cap25_long_s1
-#   (seed 2: init_from=models/dynamic_seeds/seed2 seed=2 --run-name loco_cap25_long_s2)
+#   (seed 2: init_from=models/dynamic_cross/seed2 seed=2 --run-name loco_cap25_long_s2)
 env_id: BipedSlopeLoco-v0
 env_kwargs:
   randomization: default           # every term, in 30 % of the episodes (the rest nominal)
@@ -29,7 +29,7 @@ policy_kwargs:
   log_std_init: -1.0
   ortho_init: true
   critic_only: [slope, randomization, temperature]
-init_from: models/dynamic
+init_from: models/dynamic_cross/seed1
 zero_init_actor: false
 hyperparameters:
   learning_rate: !!float 1.5e-4

@@ -5,7 +5,7 @@
 # 22 on +10 (configs/ppo_loco_cross25.yaml, uncapped at 0.25 m/s, stalled on +15 deg at 3.4 cm/s with its
 # drives at 1.25x their continuous torque). Everything else as configs/ppo_loco_cross.yaml, 1 M steps.
 #   biped-slope train --config configs/ppo_loco_climb.yaml --run-name loco_climb_s1
-# The other seeds: init_from=models/dynamic_seeds/seed<k> seed=<k>.
+# The other seeds: init_from=models/dynamic_cross/seed<k> seed=<k>.
 env_id: BipedSlopeLoco-v0
 env_kwargs:
   randomization: default           # every term, in 30 % of the episodes (the rest nominal)
@@ -29,7 +29,7 @@ policy_kwargs:
   log_std_init: -1.0
   ortho_init: true
   critic_only: [slope, randomization, temperature]
-init_from: models/dynamic
+init_from: models/dynamic_cross/seed1
 zero_init_actor: false
 hyperparameters:
   learning_rate: !!float 1.5e-4

@@ -6,7 +6,7 @@
 # most 14 cm/s on +15 deg, 21 on +10), and the heading cost tripled (heading_weight 3.0). From models/dynamic
 # (seed 1) and its other seeds, 1 M steps:
 #   biped-slope train --config configs/ppo_loco_climb25.yaml --run-name loco_climb25_s1
-# The other seeds: init_from=models/dynamic_seeds/seed<k> seed=<k>.
+# The other seeds: init_from=models/dynamic_cross/seed<k> seed=<k>.
 env_id: BipedSlopeLoco-v0
 env_kwargs:
   randomization: default           # every term, in 30 % of the episodes (the rest nominal)
@@ -31,7 +31,7 @@ policy_kwargs:
   log_std_init: -1.0
   ortho_init: true
   critic_only: [slope, randomization, temperature]
-init_from: models/dynamic
+init_from: models/dynamic_cross/seed1
 zero_init_actor: false
 hyperparameters:
   learning_rate: !!float 1.5e-4

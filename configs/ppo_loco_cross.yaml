@@ -5,11 +5,12 @@
 # episode at cross +10, a cross slope it never trained on), the command range, randomisation and pushes
 # unchanged (0-0.2 m/s, 30 % of the episodes), the learning rate halved, 1 M steps. The policy weights and
 # the observation statistics come from init_from.
-# Seed 1 is models/dynamic (0 of 63 grid falls), seeds 0 and 2 are models/dynamic_seeds/ (the benchmark's
+# Seed 1 is models/dynamic_cross/seed1 (0 of 63 grid falls; the models/dynamic before configs/ppo_loco_governor25.yaml), seeds 0 and 2
+# models/dynamic_cross/seed0, seed2 (the benchmark's
 # seed section); docs/results/dynamic/cross/ has the three on the candidates' protocol.
 #   biped-slope train --config configs/ppo_loco_cross.yaml init_from=models/dynamic_base/seed1 seed=1 \
-#     --run-name loco_cross_s1 --export models/dynamic
-#   (seed k of 0, 2: init_from=models/dynamic_base/seed<k> seed=<k> ... --export models/dynamic_seeds/seed<k>)
+#     --run-name loco_cross_s1 --export models/dynamic_cross/seed1
+#   (seed k of 0, 2: init_from=models/dynamic_base/seed<k> seed=<k> ... --export models/dynamic_cross/seed<k>)
 env_id: BipedSlopeLoco-v0
 env_kwargs:
   randomization: default           # every term, in 30 % of the episodes (the rest nominal)

@@ -27,7 +27,7 @@ policy_kwargs:
   log_std_init: -1.0
   ortho_init: true
   critic_only: [slope, randomization, temperature]
-init_from: models/dynamic              # its other seeds: models/dynamic_seeds/seed<k>
+init_from: models/dynamic_cross/seed1              # its other seeds: models/dynamic_cross/seed<k>
 zero_init_actor: false
 hyperparameters:
   learning_rate: !!float 1.5e-4

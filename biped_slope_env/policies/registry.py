@@ -185,8 +185,8 @@ SHIPPED: dict[str, ShippedModel] = {
         ShippedModel(
             "dynamic",
             "models/dynamic",
-            "biped-slope train --config configs/ppo_loco_cross.yaml init_from=models/dynamic_base/seed1 "
-            "seed=1 --export models/dynamic",
+            "biped-slope train --config configs/ppo_loco_governor25.yaml "
+            "init_from=models/dynamic_cross/seed1 seed=1 --export models/dynamic",
             "the learned clock-driven gait (BipedSlopeLoco-v0)",
             seeds=("models/dynamic_seeds/seed0", "models/dynamic_seeds/seed2"),
         ),

@@ -1,11 +1,11 @@
 #!/usr/bin/env bash
-# models/dynamic (seed 1) and models/dynamic_seeds/seed2 fine-tuned 2 M steps with the climb cap at 0.25 m/s from the
+# models/dynamic_cross/seed1 (seed 1) and models/dynamic_cross/seed2 fine-tuned 2 M steps with the climb cap at 0.25 m/s from the
 # curriculum's first level (configs/ppo_loco_cap25_long.yaml), exported to s1/model/ and s2/model/, on the benchmark's
 # grid; then the rest of the protocol for seed 1. From the checkout's root; the trainings first (side by side on
 # 2 cores, 3,773 and 3,850 s):
 #   biped-slope train --config configs/ppo_loco_cap25_long.yaml --run-name loco_cap25_long_s1 \
 #     --export docs/results/dynamic/cap25_long/s1/model
-#   biped-slope train --config configs/ppo_loco_cap25_long.yaml init_from=models/dynamic_seeds/seed2 seed=2 \
+#   biped-slope train --config configs/ppo_loco_cap25_long.yaml init_from=models/dynamic_cross/seed2 seed=2 \
 #     --run-name loco_cap25_long_s2 --export docs/results/dynamic/cap25_long/s2/model
 set -euo pipefail
 D=docs/results/dynamic/cap25_long

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# models/dynamic fine-tuned 1 M steps more to a command of 0-0.3 m/s with the tracked speed capped on climbs at
+# models/dynamic_cross/seed1 fine-tuned 1 M steps more to a command of 0-0.3 m/s with the tracked speed capped on climbs at
 # 1.5 W of lifting power (configs/ppo_loco_climb.yaml), exported to s1/model/, on the protocol every dynamic
 # candidate runs, cut short: tracking at 3 cm/s only and no hard cells (the grid had ruled the model out).
 # From the checkout's root; the training (1,326 s on 2 cores beside seed 0's) first:

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# models/dynamic fine-tuned 1 M steps more with the command to 0-0.25 m/s (configs/ppo_loco_cross25.yaml),
+# models/dynamic_cross/seed1 fine-tuned 1 M steps more with the command to 0-0.25 m/s (configs/ppo_loco_cross25.yaml),
 # exported to model/, on the benchmark's grid at its top command (0.25 m/s) and randomised at 0.15 m/s.
 # From the checkout's root; the training (about 27 minutes on 2 cores beside other jobs) first:
 #   biped-slope train --config configs/ppo_loco_cross25.yaml --run-name loco_cross25_s1 \

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# models/dynamic fine-tuned 1 M steps more with twice the randomised share of the episodes (0.6;
+# models/dynamic_cross/seed1 fine-tuned 1 M steps more with twice the randomised share of the episodes (0.6;
 # configs/ppo_loco_rand.yaml), exported to s1/model/, on the protocol every dynamic candidate runs. From the
 # checkout's root; the training (1,260 s on 2 cores, a second training beside it part of the time) first:
 #   biped-slope train --config configs/ppo_loco_rand.yaml --run-name loco_rand_s1 \

@@ -40,4 +40,4 @@ curriculum: {enabled: true, mode: per_env, slope_start_deg: 10.0, slope_max_deg:
   cross_start_deg: 5.0, cross_max_deg: 10.0, levels: 5, success_threshold: 0.8, window: 40,
   command_min_mps: 0.0, command_start_mps: 0.2, command_max_mps: 0.2, promote_ratio: 0.8,
   demote_ratio: 0.5, random_share: 0.2}
-init_from: models/dynamic
+init_from: models/dynamic_cross/seed1
