@@ -34,6 +34,8 @@ def _write(tmp_path, text: str) -> Path:
         "ppo_residual_rand.yaml",
         "ppo_loco.yaml",
         "ppo_loco_wide.yaml",
+        "ppo_loco_cross.yaml",
+        "ppo_loco_governor25.yaml",
     ],
 )
 def test_shipped_configs_load(name):
