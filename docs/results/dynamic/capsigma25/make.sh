@@ -7,9 +7,4 @@
 #     --export docs/results/dynamic/capsigma25/sK/model        (K = 1, 2, 3)
 set -euo pipefail
 D=docs/results/dynamic/capsigma25
-ev() { d=$1; name=$2; shift 2; biped-slope evaluate --seconds 20 --workers 2 --json "$d/$name.json" --md "$d/$name.md" "$@"; }
-for k in s1 s2 s3; do
-  ev $D/$k grid --policy $D/$k/model --slopes -15 -10 -5 0 5 10 15 --episodes 7
-  ev $D/$k grid_cross --policy $D/$k/model --slopes 0 --cross-slopes -10 10 --episodes 7
-done
-python docs/results/dynamic/ratios.py $D s1 s2 s3
+bash docs/results/dynamic/grids.sh $D s1 s2 s3

@@ -8,18 +8,10 @@
 set -euo pipefail
 D=docs/results/dynamic/governor25
 ev() { d=$1; name=$2; shift 2; biped-slope evaluate --seconds 20 --workers 2 --json "$d/$name.json" --md "$d/$name.md" "$@"; }
-for k in s1 s2 s3; do
-  ev $D/$k grid --policy $D/$k/model --slopes -15 -10 -5 0 5 10 15 --episodes 7
-  ev $D/$k grid_cross --policy $D/$k/model --slopes 0 --cross-slopes -10 10 --episodes 7
-done
 # the other two training seeds' pipelines (models/dynamic_seeds/seed0, seed2), trained side by side:
 #   biped-slope train --config configs/ppo_loco_governor25.yaml init_from=models/dynamic_cross/seedK seed=K \
 #     --run-name loco_governor25_baseK --export docs/results/dynamic/governor25/baseK/model   (K = 0, 2)
-for k in base0 base2; do
-  ev $D/$k grid --policy $D/$k/model --slopes -15 -10 -5 0 5 10 15 --episodes 7
-  ev $D/$k grid_cross --policy $D/$k/model --slopes 0 --cross-slopes -10 10 --episodes 7
-done
-python docs/results/dynamic/ratios.py $D s1 s2 s3 base0 base2
+bash docs/results/dynamic/grids.sh $D s1 s2 s3 base0 base2
 # s1 (models/dynamic) on the rest of the candidates' protocol, tracking at 1x, 4x and 8x cop's flat speed,
 # and 10-minute walks at the top command
 TRACK="0.03 0.12 0.25" bash docs/results/dynamic/protocol.sh $D/s1

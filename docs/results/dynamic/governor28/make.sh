@@ -7,11 +7,7 @@
 set -euo pipefail
 D=docs/results/dynamic/governor28
 ev() { d=$1; name=$2; shift 2; biped-slope evaluate --seconds 20 --workers 2 --json "$d/$name.json" --md "$d/$name.md" "$@"; }
-for k in s1 s2; do
-  ev $D/$k grid --policy $D/$k/model --slopes -15 -10 -5 0 5 10 15 --episodes 7
-  ev $D/$k grid_cross --policy $D/$k/model --slopes 0 --cross-slopes -10 10 --episodes 7
-done
-python docs/results/dynamic/ratios.py $D s1 s2
+bash docs/results/dynamic/grids.sh $D s1 s2
 # s1 with every randomisation term on and with the motor strength alone, at 0.2 and at its top command
 for v in 0.2 0.28; do
   ev $D/s1 "rand_$v" --policy $D/s1/model --slopes -5 -2.5 0 2.5 5 --episodes 8 --command-speed $v --randomization default
