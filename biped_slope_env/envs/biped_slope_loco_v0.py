@@ -359,21 +359,21 @@ class BipedSlopeLocoEnv(BipedSlopeEnv):
         ramp = self.command_ramp_s
         return self._command if ramp <= 0.0 else self._command * min(1.0, n * self._dt / ramp)
 
-    def _governed(self, v: float) -> float:
-        """The command ``v`` through the governor (``command_governor_w`` > 0): on a climb of gradient s > 0
-        under the ankles at most P / (m g sin s), m the nominal mass."""
-        power, s = self.command_governor_w, self._slope
+    def _power_capped(self, v: float, power: float) -> float:
+        """The speed ``v`` capped on a climb at ``power`` > 0 [W]: at most P / (m g sin s), the speed at which
+        lifting the robot's nominal weight up the gradient s under the ankles takes P (0: no cap)."""
+        s = self._slope
         if power <= 0.0 or s <= 0.0:
             return v
         return min(v, power / (self._weight_n * math.sin(s)))
 
+    def _governed(self, v: float) -> float:
+        """The command ``v`` through the governor (``command_governor_w``)."""
+        return self._power_capped(v, self.command_governor_w)
+
     def _climb_capped(self, v: float) -> float:
-        """The tracked speed ``v`` capped on a climb (``climb_power_w`` > 0): at most P / (m g sin s), the
-        speed at which lifting the robot's nominal weight up the gradient s under the ankles takes P."""
-        power, s = self.world.climb_power_w, self._slope
-        if power <= 0.0 or s <= 0.0:
-            return v
-        return min(v, power / (self._weight_n * math.sin(s)))
+        """The tracked speed ``v`` under the climb cap (``climb_power_w``)."""
+        return self._power_capped(v, self.world.climb_power_w)
 
     def _tracking_sigma(self, v: float) -> float:
         s = max(self._sigma_rel * v, self._sigma_floor)
