@@ -13,3 +13,7 @@ for v in 0.2 0.28; do
   ev $D/s1 "rand_$v" --policy $D/s1/model --slopes -5 -2.5 0 2.5 5 --episodes 8 --command-speed $v --randomization default
   ev $D/s1 "term_motor_strength_$v" --policy $D/s1/model --slopes 0 2.5 --episodes 4 --command-speed $v --randomization motor_strength
 done
+# models/dynamic itself at 0.28 m/s, beyond its training range (0-0.25), 2 seeds per grid cell
+ev $D/dynamic_0.28 grid --policy models/dynamic --slopes -15 -10 -5 0 5 10 15 --episodes 2 --command-speed 0.28
+ev $D/dynamic_0.28 grid_cross --policy models/dynamic --slopes 0 --cross-slopes -10 10 --episodes 2 --command-speed 0.28
+python docs/results/dynamic/ratios.py $D s1 s2 dynamic_0.28
