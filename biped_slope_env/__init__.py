@@ -17,8 +17,10 @@ EPISODE_STEPS = 2000  # 20 s at the default 100 Hz control rate
 # BipedSlope-v0 driven by a policy that modulates the paper's walking gait (clock rate, step angle, CoP
 # references, clearance) and adds a torque residual; BipedSlopeLoco-v0 is the clock-driven locomotion task
 # (joint targets through a servo, a gait clock, a commanded speed) with no analytic gait underneath;
-# BipedSlopeLoco-v1 is v0 whose observation has the last action and a history of 3 frames (the class's
-# "Version History"): its registered kwargs.
+# BipedSlopeLoco-v1 is v0 whose observation has the last action and a history of 3 frames, and
+# BipedSlopeLoco-v2 is v0 commanded 0-0.25 m/s with the climb cap and the command governor at 1.5 W (the
+# class's "Version History"): their registered kwargs. v2 is the env models/dynamic was trained on
+# (configs/ppo_loco_governor25.yaml), so that it runs in the env its id makes with the defaults.
 _REGISTRATIONS = (
     ("BipedSlope-v0", "BipedSlopeEnv", "make_biped_slope_vector_env", {}),
     ("BipedSlopeResidual-v0", "BipedSlopeResidualEnv", "make_biped_slope_residual_vector_env", {}),
@@ -29,6 +31,12 @@ _REGISTRATIONS = (
         "BipedSlopeLocoEnv",
         "make_biped_slope_loco_v1_vector_env",
         {"previous_action_delay": 1, "history_steps": 3},
+    ),
+    (
+        "BipedSlopeLoco-v2",
+        "BipedSlopeLocoEnv",
+        "make_biped_slope_loco_v2_vector_env",
+        {"command_speed_range": (0.0, 0.25), "climb_power_w": 1.5, "command_governor_w": 1.5},
     ),
 )
 
@@ -46,11 +54,11 @@ def _register() -> None:
 
 
 _register()
-# BipedSlopeLoco-v1 is a variant of v0, not its successor: models/dynamic runs on v0, and v1's model is a
-# negative result (docs/results/dynamic/v1/). Gymnasium's "out of date ... consider upgrading to version
-# `v1`" on every make of v0 would send users to the wrong id.
+# v0, v1 and v2 are variants, not successors: each has models of its own (models/dynamic_cross and
+# dynamic_base run on v0, v1's model is a negative result, docs/results/dynamic/v1/). Gymnasium's "out of
+# date ... consider upgrading to version `v2`" on every make of v0 or v1 would send users to another task.
 warnings.filterwarnings(
-    "ignore", message=r"(?s).*BipedSlopeLoco-v0 is out of date", category=DeprecationWarning
+    "ignore", message=r"(?s).*BipedSlopeLoco-v[01] is out of date", category=DeprecationWarning
 )
 
 __all__ = [

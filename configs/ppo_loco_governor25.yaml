@@ -4,7 +4,10 @@
 # command and the clock are those of the capped speed the tracking term asks for (cap25's climbs, shown the
 # uncapped command and its faster clock, walked +15 deg at 2-7 cm/s, against 14 cm/s at a command of 0.15).
 #   biped-slope train --config configs/ppo_loco_governor25.yaml --run-name loco_governor25_s1
-env_id: BipedSlopeLoco-v0
+# models/dynamic was trained by this file when its env_id was BipedSlopeLoco-v0 with the kwargs below;
+# BipedSlopeLoco-v2 is that env (its registered kwargs: the command range, climb_power_w and
+# command_governor_w below), so the models record v2.
+env_id: BipedSlopeLoco-v2
 env_kwargs:
   randomization: default           # every term, in 30 % of the episodes (the rest nominal)
   randomization_share: 0.3

@@ -210,6 +210,9 @@ class BipedSlopeLocoEnv(BipedSlopeEnv):
     | `**env_kwargs`             |            | every `BipedSlopeEnv` argument and `LocoWorld` field     |
 
     ## Version History
+    * v2: commanded 0-0.25 m/s (`command_speed_range=(0.0, 0.25)`), with the climb cap and the command
+      governor at 1.5 W (`climb_power_w=1.5`, `command_governor_w=1.5`); everything else as v0. The env
+      `models/dynamic` was trained on.
     * v1: the observation's `previous_action` is the last action (`previous_action_delay=1`) and the
       observation ends with a history of 3 frames (`history_steps=3`); everything else as v0.
     * v0: initial version.

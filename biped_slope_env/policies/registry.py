@@ -187,7 +187,7 @@ SHIPPED: dict[str, ShippedModel] = {
             "models/dynamic",
             "biped-slope train --config configs/ppo_loco_governor25.yaml "
             "init_from=models/dynamic_cross/seed1 seed=1 --export models/dynamic",
-            "the learned clock-driven gait (BipedSlopeLoco-v0)",
+            "the learned clock-driven gait (BipedSlopeLoco-v2)",
             seeds=("models/dynamic_seeds/seed0", "models/dynamic_seeds/seed2"),
         ),
     )

@@ -34,7 +34,7 @@ from biped_slope_env.errors import UsageError
 CRITIC_ONLY_GROUPS = ("slope", "randomization", "temperature")
 # The envs with a commanded speed (command_speed_range) and observation groups: the per-env curriculum and
 # a privileged critic need one.
-COMMAND_ENV_IDS = ("BipedSlopeGait-v0", "BipedSlopeLoco-v0", "BipedSlopeLoco-v1")
+COMMAND_ENV_IDS = ("BipedSlopeGait-v0", "BipedSlopeLoco-v0", "BipedSlopeLoco-v1", "BipedSlopeLoco-v2")
 # Env kwargs that make no sense in a training config (rendering of the workers).
 FORBIDDEN_ENV_KWARGS = ("render_mode", "width", "height", "camera_name", "camera_id", "default_camera_config")
 
@@ -134,6 +134,7 @@ class TrainConfig:
         "BipedSlopeGait-v0",
         "BipedSlopeLoco-v0",
         "BipedSlopeLoco-v1",
+        "BipedSlopeLoco-v2",
     ] = "BipedSlopeResidual-v0"
     env_kwargs: dict = _field(factory=dict, check="env_kwargs")  # checked by building the env
     max_episode_steps: int | None = _field(None, lo=1)  # None: the registration's (2000 steps = 20 s)
@@ -450,7 +451,7 @@ def validate(cfg: Mapping[str, Any]) -> dict[str, Any]:
         has_command = loco or out["env_kwargs"].get("command_speed_range")
         if out["env_id"] not in COMMAND_ENV_IDS or not has_command:
             raise ConfigError(
-                "config key 'curriculum.mode': per_env needs env_id BipedSlopeLoco-v0/v1, or "
+                "config key 'curriculum.mode': per_env needs env_id BipedSlopeLoco-v0/v1/v2, or "
                 "BipedSlopeGait-v0 with env_kwargs.command_speed_range (its levels span the commanded speed)"
             )
         lo, start, top = cur["command_min_mps"], cur["command_start_mps"], cur["command_max_mps"]

@@ -59,6 +59,7 @@ ENV_IDS = (
     "BipedSlopeGait-v0",
     "BipedSlopeLoco-v0",
     "BipedSlopeLoco-v1",
+    "BipedSlopeLoco-v2",
 )
 
 
@@ -447,3 +448,4 @@ make_biped_slope_residual_vector_env = functools.partial(make_vector_env, "Biped
 make_biped_slope_gait_vector_env = functools.partial(make_vector_env, "BipedSlopeGait-v0")
 make_biped_slope_loco_vector_env = functools.partial(make_vector_env, "BipedSlopeLoco-v0")
 make_biped_slope_loco_v1_vector_env = functools.partial(make_vector_env, "BipedSlopeLoco-v1")
+make_biped_slope_loco_v2_vector_env = functools.partial(make_vector_env, "BipedSlopeLoco-v2")

@@ -132,7 +132,7 @@ def _non_finite(x, path=""):
     return []
 
 
-@pytest.mark.parametrize("env_id", [*IDS, "BipedSlopeLoco-v0", "BipedSlopeLoco-v1"])
+@pytest.mark.parametrize("env_id", [*IDS, "BipedSlopeLoco-v0", "BipedSlopeLoco-v1", "BipedSlopeLoco-v2"])
 @pytest.mark.parametrize("drive", ["voltage", "current"])
 @pytest.mark.parametrize("terrain", ["plane", "ramps"])
 @pytest.mark.parametrize("randomization", [None, "default"])
@@ -174,7 +174,7 @@ def test_cop_valid_is_false_exactly_when_the_cells_carry_no_load():
 NUM_STEPS = 50  # Gymnasium's tests/envs/test_envs.py
 
 
-@pytest.mark.parametrize("env_id", [*IDS, "BipedSlopeLoco-v0", "BipedSlopeLoco-v1"])
+@pytest.mark.parametrize("env_id", [*IDS, "BipedSlopeLoco-v0", "BipedSlopeLoco-v1", "BipedSlopeLoco-v2"])
 def test_gymnasium_env_determinism_rollout(env_id):
     """Gymnasium 1.4's own ``test_env_determinism_rollout``: two envs made from the spec, seeded the same,
     random actions, every output compared with ``data_equivalence(exact=True)`` (NaN != NaN fails it)."""

@@ -5,6 +5,7 @@ config's interface being the env's defaults."""
 from __future__ import annotations
 
 import inspect
+import json
 import math
 import subprocess
 import sys
@@ -389,6 +390,36 @@ def tuple_or(value):
     return tuple(value) if isinstance(value, list) else value
 
 
+def test_v2_is_v0_with_the_governed_command_as_its_defaults_step_for_step():
+    # models/dynamic was trained on v0 with these kwargs (configs/ppo_loco_governor25.yaml) and is
+    # recorded as v2: the two must be one env, bit for bit, on a climb where the governor acts.
+    kw = {"command_speed_range": (0.0, 0.25), "climb_power_w": 1.5, "command_governor_w": 1.5}
+    assert gym.spec("BipedSlopeLoco-v2").kwargs == kw
+    meta = json.loads((CONFIG.parents[1] / "models" / "dynamic" / "meta.json").read_text())
+    assert meta["env_id"] == "BipedSlopeLoco-v2"
+    assert {k: tuple_or(meta["env_kwargs"][k]) for k in kw} == kw
+    v2 = gym.make("BipedSlopeLoco-v2", slope_range_deg=(12.0, 12.0))
+    v0 = gym.make(ID, slope_range_deg=(12.0, 12.0), **kw)
+    opts = {"command_speed_mps": 0.25}
+    o2, i2 = v2.reset(seed=3, options=opts)
+    o0, i0 = v0.reset(seed=3, options=opts)
+    assert o2.tobytes() == o0.tobytes()
+    rng = np.random.default_rng(3)
+    command = slice(*v2.unwrapped.observation_groups()["command"])
+    observed = []
+    for _ in range(150):
+        a = rng.uniform(-0.2, 0.2, 6).astype(np.float32)
+        (o2, r2, t2, _, i2), (o0, r0, t0, _, i0) = v2.step(a), v0.step(a)
+        assert o2.tobytes() == o0.tobytes() and r2 == r0 and t2 == t0
+        assert i2["target_speed_mps"] == i0["target_speed_mps"]
+        observed.append(float(o2[command][0]))
+        if t2:
+            break
+    # Not vacuous: after the 1-s ramp, 1.5 W on 12 deg governs the observed 0.25 m/s to about 0.18 m/s
+    # (v0 without the governor observes 0.25).
+    assert len(observed) > 110 and 0.15 < max(observed) < 0.2
+
+
 def test_v1_observes_the_last_action_and_a_history_of_encoders_and_actions():
     env = gym.make("BipedSlopeLoco-v1")
     u = env.unwrapped
@@ -467,10 +498,14 @@ def test_imitation_term_scores_the_axis_angles_against_the_reference_on_the_cloc
     assert gym.make(ID).unwrapped.world.imitation_weight == 0.0  # off by default
 
 
-def test_v0_is_made_without_a_warning_to_upgrade_to_v1():
-    """v1 is a variant (a history in the observation), not v0's successor: Gymnasium's "out of date"
-    warning is silenced for v0 alone (every warning shown, -W default)."""
-    code = "import gymnasium as gym, biped_slope_env; gym.make('BipedSlopeLoco-v0')"
+def test_v0_and_v1_are_made_without_a_warning_to_upgrade():
+    """v0, v1 and v2 are variants (a history in v1's observation, the governed command in v2's defaults),
+    not successors: Gymnasium's "out of date" warning is silenced for v0 and v1 (every warning shown,
+    -W default)."""
+    code = (
+        "import gymnasium as gym, biped_slope_env; "
+        "gym.make('BipedSlopeLoco-v0'); gym.make('BipedSlopeLoco-v1')"
+    )
     out = subprocess.run(
         [sys.executable, "-W", "default", "-c", code], capture_output=True, text=True, check=True
     )

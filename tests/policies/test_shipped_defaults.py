@@ -21,13 +21,26 @@ from biped_slope_env.policies.cop_walking import CoPWalkingPolicy
 
 ROOT = Path(__file__).resolve().parents[2]
 # The env kwargs a model may have been trained with that do not change what it acts on.
-TRAINING_ONLY = {"randomization", "randomization_share"}
-DEFAULT_ENV_MODELS = ("residual", "residual_rand", "scratch")
+# The start temperatures' range is a draw at reset, as the randomisation is (the actor observes no
+# temperature).
+TRAINING_ONLY = {"randomization", "randomization_share", "housing_temp_range_c"}
+DEFAULT_ENV_MODELS = (
+    "residual",
+    "residual_rand",
+    "scratch",
+    "dynamic",
+    "dynamic_seeds/seed0",
+    "dynamic_seeds/seed2",
+)
 
 
 def _defaults(env_id: str) -> dict:
+    """The keyword arguments ``gym.make(env_id)`` passes: the class's defaults under the registered
+    kwargs, as the YAML and JSON records hold them (lists for tuples)."""
     sig = inspect.signature(type(gym.make(env_id).unwrapped).__init__)
-    return {k: p.default for k, p in sig.parameters.items() if p.default is not inspect.Parameter.empty}
+    out = {k: p.default for k, p in sig.parameters.items() if p.default is not inspect.Parameter.empty}
+    out.update(gym.spec(env_id).kwargs)
+    return json.loads(json.dumps(out, default=str))
 
 
 @pytest.mark.parametrize("name", DEFAULT_ENV_MODELS)

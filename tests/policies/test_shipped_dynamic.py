@@ -1,5 +1,5 @@
-"""The shipped learned dynamic gait (models/dynamic, BipedSlopeLoco-v0): it loads the plain SB3 way into
-gym.make("BipedSlopeLoco-v0") with the env's defaults, and walks faster than the analytic gait."""
+"""The shipped learned dynamic gait (models/dynamic, BipedSlopeLoco-v2): it loads the plain SB3 way into
+gym.make("BipedSlopeLoco-v2") with the env's defaults, and walks faster than the analytic gait."""
 
 from pathlib import Path
 
@@ -24,7 +24,7 @@ shipped = pytest.mark.skipif(
 def test_loads_the_plain_sb3_way_in_the_default_env():
     model = PPO.load(DYNAMIC / "model.zip", device="cpu")
     venv = VecNormalize.load(
-        str(DYNAMIC / "vecnormalize.pkl"), DummyVecEnv([lambda: gym.make("BipedSlopeLoco-v0")])
+        str(DYNAMIC / "vecnormalize.pkl"), DummyVecEnv([lambda: gym.make("BipedSlopeLoco-v2")])
     )
     venv.training, venv.norm_reward = False, False
     assert venv.observation_space == model.observation_space
@@ -35,7 +35,7 @@ def test_loads_the_plain_sb3_way_in_the_default_env():
         obs, _, done, info = venv.step(action)
         assert not done[0]
     assert info[0]["distance"] > 0.15
-    assert SavedPolicy(DYNAMIC).env_id == "BipedSlopeLoco-v0"
+    assert SavedPolicy(DYNAMIC).env_id == "BipedSlopeLoco-v2"
 
 
 @shipped

@@ -1,4 +1,4 @@
-env_id: BipedSlopeLoco-v0
+env_id: BipedSlopeLoco-v2  # trained as BipedSlopeLoco-v0 with the kwargs below (v2: the same env)
 env_kwargs:
   randomization: default
   randomization_share: 0.3
