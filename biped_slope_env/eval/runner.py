@@ -181,7 +181,7 @@ class Episode:
         fell = end_reason in ("tilt", "height", "contact")
         weight_distance = meter.mass * meter.g * distance
         cot_ok = distance >= MIN_COT_DISTANCE
-        margins = np.array(meter.margins)
+        margins = np.array(meter.margins)  # the min and the 5th percentile: a zero as +0.0 (fixed_order)
         rms = np.sqrt(meter.torque_sq / max(meter.steps, 1))
         rec = {
             "slope_deg": None if self.slope is None else float(self.slope),
@@ -195,9 +195,9 @@ class Episode:
             "end_reason": end_reason,
             "success": end_reason == "time_limit" and meter.steps == steps and distance >= success_distance,
             "heading_drift_deg": meter.heading_drift_deg(),
-            "cop_margin_min_m": float(margins.min()) if len(margins) else None,
+            "cop_margin_min_m": fixed_order.minimum(meter.margins) if len(margins) else None,
             "cop_margin_mean_m": fixed_order.mean(meter.margins) if len(margins) else None,
-            "cop_margin_p05_m": float(np.percentile(margins, 5)) if len(margins) else None,
+            "cop_margin_p05_m": float(np.percentile(margins, 5)) + 0.0 if len(margins) else None,
             "positive_work_j": meter.work_pos,
             "cost_of_transport": meter.work_pos / weight_distance if cot_ok else None,
             "cost_of_transport_abs": meter.work_abs / weight_distance if cot_ok else None,

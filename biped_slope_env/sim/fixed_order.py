@@ -29,6 +29,13 @@ def matmul(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     return np.add.reduce(products, axis=0)
 
 
+def minimum(values: Sequence[float]) -> float:
+    """The least of ``values``, a zero as +0.0: IEEE 754 leaves the sign of a minimum over -0.0 and 0.0
+    open, and ``np.min`` picks it by the array's length and layout (its vector loop), so a record's zero
+    margin would otherwise come out as -0.0 in one batching and 0.0 in another."""
+    return float(min(values)) + 0.0  # x + 0.0 is x, but -0.0 + 0.0 is +0.0
+
+
 def mean(values: Sequence[float]) -> float:
     """The mean of ``values``, their sum exactly rounded (:func:`math.fsum`) over their number."""
     return math.fsum(values) / len(values)
