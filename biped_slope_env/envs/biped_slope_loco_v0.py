@@ -365,7 +365,7 @@ class BipedSlopeLocoEnv(BipedSlopeEnv):
     def _power_capped(self, v: float, power: float) -> float:
         """The speed ``v`` capped on a climb at ``power`` > 0 [W]: at most P / (m g sin s), the speed at which
         lifting the robot's nominal weight up the gradient s under the ankles takes P (0: no cap)."""
-        s = self._slope
+        s = self.floor.slope
         if power <= 0.0 or s <= 0.0:
             return v
         return min(v, power / (self._weight_n * math.sin(s)))

@@ -12,6 +12,9 @@ import numpy as np
 from gymnasium import spaces, utils
 from gymnasium.envs.mujoco.mujoco_env import MujocoEnv
 
+from biped_slope_env.envs import floor as floor_mod
+from biped_slope_env.envs.floor import Floor
+from biped_slope_env.envs.perturbation import Perturbations
 from biped_slope_env.envs.reward import RewardTerm, compile_terms
 from biped_slope_env.envs.world import (
     MAX_SLOPE_DEG,
@@ -24,18 +27,10 @@ from biped_slope_env.envs.world import (
 from biped_slope_env.model import constants as C
 from biped_slope_env.model import motor
 from biped_slope_env.sim import drive as drive_sim
-from biped_slope_env.sim import fixed_order
-from biped_slope_env.sim.accessors import BipedIndex, cop_xy, dot3, slope_rotation
+from biped_slope_env.sim.accessors import BipedIndex, cop_xy, dot3
 from biped_slope_env.sim.ramps import RampFloor, ramps_model
-from biped_slope_env.sim.randomization import (
-    PRIVILEGED_DIM,
-    ActionPipeline,
-    ModelRandomizer,
-    Randomization,
-    SensorPipeline,
-    sample,
-)
-from biped_slope_env.sim.terrain import FLOOR_AHEAD_M, RampTerrain, check_profile, sample_profile
+from biped_slope_env.sim.randomization import PRIVILEGED_DIM
+from biped_slope_env.sim.terrain import RampTerrain
 from biped_slope_env.validation import check_flag, check_int, check_number, check_positive
 
 try:  # the ufunc behind np.clip, without np.clip's Python-level argument handling (~3 us a call)
@@ -47,9 +42,7 @@ except ImportError:  # NumPy < 2
         _clip = np.clip
 
 MAX_RESET_NOISE = 10.0  # [m/s, rad/s]: a root velocity far past anything the robot survives
-MAX_PUSH_IMPULSE = 20.0  # [N s]: 5 m/s for the 4.12 kg robot, far past any survivable push
 PRIVILEGED_BOUND = 20.0  # bound of every entry of the privileged vector (randomization.Sample.vector)
-RESET_OPTIONS = frozenset({"slope_deg", "cross_slope_deg", "profile"})
 
 # Physical bounds of the sensors (the observation is clipped to them): encoder angles, encoder
 # velocities, load cells (one cell can carry at most ~25 times the weight on impact), gyro,
@@ -344,13 +337,8 @@ class BipedSlopeEnv(MujocoEnv, utils.EzPickle):
         self._ctrl_low, self._ctrl_high = np.full(self.model.nu, -1.0), np.full(self.model.nu, 1.0)
         self._dt = self.dt  # read again at every reset (self.dt costs an MjOption wrapper per call)
         self._obs_buf_dim = len(high)
-        self._floor_offset = 0.0  # d of the floor plane n . p = d under the robot (0 for the plane)
+        self.floor = Floor(RampFloor(self.model) if self._ramps else None)  # the episode's (envs.floor)
         self._set_slope(0.0, 0.0)
-        self._ramp_floor = RampFloor(self.model) if self._ramps else None
-        self._terrain: RampTerrain | None = None
-        self._segment = 0
-        self._s0 = 0.0
-        self._profile_info: list[list[float]] | None = None
         self._com0 = np.zeros(3)
         self._com0_list = [0.0, 0.0, 0.0]
         self._distance = 0.0
@@ -364,24 +352,13 @@ class BipedSlopeEnv(MujocoEnv, utils.EzPickle):
         self._amps_per_force = self.drive.amps_per_torque.tolist()
         self._t_max_winding = thermal.t_max
 
-        # Randomisation: the model's nominal values, the sensor and actuator pipelines, the push state.
-        self._model_rand = ModelRandomizer(
-            self.model,
-            np.array([self.model.body(n).id for n in C.BODIES]),
-            np.concatenate([self._ramp_floor.geoms if self._ramps else [self.index.floor], self.index.pads]),
-            self.index.joint_dof,
+        # Randomisation and pushes (envs.perturbation): the model's nominal values, the sensor and
+        # actuator pipelines, the episode's draw and push.
+        floor_geoms = self.floor.ramp_floor.geoms if self._ramps else np.array([self.index.floor])
+        self.perturbations = Perturbations(
+            self.model, self.index, floor_geoms, self.world.randomization, self._dt
         )
-        self._sensors = SensorPipeline(
-            self.world.randomization, self._dt, C.OBS_LOAD_CELLS, C.OBS_ENCODER_POS, C.OBS_ENCODER_VEL
-        )
-        self._actions = ActionPipeline()
-        self._sample = None
-        self._privileged_of: tuple | None = None  # what _privileged's vector was made of
-        self._privileged_vec = np.zeros(PRIVILEGED_DIM)
-        self._friction_insufficient = False
-        self._perturbed = False  # latency or a push: step() takes its slower branch
-        self._extra_obs = self._observe_slope or self._observe_rand or self._sensors.active
-        self._clear_push()
+        self._extra_obs = self._observe_slope or self._observe_rand or self.perturbations.sensors.active
         # The reward's terms, looked up once (envs.reward); what they read of a step: the distance before
         # it, the action the motors got, the termination.
         self._reward_groups = compile_terms(self, world)
@@ -395,17 +372,17 @@ class BipedSlopeEnv(MujocoEnv, utils.EzPickle):
     @property
     def slope_deg(self) -> float:
         """Gradient of this episode along the walking direction [deg]."""
-        return math.degrees(self._slope)
+        return math.degrees(self.floor.slope)
 
     @property
     def cross_slope_deg(self) -> float:
         """Gradient of this episode across the walking direction [deg]."""
-        return math.degrees(self._cross_slope)
+        return math.degrees(self.floor.cross)
 
     @property
     def slope_frame(self) -> np.ndarray:
         """Rotation of the slope frame (x walking direction, z floor normal) in the world frame."""
-        return self._r_slope
+        return self.floor.frame
 
     @property
     def terrain_kind(self) -> str:
@@ -427,7 +404,7 @@ class BipedSlopeEnv(MujocoEnv, utils.EzPickle):
     @property
     def terrain(self) -> RampTerrain | None:
         """This episode's ramps (:class:`biped_slope_env.sim.terrain.RampTerrain`); None on the plane."""
-        return self._terrain
+        return self.floor.terrain
 
     def _initialize_simulation(self) -> tuple[mujoco.MjModel, mujoco.MjData]:
         # MujocoEnv's hook: on ramps the scene's floor plane becomes the segment boxes (sim.ramps).
@@ -440,43 +417,20 @@ class BipedSlopeEnv(MujocoEnv, utils.EzPickle):
 
     # --- Gymnasium API ----------------------------------------------------------------------------
     def reset(self, *, seed: int | None = None, options: Mapping[str, Any] | None = None):
-        options = dict(options or {})
-        unknown = set(options) - RESET_OPTIONS
-        if unknown:
-            raise ValueError(f"unknown reset options {sorted(unknown)}; allowed: {sorted(RESET_OPTIONS)}")
-        if "profile" in options:
-            if not self._ramps:
-                raise ValueError("reset option profile needs terrain='ramps'; this env has terrain='plane'")
-            if "slope_deg" in options:
-                raise ValueError("reset options profile and slope_deg exclude each other: give one")
-            profile = check_profile(options["profile"])
+        options = floor_mod.check_options(options, self._ramps)
         super(MujocoEnv, self).reset(seed=seed)
-        if not self._ramps:
-            slope = self._option_angle(options, "slope_deg", self.world.slope_range_deg)
-            steepest = slope
-        else:
-            if "profile" not in options:
-                if "slope_deg" in options:  # one segment to the end of the floor
-                    self._option_angle(options, "slope_deg", (0.0, 0.0))  # checks it
-                    profile = ((FLOOR_AHEAD_M, float(options["slope_deg"])),)
-                else:
-                    profile = sample_profile(
-                        self.np_random, self.world.slope_range_deg, self.world.ramp_length_m
-                    )
-            slope = math.radians(profile[0][1])
-            steepest = math.radians(max((g for _, g in profile), key=abs))
-        cross = self._option_angle(options, "cross_slope_deg", self.world.cross_slope_range_deg)
+        slope, cross, steepest, profile = floor_mod.draw(options, self.world, self.np_random, self._ramps)
         if self._views.data is not self.data:
             self._bind_views()
         mujoco.mj_resetData(self.model, self.data)
-        self._randomize(slope, cross, steepest)
+        self.perturbations.draw(self.world, self.np_random, slope, cross, steepest, self._dt, self.model.nu)
         self._thermal.reset()
         obs = self._reset_on_slope(slope, cross)
         if self._ramps:
             obs = self._place_ramps(profile, cross)
         if self.render_mode == "human":
             self.render()
-        info = self._get_info(self._views.cop(self._r_list), self._thermal.winding, reset=True)
+        info = self._get_info(self._views.cop(self.floor.frame_list), self._thermal.winding, reset=True)
         return obs, info
 
     def step(self, action):
@@ -538,8 +492,8 @@ class BipedSlopeEnv(MujocoEnv, utils.EzPickle):
         windings = self._thermal.step(
             [f * c for f, c in zip(views.actuator_force.tolist(), self._amps_per_force, strict=True)]
         )
-        if self._ramps:
-            self._track_segment(views.ankles_of(xpos))
+        if self._ramps and self.floor.track(views.ankles_of(xpos)):
+            self._observe_floor()
         termination_reason, truncation_reason = self._check(sensors, xpos)
         if (
             self.world.truncate_on_overheat
@@ -553,7 +507,7 @@ class BipedSlopeEnv(MujocoEnv, utils.EzPickle):
             sensors[C.OBS_LOAD_CELLS],
             views.load_cells_of(views.site_xpos.tolist()),
             views.ankles_of(xpos),
-            self._r_list,
+            self.floor.frame_list,
         )
         info = self._get_info(cop, windings, terms, termination_reason, truncation_reason)
         if self.render_mode == "human":
@@ -587,23 +541,24 @@ class BipedSlopeEnv(MujocoEnv, utils.EzPickle):
         """The info of a step (``terms``: the reward's) or of a reset (``reset=True``: the episode's draw)."""
         cop_valid = cop[0] == cop[0]  # NaN (no load on the cells) is the one value unequal to itself
         info = {
-            "slope_deg": self._slope_deg,
-            "cross_slope_deg": self._cross_slope_deg,
+            "slope_deg": self.floor.slope_deg,
+            "cross_slope_deg": self.floor.cross_deg,
             "cop": np.array(cop) if cop_valid else np.zeros(2),
             "cop_valid": cop_valid,
             "distance": self._distance,
             **(terms or {}),
             "termination_reason": termination_reason,
             "truncation_reason": truncation_reason,
-            "push_active": self._push_left > 0,
+            "push_active": self.perturbations.push_left > 0,
             "winding_temp_c": np.array(windings),
         }
         if reset:
-            info["randomization"] = None if self._sample is None else self._sample.as_info()
-            info["friction_insufficient"] = self._friction_insufficient
+            sample = self.perturbations.sample
+            info["randomization"] = None if sample is None else sample.as_info()
+            info["friction_insufficient"] = self.perturbations.friction_insufficient
         if self._ramps:
-            info["profile"] = [p[:] for p in self._profile_info]  # a copy: no env state through an info
-            info["segment"] = self._segment
+            info["profile"] = [p[:] for p in self.floor.profile_info]  # a copy: no env state through an info
+            info["segment"] = self.floor.segment
         return info
 
     # --- the batched step's reads and writes (envs.rows.BaseRows) ------------------------------------
@@ -623,8 +578,8 @@ class BipedSlopeEnv(MujocoEnv, utils.EzPickle):
         observation, no human rendering. The exact class only: a subclass extends the phase."""
         return not (
             self._ramps
-            or self._perturbed
-            or self._sample is not None
+            or self.perturbations.active
+            or self.perturbations.sample is not None
             or self._observe_slope
             or self._observe_rand
             or self.render_mode == "human"
@@ -686,135 +641,33 @@ class BipedSlopeEnv(MujocoEnv, utils.EzPickle):
         """Push the hip structure from the next step on: ``impulse`` (3,) [N s] in the slope frame.
 
         Applied as a constant force ``impulse / T`` on the hip structure's CoM for ``T = n dt``, the whole
-        control steps nearest to ``duration`` [s] (at least one), so the impulse is exact.
+        control steps nearest to ``duration`` [s] (at least one), so the impulse is exact
+        (:meth:`~biped_slope_env.envs.perturbation.Perturbations.schedule_push`).
         """
-        try:
-            j = np.asarray(impulse, dtype=np.float64).reshape(3)
-        except (TypeError, ValueError):
-            raise ValueError(f"push impulse must be 3 numbers [N s] (slope frame), got {impulse!r}") from None
-        if not np.isfinite(j).all() or np.linalg.norm(j) > MAX_PUSH_IMPULSE:
-            raise ValueError(f"push impulse must be finite with |J| <= {MAX_PUSH_IMPULSE} N s, got {j}")
-        try:
-            duration = float(duration)
-        except (TypeError, ValueError):
-            raise ValueError(f"push duration must be a number of seconds, got {duration!r}") from None
-        if not (math.isfinite(duration) and 0 < duration <= 1.0):
-            raise ValueError(f"push duration must lie in (0, 1] s, got {duration}")
-        n = max(1, round(duration / self._dt))
-        self._push_force = fixed_order.matmul(self._r_slope, j) / (n * self._dt)
-        self._push_at, self._push_n = self._k, n
-        self._perturbed = True
-
-    def _clear_push(self) -> None:
-        self._k = 0  # control steps since reset
-        self._push_at, self._push_n, self._push_left = -1, 0, 0
-        self._push_force = np.zeros(3)
-
-    def _randomize(self, slope: float, cross: float, steepest: float) -> None:
-        """Sample this episode's randomisation (nothing is drawn for terms that are off) and apply it.
-
-        ``slope``: the gradient at the start [rad]; ``steepest``: the steepest one of the floor (for the
-        friction check; = slope on the plane)."""
-        self._clear_push()
-        cfg = self.world.randomization
-        s = sample(cfg, self.np_random, self._model_rand.nominal_friction, steepest, cross)
-        self._friction_insufficient = s.friction_insufficient
-        if not cfg.active:
-            self._sample, self._perturbed = None, False
-            return
-        if (
-            self.world.randomization_share < 1.0 and self.np_random.random() >= self.world.randomization_share
-        ):  # a nominal episode
-            nominal = sample(
-                Randomization(), self.np_random, self._model_rand.nominal_friction, steepest, cross
-            )
-            self._model_rand.apply(nominal)  # the model back at its nominal values
-            self._actions.reset(0, self.model.nu)
-            self._friction_insufficient = nominal.friction_insufficient
-            self._sample, self._perturbed = None, False
-            return
-        self._model_rand.apply(s)
-        self._sensors.reset(s, self.np_random)
-        self._actions.reset(s.action_latency, self.model.nu)
-        self._sample = s
-        if math.isfinite(s.push_time):
-            self._push_n = max(1, round(cfg.push_duration / self._dt))
-            force = fixed_order.matmul(slope_rotation(slope, cross), s.push_impulse)
-            self._push_force = force / (self._push_n * self._dt)
-            self._push_at = round(s.push_time / self._dt)
-        self._perturbed = s.action_latency > 0 or self._push_at >= 0
-
-    def _perturb(self, ctrl: np.ndarray) -> None:
-        """Before a step: the delayed action into MjData.ctrl, and the push force if one is due."""
-        if self._actions.latency:
-            self._views.ctrl[:] = self._actions(ctrl.copy())
-        k, start = self._k, self._push_at
-        if start >= 0 and start <= k < start + self._push_n:
-            self.data.xfrc_applied[self.index.torso, :3] = self._push_force
-            self._push_left = start + self._push_n - k
-        elif self._push_left:
-            self.data.xfrc_applied[self.index.torso, :3] = 0.0
-            self._push_left = 0
-        self._k = k + 1
+        self.perturbations.schedule_push(impulse, duration, self.floor.frame, self._dt)
 
     # --- internals --------------------------------------------------------------------------------
-    def _option_angle(self, options: Mapping[str, Any], key: str, rng: tuple[float, float]) -> float:
-        if key in options:
-            value = options[key]
-            try:
-                if isinstance(value, str | bytes | bool | np.bool_):  # float("5") would pass a typo of type
-                    raise TypeError
-                deg = float(value)
-            except (TypeError, ValueError):
-                raise ValueError(
-                    f"reset option {key} must be a number of degrees, got {value!r} ({type(value).__name__})"
-                ) from None
-            if not math.isfinite(deg) or abs(deg) > MAX_SLOPE_DEG:
-                raise ValueError(f"reset option {key} must lie within +-{MAX_SLOPE_DEG} degrees, got {deg}")
-        else:
-            deg = float(self.np_random.uniform(*rng)) if rng[0] < rng[1] else rng[0]
-        return math.radians(deg)
-
     def _bind_views(self) -> None:
         """Bind the per-step numpy views of self.data (again if self.data was replaced)."""
         self._views = self.index.views(self.data)
 
     def _set_slope(self, slope: float, cross: float) -> None:
-        """The episode's slope and everything derived from it that the step reads."""
-        self._slope, self._cross_slope = slope, cross
-        self._floor_offset = 0.0
-        self._slope_deg, self._cross_slope_deg = math.degrees(slope), math.degrees(cross)
-        r = slope_rotation(slope, cross)
-        self._r_slope = r
-        self._r_list = r.ravel().tolist()
-        self._normal_list = r[:, 2].tolist()
-        self._walk_dir = r[:, 0].copy()
-        self._walk_dir_list = self._walk_dir.tolist()
+        """The episode's start floor (envs.floor) and the observation's buffer with its slope part."""
+        self.floor.set(slope, cross)
         self._obs_buf = np.empty(self._obs_buf_dim)
+        self._observe_floor()
+
+    def _observe_floor(self) -> None:
         if self._observe_slope:
-            self._obs_buf[C.OBS_SLOPE] = (slope, cross)
+            self._obs_buf[C.OBS_SLOPE] = (self.floor.slope, self.floor.cross)
 
     def _reset_on_slope(self, slope: float, cross: float) -> np.ndarray:
         """Tilt the floor and stand the robot on it, feet flat and legs vertical."""
         self._set_slope(slope, cross)
-        r = self._r_slope
-        mujoco.mju_mat2Quat(self.data.mocap_quat[self.index.floor_mocap], r.ravel())
+        f = self.floor
+        mujoco.mju_mat2Quat(self.data.mocap_quat[self.index.floor_mocap], f.frame.ravel())
 
-        # Hip structure rolled parallel to the line between the ankles (tan a = tan c / cos s),
-        # legs vertical, ankles taking up the gradient: foot = R_y(-slope) R_x(cross) = slope frame.
-        alpha = math.atan2(math.tan(cross), math.cos(slope))
-        qpos = self._home_qpos.copy()
-        qpos[3:7] = [math.cos(alpha / 2), math.sin(alpha / 2), 0.0, 0.0]
-        ix = self.index.qpos
-        for side in ("L", "R"):
-            qpos[ix[f"hip_roll_{side}"]] = -alpha
-            qpos[ix[f"ankle_pitch_{side}"]] = -slope
-            qpos[ix[f"ankle_roll_{side}"]] = cross
-        qpos[0:3] = 0.0
-        self.data.qpos[:] = qpos
-        mujoco.mj_kinematics(self.model, self.data)
-        sole_mid = 0.5 * (self.data.site(C.SOLE_L).xpos + self.data.site(C.SOLE_R).xpos)
-        qpos[0:3] = -sole_mid
+        qpos = floor_mod.stance(self.model, self.data, self._home_qpos, self.index.qpos, slope, cross)
         qvel = np.zeros(self.model.nv)
         s = self._reset_noise_scale
         if s > 0:
@@ -830,11 +683,11 @@ class BipedSlopeEnv(MujocoEnv, utils.EzPickle):
         # (flat, row-major), the slope and cross slope [deg], the control period [s].
         self.row_episode = (
             self._com0_list,
-            self._walk_dir_list,
-            self._normal_list,
-            self._r_list,
-            self._slope_deg,
-            self._cross_slope_deg,
+            f.walk_dir_list,
+            f.normal_list,
+            f.frame_list,
+            f.slope_deg,
+            f.cross_deg,
             self._dt,
         )
         return self._get_obs()
@@ -842,32 +695,11 @@ class BipedSlopeEnv(MujocoEnv, utils.EzPickle):
     def _place_ramps(self, profile: tuple[tuple[float, float], ...], cross: float) -> np.ndarray:
         """After the robot stands on the first segment: lay the ramps from its ankles' midpoint on."""
         ankles = self.data.xpos[self.index.feet]
-        terrain = RampTerrain(profile, cross, x0=0.5 * float(ankles[0, 0] + ankles[1, 0]))
-        self._ramp_floor.apply(self.model, self.data, terrain)
-        mujoco.mj_forward(self.model, self.data)
-        self._terrain = terrain
-        self._profile_info = [list(p) for p in profile]
-        self._segment = -1
-        self._track_segment(self._views.ankles_of(self._views.xpos.tolist()))
-        self._s0 = terrain.arc_length(float(self._com0[0]))
+        self.floor.lay(self.model, self.data, profile, cross, x0=0.5 * float(ankles[0, 0] + ankles[1, 0]))
+        if self.floor.track(self._views.ankles_of(self._views.xpos.tolist())):
+            self._observe_floor()
+        self.floor.s0 = self.floor.terrain.arc_length(float(self._com0[0]))
         return self._get_obs()
-
-    def _track_segment(self, ankles: tuple[float, ...]) -> None:
-        """Ramps: make the segment under the ankles' midpoint the slope of the step's reads."""
-        i = self._terrain.segment_at(0.5 * (ankles[0] + ankles[3]))
-        if i == self._segment:
-            return
-        t = self._terrain
-        self._segment = i
-        self._slope = float(t.slopes[i])
-        self._slope_deg = t.slopes_deg[i]
-        r = t.frames[i]
-        self._r_slope = r
-        self._r_list = r.ravel().tolist()
-        self._normal_list = r[:, 2].tolist()
-        self._floor_offset = t.plane_offset(i)
-        if self._observe_slope:
-            self._obs_buf[C.OBS_SLOPE] = (self._slope, self._cross_slope)
 
     def _checked_action(self, action) -> np.ndarray:
         if type(action) is not np.ndarray or action.dtype.kind != "f":
@@ -888,8 +720,8 @@ class BipedSlopeEnv(MujocoEnv, utils.EzPickle):
         # The (clipped) action into MjData.ctrl, then the randomisation's action latency and push if on.
         if ctrl is not self._views.ctrl:
             self._views.ctrl[:] = ctrl
-        if self._perturbed:
-            self._perturb(ctrl)
+        if self.perturbations.active:
+            self.perturbations.apply(ctrl, self._views.ctrl, self.data.xfrc_applied[self.index.torso])
 
     def _step_mujoco_simulation(self, ctrl, n_frames):
         # MujocoEnv.do_simulation's hook: the action into ctrl (_apply_ctrl), then n_frames physics
@@ -915,15 +747,15 @@ class BipedSlopeEnv(MujocoEnv, utils.EzPickle):
         if not all(map(math.isfinite, views.qvel.tolist())):
             return None, "diverged"
         # Distance of the CoM along the walking direction since reset [m], w . (c - c_0).
-        c, c0 = views.torso_com.tolist(), self._com0_list
+        c, c0, f = views.torso_com.tolist(), self._com0_list, self.floor
         if self._ramps:  # along the surface: the profile's arc length from the start CoM's x
-            self._distance = self._terrain.arc_length(c[0]) - self._s0
+            self._distance = f.terrain.arc_length(c[0]) - f.s0
         else:
-            self._distance = dot3(self._walk_dir_list, [c[0] - c0[0], c[1] - c0[1], c[2] - c0[2]])
+            self._distance = dot3(f.walk_dir_list, [c[0] - c0[0], c[1] - c0[1], c[2] - c0[2]])
         # Falls
         if views.torso_xmat[8] < self._cos_max_tilt:
             return "tilt", None
-        if dot3(self._normal_list, views.torso_xpos_of(xpos)) - self._floor_offset < self._min_height:
+        if dot3(f.normal_list, views.torso_xpos_of(xpos)) - f.offset < self._min_height:
             return "height", None
         if any(sensors[C.SENSOR_FALL_CONTACTS]):  # = self.index.non_sole_contact(self.data)
             return "contact", None
@@ -931,29 +763,13 @@ class BipedSlopeEnv(MujocoEnv, utils.EzPickle):
 
     def _get_obs(self) -> np.ndarray:
         if self._extra_obs:
+            p = self.perturbations
             obs = self._obs_buf.copy()
-            obs[: C.OBS_SENSOR_DIM] = (
-                self._sensors(self._views.obs) if self._sample is not None else self._views.obs
-            )
+            obs[: C.OBS_SENSOR_DIM] = p.sensors(self._views.obs) if p.sample is not None else self._views.obs
             if self._observe_rand:
-                obs[-PRIVILEGED_DIM:] = self._privileged()
+                obs[-PRIVILEGED_DIM:] = p.privileged(self.floor.slope, self.floor.cross)
             return _clip(obs, self._obs_low, self._obs_high, out=obs)
         return _clip(self._views.obs, self._obs_low, self._obs_high)
-
-    def _privileged(self) -> np.ndarray:
-        # The randomisation draw's vector: one per episode (and per slope, whose friction check it
-        # holds), made on the first step that needs it and kept while the draw and the slope stand.
-        of, was = (self._sample, self._slope, self._cross_slope), self._privileged_of
-        if was is None or any(a is not b for a, b in zip(of, was, strict=True)):
-            if self._sample is None:  # randomisation off: the nominal values
-                nominal = Randomization()
-                self._privileged_vec = sample(
-                    nominal, np.random.default_rng(0), self._model_rand.nominal_friction, *of[1:]
-                ).vector()
-            else:
-                self._privileged_vec = self._sample.vector()
-            self._privileged_of = of
-        return self._privileged_vec
 
     def _safe_obs(self) -> np.ndarray:
         return np.nan_to_num(self._get_obs(), nan=0.0, posinf=0.0, neginf=0.0)

@@ -244,15 +244,17 @@ def test_privileged_part_follows_each_episode_s_draw_and_slope(terrain):
     for ep in range(6):
         obs, _ = env.reset(seed=ep)
         for _ in range(120):
-            if u._sample is None:  # nominal: the nominal values, the friction check on this slope
-                friction = u._model_rand.nominal_friction
-                draw = sample(Randomization(), np.random.default_rng(0), friction, u._slope, u._cross_slope)
+            p, f = u.perturbations, u.floor
+            if p.sample is None:  # nominal: the nominal values, the friction check on this slope
+                draw = sample(
+                    Randomization(), np.random.default_rng(0), p.model_rand.nominal_friction, f.slope, f.cross
+                )
             else:
-                draw = u._sample
+                draw = p.sample
             bound = PRIVILEGED_BOUND
             np.testing.assert_array_equal(obs[-PRIVILEGED_DIM:], np.clip(draw.vector(), -bound, bound))
-            kinds.add(u._sample is None)
-            slopes.add(u._slope)
+            kinds.add(u.perturbations.sample is None)
+            slopes.add(u.floor.slope)
             obs, _, term, trunc, _ = env.step(np.zeros(6, np.float32))
             if term or trunc:
                 break

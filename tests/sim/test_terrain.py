@@ -151,7 +151,7 @@ def test_profile_option_sets_the_floor_and_the_start_is_flat_footed():
     t = env.terrain
     # The profile starts at the ankles' midpoint, and the boxes are where the terrain says.
     assert t.x[0] == pytest.approx(env.index.ankle_midpoint(env.data)[0])
-    seg = env.data.geom_xpos[env._ramp_floor.geoms[: len(PROFILE)]]
+    seg = env.data.geom_xpos[env.floor.ramp_floor.geoms[: len(PROFILE)]]
     np.testing.assert_allclose(seg, t.boxes()[0], atol=1e-12)
     # All eight pads touch the first segment, as on the plane of the same slope.
     n = env.slope_frame[:, 2]
@@ -199,7 +199,7 @@ def test_walking_over_kinks_reports_each_segment_and_clean_contacts():
     base = env.unwrapped
     policy = CoPWalkingPolicy(env)
     segments, worst_depth, min_nz = [], 0.0, 1.0
-    floor = set(base._ramp_floor.geoms.tolist())
+    floor = set(base.floor.ramp_floor.geoms.tolist())
     for k in range(1800):
         action, _ = policy.predict(obs, episode_start=np.array([k == 0]))
         obs, _, term, trunc, info = env.step(action)
@@ -217,7 +217,7 @@ def test_walking_over_kinks_reports_each_segment_and_clean_contacts():
     assert worst_depth > -0.002  # [m]
     assert min_nz > math.cos(math.radians(20.0))  # within the segments' own 8 deg and a margin
     com_x = base.data.subtree_com[base.index.torso][0]
-    assert info["distance"] == pytest.approx(base.terrain.arc_length(com_x) - base._s0)
+    assert info["distance"] == pytest.approx(base.terrain.arc_length(com_x) - base.floor.s0)
     assert info["distance"] > 0.3
 
 
@@ -225,7 +225,7 @@ def test_ramps_friction_randomisation_reaches_every_segment():
     env = BipedSlopeEnv(terrain="ramps", randomization={"friction": (0.5, 0.6)})
     _, info = env.reset(seed=0)
     mu = info["randomization"]["friction"]
-    np.testing.assert_array_equal(env.model.geom_friction[env._ramp_floor.geoms, 0], mu)
+    np.testing.assert_array_equal(env.model.geom_friction[env.floor.ramp_floor.geoms, 0], mu)
 
 
 def test_ramps_scene_keeps_the_robot_and_the_floor_contact_parameters():
@@ -233,12 +233,12 @@ def test_ramps_scene_keeps_the_robot_and_the_floor_contact_parameters():
     pm, rm = plane.model, ramps.model
     assert rm.ngeom == pm.ngeom + MAX_SEGMENTS - 1
     floor = mujoco.mj_name2id(pm, mujoco.mjtObj.mjOBJ_GEOM, C.FLOOR)
-    for g in ramps._ramp_floor.geoms:
+    for g in ramps.floor.ramp_floor.geoms:
         np.testing.assert_array_equal(rm.geom_friction[g], pm.geom_friction[floor])
         np.testing.assert_array_equal(rm.geom_solref[g], pm.geom_solref[floor])
         assert rm.geom_contype[g] == 0 and rm.geom_conaffinity[g] == 1
     # Odd segments are drawn in a second shade, so a render shows the kinks.
-    mats = rm.geom_matid[ramps._ramp_floor.geoms[:4]]
+    mats = rm.geom_matid[ramps.floor.ramp_floor.geoms[:4]]
     assert mats[0] == mats[2] != mats[1] == mats[3]
 
 

@@ -12,7 +12,7 @@ from biped_slope_env.vector.engine import BipedSlopeVecEnv, ThreadedSyncVectorEn
 
 
 def _steps(env) -> int:
-    return env.unwrapped._k  # control steps since the last reset
+    return env.unwrapped.perturbations.k  # control steps since the last reset
 
 
 @pytest.mark.parametrize("env_id", ["BipedSlope-v0", "BipedSlopeResidual-v0", "BipedSlopeGait-v0"])
