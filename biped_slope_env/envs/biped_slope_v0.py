@@ -213,7 +213,9 @@ class BipedSlopeEnv(MujocoEnv, utils.EzPickle):
     (`info["randomization"]` None), so that training sees both the nominal robot and the spread.
     `observe_randomization=True` appends the sampled values (44, `Sample.vector`) to the observation,
     for a privileged critic. `push(impulse, duration)` pushes the hip structure now (impulse in N s in
-    the slope frame).
+    the slope frame). The episode's draw and push are `env.perturbations`
+    (`biped_slope_env.envs.perturbation.Perturbations`: `sample`, `active`, `push_left`), its floor
+    `env.floor` (`biped_slope_env.envs.floor.Floor`: the gradients, the slope frame, the ramps' segment).
 
     ## Arguments
     The world (terrain, randomisation, reward weights, thermal, drive) is one value,
