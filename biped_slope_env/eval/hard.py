@@ -29,6 +29,7 @@ from typing import Any
 
 import numpy as np
 
+from biped_slope_env.envs.biped_slope_gait_v0 import MAX_COMMAND_MPS
 from biped_slope_env.errors import UsageError
 from biped_slope_env.eval import sections
 from biped_slope_env.eval.checks import check_run_args
@@ -36,6 +37,8 @@ from biped_slope_env.eval.envelope import AXES, tasks_at
 from biped_slope_env.eval.metrics import default_success_distance
 from biped_slope_env.eval.runner import run_tasks
 from biped_slope_env.eval.stats import wilson_ci
+from biped_slope_env.policies.registry import trained_env
+from biped_slope_env.validation import check_number
 
 
 @dataclass(frozen=True)
@@ -86,9 +89,11 @@ def run_section(
 ) -> dict[str, Any]:
     """Run every cell for ``use`` = [(label, spec)]; the JSON section (meta, episodes, summary).
 
-    ``options``: ``episodes``, ``seconds``, ``seed``, ``cells`` (names, default all) over :data:`QUICK`.
+    ``options``: ``episodes``, ``seconds``, ``seed``, ``cells`` (names, default all) over :data:`QUICK`,
+    and ``command_speed`` [m/s]: the command of the models trained at a commanded speed (default: the
+    top of each one's training range); the other policies have none and run as without it.
     """
-    o = sections.options_over("hard", QUICK, {"seed": 0, "cells": None}, options)
+    o = sections.options_over("hard", QUICK, {"seed": 0, "cells": None, "command_speed": None}, options)
     check_run_args(o["episodes"], o["seconds"], o["seed"], where.workers)
     if o["episodes"] < 10:
         raise UsageError(f"episodes must be >= 10 per cell, got {o['episodes']}")
@@ -98,11 +103,18 @@ def run_section(
     if bad or not names:
         raise UsageError(f"cells must name some of {list(cells)}, got {names}")
     seconds = float(o["seconds"])
+    command = check_command(o["command_speed"])
+    commanded = {spec for _, spec in use if command is not None and commanded_model(spec)}
     tasks, keys = [], []
     for n in names:
         c = cells[n]
         for label, spec in use:
             t = tasks_at(spec, c.axis, c.value, o["episodes"], o["seed"])
+            if spec in commanded:
+                t = [
+                    task._replace(env_kwargs={**(task.env_kwargs or {}), "command_speed_mps": command})
+                    for task in t
+                ]
             tasks += t
             keys += [(n, label)] * len(t)
     records = run_tasks(
@@ -114,8 +126,12 @@ def run_section(
     )
     for (cell, label), r in zip(keys, records, strict=True):
         r["policy"], r["cell"] = label, cell
+    # Recorded only where given (None: each commanded model at the top of its range, as before).
+    labels = sorted(label for label, spec in use if spec in commanded)
+    given = {} if command is None else {"command_speed_mps": command, "commanded": labels}
     return {
         "meta": {
+            **given,
             "episodes_per_cell": o["episodes"],
             "seconds": seconds,
             "seed": o["seed"],
@@ -128,6 +144,20 @@ def run_section(
         "episodes": records,
         "summary": summarize(records, [label for label, _ in use], names),
     }
+
+
+def check_command(v: Any) -> float | None:
+    """The hard cells' command [m/s], checked: None, or a number in [0, MAX_COMMAND_MPS]."""
+    if v is None:
+        return None
+    return check_number("command_speed", v, 0.0, MAX_COMMAND_MPS)
+
+
+def commanded_model(spec: str) -> bool:
+    """Whether ``spec`` is a saved model trained at a commanded speed (its env kwargs have a
+    ``command_speed_range``)."""
+    trained = trained_env(spec)
+    return trained is not None and trained[1].get("command_speed_range") is not None
 
 
 def summarize(
@@ -170,7 +200,12 @@ def markdown(section: dict[str, Any]) -> str:
         f"{m['episodes_per_cell']} episodes of {m['seconds']:g} s per cell and policy (seeds "
         f"{m['seed']}..{m['seed'] + m['episodes_per_cell'] - 1}, the same for every policy); success = no "
         f"fall and >= {m['success_distance_m']:g} m. Success [%] [Wilson 95 %] (successes/episodes, "
-        "falls); speed: mean over the successful episodes [cm/s].\n",
+        "falls); speed: mean over the successful episodes [cm/s]."
+        + (
+            f" Commanded {m['command_speed_mps']:g} m/s: {', '.join(m['commanded'])}.\n"
+            if "commanded" in m
+            else "\n"
+        ),
         *sections.table_head(["cell", "gait's 50 % point"], policies),
     ]
     for c in m["cells"]:

@@ -1,7 +1,8 @@
 """``biped-slope hard``: cells just beyond the analytic gait's envelope, where policies can differ.
 
     biped-slope hard [--policies cop,residual,residual_rand,fast] [--full] [--out DIR] [--episodes N]
-                     [--seconds S] [--seed K] [--workers N] [--backend B] [--address ADDR]
+                     [--seconds S] [--seed K] [--command-speed V] [--workers N] [--backend B]
+                     [--address ADDR]
 
 The cells (points just past the analytic gait's 50 % success points, on the envelope's axes) and their
 episodes are :mod:`biped_slope_env.eval.hard`; this job resolves the policies, runs every cell and
@@ -97,6 +98,7 @@ def hard(
     seconds: float | None = None,
     seed: int | None = None,
     cells: Sequence[str] | None = None,
+    command_speed: float | None = None,
     where: sections.Runs = sections.LOCAL,
     argv: opt.Argv = None,
 ) -> dict[str, Any]:
@@ -113,6 +115,7 @@ def hard(
         seconds: episode length [s]
         seed: first seed (default 0)
         cells: names of the cells to run (default: every one of ``eval.hard.CELLS``)
+        command_speed: the commanded models' speed [m/s] (default: each one's top command); others have none
         where: where the episodes run (:class:`~biped_slope_env.eval.sections.Execution`)
         argv: the command line, for the record (default: this process's)
     """

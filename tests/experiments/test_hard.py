@@ -46,6 +46,26 @@ def test_section_json_shape_and_same_seeds(tmp_path):
     assert (tmp_path / "hard.png").read_bytes()[:4] == b"\x89PNG"
 
 
+def test_a_command_speed_reaches_the_commanded_models_alone():
+    # models/dynamic at 0.05 m/s against its top command (0.25): the same seeds walk shorter; hold has
+    # no command and runs as without one. 1.5 s: the command ramps over the first second.
+    use = [("dynamic", "models/dynamic"), ("hold", "hold")]
+    opts = {"episodes": 10, "seconds": 1.5, "cells": ["cross_slope"]}
+    top = hd.run_section(use, opts)
+    slow = hd.run_section(use, {**opts, "command_speed": 0.05})
+    assert "command_speed_mps" not in top["meta"]
+    assert slow["meta"]["command_speed_mps"] == 0.05 and slow["meta"]["commanded"] == ["dynamic"]
+    assert "Commanded 0.05 m/s: dynamic." in hd.markdown(slow)
+
+    def dist(section, policy):
+        return [e["distance_m"] for e in section["episodes"] if e["policy"] == policy]
+
+    assert dist(slow, "hold") == dist(top, "hold")
+    assert sum(dist(slow, "dynamic")) < 0.6 * sum(dist(top, "dynamic"))
+    with pytest.raises(UsageError, match="command_speed must be a number in"):
+        hd.run_section(use, {**opts, "command_speed": 2.0})
+
+
 @pytest.mark.parametrize(
     "options, match",
     [({"episodes": 5}, ">= 10"), ({"cells": ["nowhere"]}, "cells must name"), ({"size": 3}, "unknown")],
