@@ -35,7 +35,7 @@ from biped_slope_env.eval import sections
 from biped_slope_env.eval.checks import check_run_args
 from biped_slope_env.eval.envelope import AXES, tasks_at
 from biped_slope_env.eval.metrics import default_success_distance
-from biped_slope_env.eval.runner import run_tasks
+from biped_slope_env.eval.runner import Task, run_tasks
 from biped_slope_env.eval.stats import wilson_ci
 from biped_slope_env.policies.registry import trained_env
 from biped_slope_env.validation import check_number
@@ -112,7 +112,7 @@ def run_section(
             t = tasks_at(spec, c.axis, c.value, o["episodes"], o["seed"])
             if spec in commanded:
                 t = [
-                    task._replace(env_kwargs={**(task.env_kwargs or {}), "command_speed_mps": command})
+                    Task(*task[:4], {**(task.env_kwargs or {}), "command_speed_mps": command}, task.options)
                     for task in t
                 ]
             tasks += t
