@@ -13,7 +13,6 @@ from gymnasium import spaces, utils
 from gymnasium.envs.mujoco.mujoco_env import MujocoEnv
 
 from biped_slope_env.envs import floor as floor_mod
-from biped_slope_env.envs.floor import Floor
 from biped_slope_env.envs.perturbation import Perturbations
 from biped_slope_env.envs.reward import RewardTerm, compile_terms
 from biped_slope_env.envs.world import (
@@ -339,7 +338,9 @@ class BipedSlopeEnv(MujocoEnv, utils.EzPickle):
         self._ctrl_low, self._ctrl_high = np.full(self.model.nu, -1.0), np.full(self.model.nu, 1.0)
         self._dt = self.dt  # read again at every reset (self.dt costs an MjOption wrapper per call)
         self._obs_buf_dim = len(high)
-        self.floor = Floor(RampFloor(self.model) if self._ramps else None)  # the episode's (envs.floor)
+        self.floor = floor_mod.Floor(
+            RampFloor(self.model) if self._ramps else None
+        )  # the episode's (envs.floor)
         self._set_slope(0.0, 0.0)
         self._com0 = np.zeros(3)
         self._com0_list = [0.0, 0.0, 0.0]
@@ -723,7 +724,7 @@ class BipedSlopeEnv(MujocoEnv, utils.EzPickle):
         if ctrl is not self._views.ctrl:
             self._views.ctrl[:] = ctrl
         if self.perturbations.active:
-            self.perturbations.apply(ctrl, self._views.ctrl, self.data.xfrc_applied[self.index.torso])
+            self.perturbations.apply(ctrl, self._views.ctrl, self.data.xfrc_applied, self.index.torso)
 
     def _step_mujoco_simulation(self, ctrl, n_frames):
         # MujocoEnv.do_simulation's hook: the action into ctrl (_apply_ctrl), then n_frames physics

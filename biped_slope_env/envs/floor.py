@@ -148,8 +148,7 @@ class Floor:
         self.frame = r
         self.frame_list = r.ravel().tolist()
         self.normal_list = r[:, 2].tolist()
-        self.walk_dir = r[:, 0].copy()
-        self.walk_dir_list = self.walk_dir.tolist()
+        self.walk_dir_list = r[:, 0].tolist()
 
     def lay(
         self, model: mujoco.MjModel, data: mujoco.MjData, profile: Profile, cross: float, x0: float

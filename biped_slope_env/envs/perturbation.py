@@ -133,17 +133,17 @@ class Perturbations:
         self.push_at, self.push_n = self.k, n
         self.active = True
 
-    def apply(self, ctrl: np.ndarray, ctrl_view: np.ndarray, xfrc: np.ndarray) -> None:
+    def apply(self, ctrl: np.ndarray, ctrl_view: np.ndarray, xfrc: np.ndarray, body: int) -> None:
         """Before a step: the delayed action into ``ctrl_view`` (MjData.ctrl), and the push force into
-        ``xfrc`` (the hip structure's row of MjData.xfrc_applied) if one is due."""
+        row ``body`` (the hip structure) of ``xfrc`` (MjData.xfrc_applied) if one is due."""
         if self.actions.latency:
             ctrl_view[:] = self.actions(ctrl.copy())
         k, start = self.k, self.push_at
         if start >= 0 and start <= k < start + self.push_n:
-            xfrc[:3] = self.push_force
+            xfrc[body, :3] = self.push_force
             self.push_left = start + self.push_n - k
         elif self.push_left:
-            xfrc[:3] = 0.0
+            xfrc[body, :3] = 0.0
             self.push_left = 0
         self.k = k + 1
 

@@ -6,6 +6,7 @@ import math
 from collections.abc import Sequence
 from typing import Any
 
+from biped_slope_env.envs.biped_slope_gait_v0 import MAX_COMMAND_MPS
 from biped_slope_env.envs.biped_slope_v0 import MAX_SLOPE_DEG
 from biped_slope_env.errors import UsageError
 from biped_slope_env.eval.distributed import resolve_backend
@@ -13,6 +14,14 @@ from biped_slope_env.eval.report import jsonable
 from biped_slope_env.policies.registry import NAMED_POLICIES, check_saved
 from biped_slope_env.sim.randomization import DEFAULT_RANGES, Randomization
 from biped_slope_env.validation import check_int
+
+
+def check_command_speed(value: Any) -> float:
+    """A commanded speed [m/s] as a float in [0, MAX_COMMAND_MPS]; UsageError otherwise (evaluate's and
+    hard's ``--command-speed``)."""
+    if not (isinstance(value, int | float) and 0.0 <= value <= MAX_COMMAND_MPS):
+        raise UsageError(f"command_speed must be a speed in [0, {MAX_COMMAND_MPS}] m/s, got {value!r}")
+    return float(value)
 
 
 def check_randomization(value: Any) -> Any:

@@ -29,16 +29,14 @@ from typing import Any
 
 import numpy as np
 
-from biped_slope_env.envs.biped_slope_gait_v0 import MAX_COMMAND_MPS
 from biped_slope_env.errors import UsageError
 from biped_slope_env.eval import sections
-from biped_slope_env.eval.checks import check_run_args
+from biped_slope_env.eval.checks import check_command_speed, check_run_args
 from biped_slope_env.eval.envelope import AXES, tasks_at
 from biped_slope_env.eval.metrics import default_success_distance
 from biped_slope_env.eval.runner import Task, run_tasks
 from biped_slope_env.eval.stats import wilson_ci
 from biped_slope_env.policies.registry import trained_env
-from biped_slope_env.validation import check_number
 
 
 @dataclass(frozen=True)
@@ -103,7 +101,7 @@ def run_section(
     if bad or not names:
         raise UsageError(f"cells must name some of {list(cells)}, got {names}")
     seconds = float(o["seconds"])
-    command = check_command(o["command_speed"])
+    command = None if o["command_speed"] is None else check_command_speed(o["command_speed"])
     commanded = {spec for _, spec in use if command is not None and commanded_model(spec)}
     tasks, keys = [], []
     for n in names:
@@ -144,13 +142,6 @@ def run_section(
         "episodes": records,
         "summary": summarize(records, [label for label, _ in use], names),
     }
-
-
-def check_command(v: Any) -> float | None:
-    """The hard cells' command [m/s], checked: None, or a number in [0, MAX_COMMAND_MPS]."""
-    if v is None:
-        return None
-    return check_number("command_speed", v, 0.0, MAX_COMMAND_MPS)
 
 
 def commanded_model(spec: str) -> bool:

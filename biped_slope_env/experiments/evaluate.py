@@ -44,12 +44,12 @@ import math
 from collections.abc import Sequence
 from typing import Any
 
-from biped_slope_env.envs.biped_slope_gait_v0 import MAX_COMMAND_MPS
 from biped_slope_env.errors import UsageError
 from biped_slope_env.eval import options as opt
 from biped_slope_env.eval.checks import (
     check_angles,
     check_backend,
+    check_command_speed,
     check_model_path,
     check_randomization,
     check_run_args,
@@ -95,11 +95,7 @@ def _world_kwargs(
     if command_speed is not None:
         if policy in NAMED_POLICIES:
             raise UsageError(f"command_speed is for models trained at a commanded speed, not {policy!r}")
-        if not (isinstance(command_speed, int | float) and 0.0 <= command_speed <= MAX_COMMAND_MPS):
-            raise UsageError(
-                f"command_speed must be a speed in [0, {MAX_COMMAND_MPS}] m/s, got {command_speed!r}"
-            )
-        env_kwargs["command_speed_mps"] = float(command_speed)
+        env_kwargs["command_speed_mps"] = check_command_speed(command_speed)
     if ramps is not None:
         lo, hi = check_angles("ramps", ramps) if len(ramps) == 2 else (None, None)
         if lo is None or lo > hi:

@@ -62,7 +62,7 @@ def test_a_command_speed_reaches_the_commanded_models_alone():
 
     assert dist(slow, "hold") == dist(top, "hold")
     assert sum(dist(slow, "dynamic")) < 0.6 * sum(dist(top, "dynamic"))
-    with pytest.raises(UsageError, match="command_speed must be a number in"):
+    with pytest.raises(UsageError, match="command_speed must be a speed in"):
         hd.run_section(use, {**opts, "command_speed": 2.0})
 
 
