@@ -15,6 +15,8 @@ analytic gait's motion at any speed.
 from __future__ import annotations
 
 import json
+import math
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -86,6 +88,15 @@ class ReferenceGait:
         i = int(np.floor(x))
         f = x - i
         return (1.0 - f) * self.table[i % n] + f * self.table[(i + 1) % n]
+
+    def similarity(self, q: Sequence[float], q_stand: Sequence[float], phase: float, sigma: float) -> float:
+        """exp(-sum((q - q_stand - q_ref(phase))^2) / sigma^2): how close the angles ``q`` are to the
+        stride at ``phase``, 1 on it (the imitation term of ``BipedSlopeLoco-v0``)."""
+        total = 0.0
+        for x, x0, r in zip(q, q_stand, self.offsets(phase).tolist(), strict=True):
+            e = x - x0 - r
+            total += e * e
+        return math.exp(-total / (sigma * sigma))
 
     def save(self, path: str | Path) -> None:
         """Write ``path`` (.npz) whole: a temporary file, then a rename."""

@@ -10,7 +10,9 @@ heat stay those of the RE25 drives. The back-EMF term ``-b omega`` already damps
 
 with q*, q [rad] the target and measured motor-axis angles (the encoders' coordinates, actuator order),
 qdot [rad/s] their rates, K_p [1/rad] and K_d [s/rad] in units of the normalised command (K_p = 1.5 is
-1.5 G per rad of error: about 28 N m/rad on the hips at 24 V). Pure floats: no mujoco, no gymnasium.
+1.5 G per rad of error: about 28 N m/rad on the hips at 24 V). The targets are the action a in [-1, 1]
+around a standing pose, q* = q_stand + s a, s the action scale [rad] (:class:`JointTargets`). Pure
+floats: no mujoco, no gymnasium.
 """
 
 from __future__ import annotations
@@ -39,6 +41,28 @@ class ServoGains:
             raise ValueError("servo gain kp must be > 0: with kp = 0 no target is tracked")
 
 
+MAX_ACTION_SCALE = 1.0  # [rad]: targets within +-1 rad of the standing pose (the joint ranges are ~0.5-1)
+
+
+class JointTargets:
+    """The servo's targets q* = q_stand + s a of an action ``a`` in [-1, 1] (actuator order), ``s`` the
+    action scale [rad] in (0, MAX_ACTION_SCALE]; :meth:`stand` sets the standing pose (at each reset)."""
+
+    def __init__(self, action_scale: float, gains: ServoGains):
+        self.scale, self.gains = float(action_scale), gains
+        self.stand([0.0] * 6)
+
+    def stand(self, q_stand: list[float]) -> None:
+        """The standing pose [rad] the targets are around, and the targets at it."""
+        self.q_stand = q_stand
+        self.target = list(q_stand)
+
+    def of(self, a: Sequence[float]) -> list[float]:
+        """The targets of the action ``a``: q_stand + s a."""
+        s = self.scale
+        return [q + s * x for q, x in zip(self.q_stand, a, strict=True)]
+
+
 def pd_command(
     target: Sequence[float], q: Sequence[float], qdot: Sequence[float], gains: ServoGains
 ) -> list[float]:
@@ -51,4 +75,4 @@ def pd_command(
     return out
 
 
-__all__ = ["ServoGains", "pd_command"]
+__all__ = ["MAX_ACTION_SCALE", "JointTargets", "ServoGains", "pd_command"]

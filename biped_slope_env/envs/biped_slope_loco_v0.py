@@ -4,7 +4,7 @@ speed) on BipedSlope-v0's robot, floor and drives."""
 from __future__ import annotations
 
 import math
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
@@ -13,7 +13,7 @@ import numpy as np
 from gymnasium import logger, spaces
 
 from biped_slope_env.control.reference import ReferenceGait
-from biped_slope_env.control.servo import ServoGains, pd_command
+from biped_slope_env.control.servo import MAX_ACTION_SCALE, JointTargets, ServoGains, pd_command
 from biped_slope_env.envs.biped_slope_gait_v0 import (
     MAX_COMMAND_MPS,
     TORQUE_CONTINUOUS,
@@ -21,7 +21,9 @@ from biped_slope_env.envs.biped_slope_gait_v0 import (
     reset_command,
 )
 from biped_slope_env.envs.biped_slope_v0 import BipedSlopeEnv
+from biped_slope_env.envs.command import SpeedCommand
 from biped_slope_env.envs.observation import (
+    History,
     extended_observation,
     observed_temperatures,
     start_temperatures,
@@ -35,21 +37,17 @@ from biped_slope_env.envs.world import (
     pickles_by_keyword,
 )
 from biped_slope_env.model import constants as C
+from biped_slope_env.model import motor
 from biped_slope_env.policies.residual import checked_vector
-from biped_slope_env.validation import check_flag, check_int, check_number, check_pair
+from biped_slope_env.sim import drive as drive_sim
+from biped_slope_env.sim.accessors import heading_cos, swing_share
+from biped_slope_env.validation import check_flag, check_int, check_number
 
 PD_RATES = ("physics", "control")
 # The analytic gait's stride as a function of the clock's phase (biped-slope reference-gait).
 REFERENCE_GAIT = Path(__file__).resolve().parents[1] / "model" / "assets" / "reference_gait.npz"
 RESET_OPTIONS = frozenset({"command_speed_mps"})
-MAX_ACTION_SCALE = 1.0  # [rad]: targets within +-1 rad of the standing pose (the joint ranges are ~0.5-1)
-MAX_CLOCK_HZ = 5.0  # the clock's largest frequency at any command [Hz]
 MAX_HISTORY_STEPS = 10  # the longest observation history [control steps]
-# One history frame: the encoders (angles, rates) of a past observation and the action before it.
-_FRAME = C.OBS_ENCODER_POS.stop - C.OBS_ENCODER_POS.start + C.OBS_ENCODER_VEL.stop - C.OBS_ENCODER_VEL.start
-_FRAME += C.N_ACTUATORS
-_LEFT_LOAD = slice(C.OBS_LOAD_CELLS.start, C.OBS_LOAD_CELLS.start + 4)
-_RIGHT_LOAD = slice(C.OBS_LOAD_CELLS.start + 4, C.OBS_LOAD_CELLS.stop)
 
 
 def load_reference() -> ReferenceGait:
@@ -65,6 +63,47 @@ def load_reference() -> ReferenceGait:
     return ref
 
 
+def servo_steps(
+    model: mujoco.MjModel,
+    data: mujoco.MjData,
+    axes: tuple[np.ndarray, np.ndarray],
+    target: Sequence[float],
+    gains: ServoGains,
+    drive: motor.Drive | None,
+    n: int,
+) -> None:
+    """``n`` physics steps with the joint servo (``control.servo.pd_command``) before each: the command
+    toward ``target`` [rad] from the drives' own axis angles and rates ``axes`` (views of ``data``'s
+    ``actuator_length``, ``actuator_velocity``) into ``data.ctrl``; with ``drive`` (the current drive)
+    bounded by the supply's voltage limit there, as ``sim.drive.step`` bounds it."""
+    (q, qd), ctrl = axes, data.ctrl
+    for _ in range(n):
+        u = pd_command(target, q.tolist(), qd.tolist(), gains)
+        if drive is not None:
+            lo, hi = drive.command_limits(qd.tolist())
+            u = [min(max(x, a), b) for x, a, b in zip(u, lo, hi, strict=True)]
+        ctrl[:] = u
+        mujoco.mj_step(model, data)
+
+
+def task_observation(
+    inner: spaces.Box, observe_slope: bool, observe_rand: bool, observe_temp: bool, history: History
+) -> tuple[spaces.Box, dict[str, tuple[int, int]]]:
+    """The task's observation space (BipedSlope-v0's ``inner``, then the clock, the previous action, the
+    command and, where on, the temperatures and the history) and its groups."""
+    n_act = C.N_ACTUATORS
+    parts = [
+        ("clock", -np.ones(2), np.ones(2)),
+        ("previous_action", -np.ones(n_act), np.ones(n_act)),
+        ("command", [0.0], [MAX_COMMAND_MPS]),
+    ]
+    if observe_temp:
+        parts.append(temperature_part())
+    if history.steps:
+        parts.append(history.part(inner))
+    return extended_observation(inner, observe_slope, observe_rand, parts)
+
+
 class BipedSlopeLocoEnv(BipedSlopeEnv):
     r"""
     ## Description
@@ -76,7 +115,8 @@ class BipedSlopeLocoEnv(BipedSlopeEnv):
     speed. No analytic gait runs underneath: the gait is learned.
 
     ## Action Space
-    `Box(-1, 1, (6,), float32)`, `BipedSlope-v0`'s actuator order: the joint targets
+    `Box(-1, 1, (6,), float32)`, `BipedSlope-v0`'s actuator order (7 with `clock_modulation` m > 0: the
+    7th, a, sets the clock's rate, the phase advancing at (1 + m a) f), the joint targets
 
     `q* = q_stand + action_scale * clip(a, -1, 1)` [rad]
 
@@ -195,6 +235,7 @@ class BipedSlopeLocoEnv(BipedSlopeEnv):
     | `command_speed_range`      | (0, 0.2)   | range of the commanded speed [m/s] within [0, 0.5]       |
     | `clock_hz`                 | 1.25       | the clock's frequency at v_cmd = 0 [Hz]                   |
     | `clock_hz_per_mps`         | 5.0        | its rise with the command [Hz per m/s]                   |
+    | `clock_modulation`         | 0.0        | m: the policy sets the clock's rate 1 + m a, m in [0, 0.9] |
     | `tracking_sigma_rel`       | 0.4        | tracking width relative to v_cmd [-]                     |
     | `tracking_sigma_floor_mps` | 0.02       | its smallest value [m/s]                                 |
     | `tracking_sigma_capped`    | False      | the width of the capped command on a climb (text above)  |
@@ -219,34 +260,16 @@ class BipedSlopeLocoEnv(BipedSlopeEnv):
     """
 
     WORLD = LocoWorld
-    REWARD_TERMS = (  # added to BipedSlope-v0's (envs.reward), each computed every step
-        RewardTerm(
-            "tracking", "tracking_reward_weight", "w exp(-(v - v_cmd)^2 / s^2), v the low-passed speed"
-        ),
-        RewardTerm(
-            "swing_load", "swing_load_weight", "w F_swing / (F_L + F_R), the clock's swing foot", cost=True
-        ),
+    REWARD_TERMS = (  # added to BipedSlope-v0's (envs.reward); the text's table gives each in full
+        RewardTerm("tracking", "tracking_reward_weight", "w exp(-(v - v_target)^2 / s^2), v low-passed"),
+        RewardTerm("swing_load", "swing_load_weight", "w F_swing / (F_L + F_R), the clock's", cost=True),
         RewardTerm("action_rate", "action_rate_weight", "w sum((a_t - a_{t-1})^2)", cost=True),
+        RewardTerm("heading", "heading_weight", "w (1 - cos psi), psi the yaw off the walk", cost=True),
+        RewardTerm("overload", "overload_cost_weight", "w sum(max(0, |tau| / tau_c - 1)^2)", cost=True),
         RewardTerm(
-            "heading", "heading_weight", "w (1 - cos psi), psi the yaw off the walking direction", cost=True
+            "current_limit", "current_limit_weight", "w x the share of drives at the limit", cost=True
         ),
-        RewardTerm(
-            "overload",
-            "overload_cost_weight",
-            "w sum(max(0, |tau| / tau_c - 1)^2), tau_c the continuous torque",
-            cost=True,
-        ),
-        RewardTerm(
-            "current_limit",
-            "current_limit_weight",
-            "w x the share of the drives at their current limit (peak torque)",
-            cost=True,
-        ),
-        RewardTerm(
-            "imitation",
-            "imitation_weight",
-            "w exp(-|q - q_stand - q_ref(phase)|^2 / sigma^2), the analytic gait's stride on the clock",
-        ),
+        RewardTerm("imitation", "imitation_weight", "w exp(-|q - q_stand - q_ref(phase)|^2 / sigma^2)"),
         RewardTerm("termination", "termination_penalty", "w on the step of a fall", cost=True),
     )
 
@@ -268,6 +291,7 @@ class BipedSlopeLocoEnv(BipedSlopeEnv):
         command_governor_w: float = 0.0,
         tracking_tau_s: float = 0.1,
         command_ramp_s: float = 1.0,
+        clock_modulation: float = 0.0,
         observe_slope: bool = True,
         observe_randomization: bool = True,
         observe_temperature: bool = True,
@@ -275,117 +299,70 @@ class BipedSlopeLocoEnv(BipedSlopeEnv):
         history_steps: int = 0,
         **env_kwargs: Any,
     ):
-        self.action_scale = check_number("action_scale", action_scale, 0.0, MAX_ACTION_SCALE, open_low=True)
-        self.servo = ServoGains(kp=servo_kp, kd=servo_kd)
+        scale = check_number("action_scale", action_scale, 0.0, MAX_ACTION_SCALE, open_low=True)
+        self.servo = JointTargets(scale, ServoGains(kp=servo_kp, kd=servo_kd))  # q* = q_stand + s a
         if pd_rate not in PD_RATES:
             raise ValueError(f"pd_rate must be one of {list(PD_RATES)}, got {pd_rate!r}")
         self.pd_rate = pd_rate
-        self._command_range = check_pair("command_speed_range", command_speed_range, 0.0, MAX_COMMAND_MPS)
-        self.clock_hz = check_number("clock_hz", clock_hz, 0.0, MAX_CLOCK_HZ, open_low=True)
-        self.clock_hz_per_mps = check_number("clock_hz_per_mps", clock_hz_per_mps, 0.0, 100.0)
-        if self._clock_freq(self._command_range[1]) > MAX_CLOCK_HZ:
-            raise ValueError(
-                f"the clock at the top command, clock_hz + clock_hz_per_mps * {self._command_range[1]}, must "
-                f"be <= {MAX_CLOCK_HZ} Hz"
-            )
-        self._sigma_rel = check_number("tracking_sigma_rel", tracking_sigma_rel, 0.0, 10.0, open_low=True)
-        self._sigma_floor = check_number(
-            "tracking_sigma_floor_mps", tracking_sigma_floor_mps, 0.0, MAX_COMMAND_MPS, open_low=True
+        # The command, its tracking and the clock (envs.command), checked before the model is built.
+        self.speed_command = SpeedCommand(
+            command_speed_range,
+            clock_hz,
+            clock_hz_per_mps,
+            tracking_sigma_rel,
+            tracking_sigma_floor_mps,
+            tracking_sigma_capped,
+            command_governor_w,
+            tracking_tau_s,
+            command_ramp_s,
+            clock_modulation,
         )
-        self.tracking_sigma_capped = check_flag("tracking_sigma_capped", tracking_sigma_capped)
-        self.command_governor_w = check_number("command_governor_w", command_governor_w, 0.0, 100.0)
-        tracking_tau_s = check_number("tracking_tau_s", tracking_tau_s, 0.0, 60.0, open_low=True)
-        self.command_ramp_s = check_number("command_ramp_s", command_ramp_s, 0.0, 60.0)
+        self._command_range = self.speed_command.range
         self._observe_temp = check_flag("observe_temperature", observe_temperature)
         self.previous_action_delay = check_int("previous_action_delay", previous_action_delay, 1, 2)
         self.history_steps = check_int("history_steps", history_steps, 0, MAX_HISTORY_STEPS)
+        self.history = History(self.history_steps)
         fields = LocoWorld.field_names()
         world = LocoWorld.of(world, **{k: env_kwargs.pop(k) for k in list(env_kwargs) if k in fields})
         super().__init__(
             world, observe_slope=observe_slope, observe_randomization=observe_randomization, **env_kwargs
         )
-        dt = self.dt
-        self._speed_alpha = 1.0 - math.exp(-dt / tracking_tau_s)
         self._inv_tau_c = (1.0 / TORQUE_CONTINUOUS).tolist()  # reward_overload's (BipedSlopeGaitEnv's)
         self._physics_pd = pd_rate == "physics"
-        # The nominal weight m g [N] (before any randomisation): the climb cap's (climb_power_w).
-        self._weight_n = float(mujoco.mj_getTotalmass(self.model) * -self.model.opt.gravity[2])
+        # The nominal weight m g [N] (before any randomisation): what the governor and the climb cap lift.
+        self.speed_command.bind(
+            self.dt, float(mujoco.mj_getTotalmass(self.model) * -self.model.opt.gravity[2])
+        )
 
         self.sensor_observation_space = self.observation_space
-        self.observation_space, self._groups = self._task_observation_space(self.observation_space)
-        self.action_space = spaces.Box(-1.0, 1.0, (C.N_ACTUATORS,), np.float32)
+        self.observation_space, self._groups = task_observation(
+            self.observation_space, self._observe_slope, self._observe_rand, self._observe_temp, self.history
+        )
+        n_act = C.N_ACTUATORS + (self.speed_command.modulation > 0.0)  # the clock's rate: a 7th entry
+        self.action_space = spaces.Box(-1.0, 1.0, (n_act,), np.float32)
         self._sensor_obs: np.ndarray | None = None
-        self._history: list[np.ndarray] = []
-        self._frame = np.zeros(_FRAME)
         self._reference: ReferenceGait | None = None  # loaded on the imitation term's first use
         self._start_episode(self._command_range[0], [0.0] * C.N_ACTUATORS)
 
-    def _task_observation_space(self, inner: spaces.Box) -> tuple[spaces.Box, dict[str, tuple[int, int]]]:
-        """The observation (BipedSlope-v0's ``inner``, then this task's parts) and its groups."""
-        n_act = C.N_ACTUATORS
-        parts = [
-            ("clock", -np.ones(2), np.ones(2)),
-            ("previous_action", -np.ones(n_act), np.ones(n_act)),
-            ("command", [0.0], [MAX_COMMAND_MPS]),
-        ]
-        if self._observe_temp:
-            parts.append(temperature_part())
-        if self.history_steps:
-            parts.append(self._history_part(inner))
-        return extended_observation(inner, self._observe_slope, self._observe_rand, parts)
-
     def _start_episode(self, command: float, q_stand: list[float]) -> None:
         """The episode's state at its start: the command, the clock, the standing pose's targets."""
-        self._command = command
-        self._steps = 0
-        self._v_target = 0.0
-        self._sigma_track = self._tracking_sigma(command)
-        self._freq = self._clock_freq(self._governed(command))
-        self._q_stand = q_stand
-        self._target = list(q_stand)
-        self._act = [0.0] * C.N_ACTUATORS
-        self._prev_act = [0.0] * C.N_ACTUATORS
-        self._phase = 0.0
-        self._speed = 0.0
+        self.speed_command.start(command, self.floor.slope)
+        self.servo.stand(q_stand)
+        self._act = self._prev_act = [0.0] * C.N_ACTUATORS  # each step replaces _act by a new list
         self._swing_share = 0.0
 
-    # --- the command and the clock ----------------------------------------------------------------
-    command_speed_mps = BipedSlopeGaitEnv.command_speed_mps
+    # --- the command and the clock (envs.command) --------------------------------------------------
+    @property
+    def command_speed_mps(self) -> float:
+        """This episode's commanded speed [m/s] (drawn at reset, or the reset option)."""
+        return self.speed_command.command
+
     command_speed_range = BipedSlopeGaitEnv.command_speed_range
-
-    def _clock_freq(self, v: float) -> float:
-        return self.clock_hz + self.clock_hz_per_mps * v
-
-    def _ramped(self, n: int) -> float:
-        """The speed tracked on the episode's step ``n`` (from 1): the command, ramped up from 0 over
-        ``command_ramp_s``."""
-        ramp = self.command_ramp_s
-        return self._command if ramp <= 0.0 else self._command * min(1.0, n * self._dt / ramp)
-
-    def _power_capped(self, v: float, power: float) -> float:
-        """The speed ``v`` capped on a climb at ``power`` > 0 [W]: at most P / (m g sin s), the speed at which
-        lifting the robot's nominal weight up the gradient s under the ankles takes P (0: no cap)."""
-        s = self.floor.slope
-        if power <= 0.0 or s <= 0.0:
-            return v
-        return min(v, power / (self._weight_n * math.sin(s)))
-
-    def _governed(self, v: float) -> float:
-        """The command ``v`` through the governor (``command_governor_w``)."""
-        return self._power_capped(v, self.command_governor_w)
-
-    def _climb_capped(self, v: float) -> float:
-        """The tracked speed ``v`` under the climb cap (``climb_power_w``)."""
-        return self._power_capped(v, self.world.climb_power_w)
-
-    def _tracking_sigma(self, v: float) -> float:
-        s = max(self._sigma_rel * v, self._sigma_floor)
-        return s * s
 
     @property
     def clock_phase(self) -> float:
         """The gait clock's phase in [0, 1) for the next step (the left foot swings in [0, 0.5))."""
-        return self._phase
+        return self.speed_command.phase
 
     def observation_groups(self) -> dict[str, tuple[int, int]]:
         """Index range ``[start, stop)`` of each part of the observation, by name: "sensors", "slope",
@@ -394,37 +371,18 @@ class BipedSlopeLocoEnv(BipedSlopeEnv):
 
     def zero_action(self) -> np.ndarray:
         """The action that holds the standing pose."""
-        return np.zeros(C.N_ACTUATORS, dtype=np.float32)
-
-    def _history_part(self, inner: spaces.Box) -> tuple[str, np.ndarray, np.ndarray]:
-        """The "history" part's bounds: ``history_steps`` frames of (encoder angles, rates, action)."""
-        enc = np.r_[C.OBS_ENCODER_POS, C.OBS_ENCODER_VEL]
-        lo = np.concatenate([inner.low[enc], -np.ones(C.N_ACTUATORS)])
-        hi = np.concatenate([inner.high[enc], np.ones(C.N_ACTUATORS)])
-        return "history", np.tile(lo, self.history_steps), np.tile(hi, self.history_steps)
+        return np.zeros(self.action_space.shape, dtype=np.float32)
 
     def _observation(self, obs: np.ndarray) -> np.ndarray:
-        angle = 2.0 * math.pi * self._phase
+        angle = 2.0 * math.pi * self.speed_command.phase
         seen = self._prev_act if self.previous_action_delay == 2 else self._act
-        command = self._governed(self._ramped(self._steps + 1))
+        command = self.speed_command.observed(self.floor.slope, self._dt)
         parts = [obs, [math.sin(angle), math.cos(angle)], seen, [command]]
         if self._observe_temp:
             parts.append(observed_temperatures(self._thermal.winding))
         if self.history_steps:
-            parts.extend(self._history)
+            parts.extend(self.history.frames)
         return np.concatenate(parts)
-
-    def _push_history(self, obs: np.ndarray, action_before: list[float], reset: bool = False) -> None:
-        """Makes (``obs``'s encoders, ``action_before``) the current frame; the one it replaces becomes
-        the history's first (at reset: every frame is the new one). Nothing without a history."""
-        if not self.history_steps:
-            return
-        frame = np.concatenate([obs[C.OBS_ENCODER_POS], obs[C.OBS_ENCODER_VEL], action_before])
-        if reset:
-            self._history = [frame] * self.history_steps
-        else:
-            self._history = [self._frame, *self._history[:-1]]
-        self._frame = frame
 
     # --- Gymnasium API ----------------------------------------------------------------------------
     def reset(self, *, seed: int | None = None, options: Mapping[str, Any] | None = None):
@@ -434,11 +392,11 @@ class BipedSlopeLocoEnv(BipedSlopeEnv):
         command = reset_command(own, self._command_range, self.np_random)  # drawn before the temperatures
         start_temperatures(self._thermal, self.np_random, self.world.housing_temp_range_c, info)
         # The drives' own axis angles and rates (the servo's, at the physics rate): views of MjData.
-        self._axis_q, self._axis_qd = self.data.actuator_length, self.data.actuator_velocity
-        self._start_episode(command, self._axis_q.tolist())
+        self._axes = self.data.actuator_length, self.data.actuator_velocity
+        self._start_episode(command, self._axes[0].tolist())
         self._sensor_obs = obs
-        self._push_history(obs, self._act, reset=True)
-        info.update(self._clock_info())
+        self.history.push(obs, self._act, reset=True)
+        info.update(self.speed_command.info())
         return self._observation(obs), info
 
     def before_physics(self, action) -> None:
@@ -447,16 +405,17 @@ class BipedSlopeLocoEnv(BipedSlopeEnv):
         runs in :meth:`physics`, on the action after the randomisation's latency)."""
         if self._sensor_obs is None:
             raise RuntimeError("call reset() before step()")
-        a = checked_vector(action, "action", C.N_ACTUATORS)
+        a = checked_vector(action, "action", self.action_space.shape[0])
+        if len(a) > C.N_ACTUATORS:  # the clock's rate (clock_modulation)
+            self.speed_command.modulate(a.pop())
         self._prev_act, self._act = self._act, a
-        s = self.action_scale
-        self._target = [q + s * x for q, x in zip(self._q_stand, a, strict=True)]
+        self.servo.target = self.servo.of(a)
         if self._physics_pd:
             super().before_physics(np.array(a))
             return
         obs = self._sensor_obs
         q, qd = obs[C.OBS_ENCODER_POS].tolist(), obs[C.OBS_ENCODER_VEL].tolist()
-        super().before_physics(np.array(pd_command(self._target, q, qd, self.servo)))
+        super().before_physics(np.array(pd_command(self.servo.target, q, qd, self.servo.gains)))
 
     def physics(self) -> None:
         """:meth:`BipedSlopeEnv.step`'s second phase; with ``pd_rate="physics"`` the servo before every
@@ -465,64 +424,35 @@ class BipedSlopeLocoEnv(BipedSlopeEnv):
         if not self._physics_pd:
             super().physics()
             return
-        model, data, ctrl = self.model, self.data, self._views.ctrl
-        s = self.action_scale
-        target = [q + s * x for q, x in zip(self._q_stand, ctrl.tolist(), strict=True)]
-        gains, q, qd = self.servo, self._axis_q, self._axis_qd
-        current = self.drive if self._current_drive else None
-        for _ in range(self.frame_skip):
-            u = pd_command(target, q.tolist(), qd.tolist(), gains)
-            if current is not None:
-                lo, hi = current.command_limits(qd.tolist())
-                u = [min(max(x, a), b) for x, a, b in zip(u, lo, hi, strict=True)]
-            ctrl[:] = u
-            mujoco.mj_step(model, data)
+        target = self.servo.of(self._views.ctrl.tolist())
+        drive = self.drive if self._current_drive else None  # its supply limit, where it is on
+        servo_steps(self.model, self.data, self._axes, target, self.servo.gains, drive, self.frame_skip)
 
     def after_physics(self):
         """:meth:`BipedSlopeEnv.step`'s last phase, then the clock and this step's info."""
         obs, reward, terminated, truncated, info = super().after_physics()
-        info.update(self._clock_info())
-        info["target"] = np.array(self._target)
+        info.update(self.speed_command.info())
+        info["target"] = np.array(self.servo.target)
         info["action"] = self._views.ctrl.copy()
         info["swing_load_share"] = self._swing_share
-        self._phase = (self._phase + self._freq * self._dt) % 1.0
+        self.speed_command.tick(self._dt)
         self._sensor_obs = obs
-        self._push_history(obs, self._act)
+        self.history.push(obs, self._act)
         return self._observation(obs), reward, terminated, truncated, info
-
-    def _clock_info(self) -> dict[str, float]:
-        return {
-            "command_speed_mps": self._command,
-            "target_speed_mps": self._v_target,
-            "speed_mps": self._speed,
-            "clock_phase": self._phase,
-            "clock_hz": self._freq,
-        }
 
     # --- reward terms -----------------------------------------------------------------------------
     def _get_rew(self) -> tuple[float, dict[str, float]]:
         """BipedSlope-v0's, after the measured speed and the swing foot's load share have taken this step."""
         v = (self._distance - self._d_prev) / self._dt
-        self._speed += self._speed_alpha * (v - self._speed)
-        self._steps += 1
-        self._v_target = self._climb_capped(self._governed(self._ramped(self._steps)))
-        if self.command_governor_w > 0.0:  # the clock of the governed command, under the ankles now
-            self._freq = self._clock_freq(self._governed(self._command))
-        loads = self._views.sensordata
-        left = max(float(loads[_LEFT_LOAD].sum()), 0.0)
-        right = max(float(loads[_RIGHT_LOAD].sum()), 0.0)
-        total = left + right
-        swing = left if self._phase < 0.5 else right  # the left foot swings in the first half
-        self._swing_share = swing / total if total > 0.0 else 0.0
+        self.speed_command.advance(v, self.floor.slope, self._dt, self.world.climb_power_w)
+        # the clock's swing foot: the left in the first half of the cycle
+        self._swing_share = swing_share(self._views.sensordata, self.speed_command.phase < 0.5)
         return super()._get_rew()
 
     def reward_tracking(self, w: float) -> float:
         """Speed tracking: w exp(-(v - v_target)^2 / s^2), v the low-passed speed, v_target the ramped
         command [m/s]."""
-        err = self._speed - self._v_target
-        if self.tracking_sigma_capped and self.world.climb_power_w > 0.0:
-            return w * math.exp(-err * err / self._tracking_sigma(self._climb_capped(self._command)))
-        return w * math.exp(-err * err / self._sigma_track)
+        return self.speed_command.tracking(w, self.floor.slope, self.world.climb_power_w)
 
     reward_overload = BipedSlopeGaitEnv.reward_overload
     reward_termination = BipedSlopeGaitEnv.reward_termination
@@ -533,11 +463,7 @@ class BipedSlopeLocoEnv(BipedSlopeEnv):
         the default) it costs no work on the step."""
         if w == 0.0:
             return 0.0
-        limits = self.model.actuator_forcerange[:, 1]
-        n = 0
-        for f, lim in zip(self._views.actuator_force.tolist(), limits.tolist(), strict=True):
-            n += abs(f) >= lim * (1.0 - 1e-9)
-        return w * n / C.N_ACTUATORS
+        return w * drive_sim.at_force_limit(self.model, self.data) / C.N_ACTUATORS
 
     def reward_imitation(self, w: float) -> float:
         """The reference gait: w exp(-sum((q - q_stand - q_ref(phase))^2) / sigma^2), q the six drives'
@@ -548,13 +474,9 @@ class BipedSlopeLocoEnv(BipedSlopeEnv):
             return 0.0
         if self._reference is None:
             self._reference = load_reference()
-        ref = self._reference.offsets(self._phase + self._freq * self._dt).tolist()
-        total = 0.0
-        for q, q0, r in zip(self._axis_q.tolist(), self._q_stand, ref, strict=True):
-            e = q - q0 - r
-            total += e * e
-        sigma = self.world.imitation_sigma_rad
-        return w * math.exp(-total / (sigma * sigma))
+        clock, sigma = self.speed_command, self.world.imitation_sigma_rad
+        q = self._axes[0].tolist()
+        return w * self._reference.similarity(q, self.servo.q_stand, clock.next_phase(self._dt), sigma)
 
     def reward_swing_load(self, w: float) -> float:
         """The clock's periodic foot term: w F_swing / (F_L + F_R), the swing foot's share of the load."""
@@ -563,17 +485,11 @@ class BipedSlopeLocoEnv(BipedSlopeEnv):
     def reward_heading(self, w: float) -> float:
         """Heading: w (1 - cos psi), psi the hip structure's yaw off the walking direction (world +x):
         cos psi = x_x / sqrt(x_x^2 + x_y^2), x the hip structure's x axis in the world frame."""
-        m = self._views.torso_xmat
-        xx, xy = float(m[0]), float(m[3])  # row-major: R[0, 0], R[1, 0]
-        norm = math.hypot(xx, xy)
-        return w * (1.0 - xx / norm) if norm > 0.0 else w
+        return w * (1.0 - heading_cos(self._views.torso_xmat))
 
     def reward_action_rate(self, w: float) -> float:
         """Action rate: w sum((a_t - a_{t-1})^2) of the clipped actions."""
-        total = 0.0
-        for a, b in zip(self._act, self._prev_act, strict=True):
-            total += (a - b) * (a - b)
-        return w * total
+        return w * sum((a - b) * (a - b) for a, b in zip(self._act, self._prev_act, strict=True))  # in order
 
 
 # The signature lists the fields LocoWorld adds to World or gives another default, with its defaults

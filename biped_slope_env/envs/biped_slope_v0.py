@@ -9,12 +9,16 @@ from typing import Any
 
 import mujoco
 import numpy as np
-from gymnasium import spaces, utils
+from gymnasium import utils
 from gymnasium.envs.mujoco.mujoco_env import MujocoEnv
 
 from biped_slope_env.envs import floor as floor_mod
+from biped_slope_env.envs.falls import StepChecks
+from biped_slope_env.envs.info import step_info
+from biped_slope_env.envs.observation import SensorObservation, fast_clip
 from biped_slope_env.envs.perturbation import Perturbations
 from biped_slope_env.envs.reward import RewardTerm, compile_terms
+from biped_slope_env.envs.row_access import RowAccess
 from biped_slope_env.envs.world import (
     MAX_SLOPE_DEG,
     TERRAINS,
@@ -26,36 +30,13 @@ from biped_slope_env.envs.world import (
 from biped_slope_env.model import constants as C
 from biped_slope_env.model import motor
 from biped_slope_env.sim import drive as drive_sim
-from biped_slope_env.sim.accessors import BipedIndex, cop_xy, dot3
+from biped_slope_env.sim.accessors import BipedIndex, cop_xy
 from biped_slope_env.sim.ramps import RampFloor, ramps_model
-from biped_slope_env.sim.randomization import PRIVILEGED_DIM
 from biped_slope_env.sim.terrain import RampTerrain
 from biped_slope_env.validation import check_flag, check_int, check_number, check_positive
 
-try:  # the ufunc behind np.clip, without np.clip's Python-level argument handling (~3 us a call)
-    from numpy._core.umath import clip as _clip
-except ImportError:  # NumPy < 2
-    try:
-        from numpy.core.umath import clip as _clip
-    except ImportError:
-        _clip = np.clip
-
 MAX_RESET_NOISE = 10.0  # [m/s, rad/s]: a root velocity far past anything the robot survives
-PRIVILEGED_BOUND = 20.0  # bound of every entry of the privileged vector (randomization.Sample.vector)
-
-# Physical bounds of the sensors (the observation is clipped to them): encoder angles, encoder
-# velocities, load cells (one cell can carry at most ~25 times the weight on impact), gyro,
-# accelerometer, quaternion.
-OBS_HIGH = np.concatenate(
-    [
-        np.full(6, math.pi),
-        np.full(6, 200.0),
-        np.full(8, 1000.0),
-        np.full(3, 100.0),
-        np.full(3, 2000.0),
-        np.ones(4),
-    ]
-)
+_CTRL_LOW, _CTRL_HIGH = np.full(C.N_ACTUATORS, -1.0), np.full(C.N_ACTUATORS, 1.0)  # the action's bounds
 
 DEFAULT_CAMERA_CONFIG = {
     "trackbodyid": 1,
@@ -88,7 +69,25 @@ def require_display() -> None:
         )
 
 
-class BipedSlopeEnv(MujocoEnv, utils.EzPickle):
+def checked_action(action: Any, out: np.ndarray) -> np.ndarray:
+    """``action`` checked (numeric, shape (6,), finite) and clipped to [-1, 1] into ``out``; a
+    ``ValueError`` says what was wrong."""
+    if type(action) is not np.ndarray or action.dtype.kind != "f":
+        try:
+            action = np.asarray(action, dtype=np.float64)
+        except (TypeError, ValueError):
+            raise ValueError(f"action must be numeric, got {type(action).__name__}") from None
+    if action.shape != (C.N_ACTUATORS,):
+        raise ValueError(
+            f"Action dimension mismatch. Expected {(C.N_ACTUATORS,)}, found {action.shape}: "
+            f"the action must have shape ({C.N_ACTUATORS},)"
+        )
+    if not all(map(math.isfinite, action.tolist())):  # six scalars: cheaper than np.isfinite
+        raise ValueError(f"action must be finite (no NaN or inf), got {action}")
+    return fast_clip(action, _CTRL_LOW, _CTRL_HIGH, out=out)
+
+
+class BipedSlopeEnv(RowAccess, MujocoEnv, utils.EzPickle):
     r"""
     ## Description
     The six-actuator biped of Section 2 of the paper "Design and adaptive balance control of a biped
@@ -134,7 +133,8 @@ class BipedSlopeEnv(MujocoEnv, utils.EzPickle):
 
     ## Observation Space
     What the robot senses, `Box(low, high, (30,), float64)` (32 with `observe_slope=True`), clipped to
-    the physical bounds in `OBS_HIGH` (+-pi rad, +-200 rad/s, 0-1000 N, +-100 rad/s, +-2000 m/s^2):
+    the physical bounds in `envs.observation.OBS_HIGH` (+-pi rad, +-200 rad/s, 0-1000 N, +-100 rad/s,
+    +-2000 m/s^2):
 
     | Index  | Observation                                                      | Unit   |
     |--------|------------------------------------------------------------------|--------|
@@ -290,30 +290,19 @@ class BipedSlopeEnv(MujocoEnv, utils.EzPickle):
         # <= 5 ms for stable contacts; below 1e-5 s the control rate (render_fps) is no longer a number
         timestep = check_number("timestep", timestep, 1e-5, 0.005)
         frame_skip = check_int("frame_skip", frame_skip, 1)
-        self._max_tilt_deg = check_positive("max_tilt_deg", max_tilt_deg, allow_zero=False)
-        self._min_height = check_positive("min_height", min_height)
+        self.checks = StepChecks(max_tilt_deg, min_height)  # the falls (envs.falls)
         self._reset_noise_scale = check_positive("reset_noise_scale", reset_noise_scale)
         if self._reset_noise_scale > MAX_RESET_NOISE:
             raise ValueError(
                 f"reset_noise_scale must be <= {MAX_RESET_NOISE} (m/s and rad/s of root velocity), got "
                 f"{self._reset_noise_scale}"
             )
-        self._cos_max_tilt = math.cos(math.radians(self._max_tilt_deg))
         self._observe_rand = check_flag("observe_randomization", observe_randomization)
         if render_mode == "human":
             require_display()
 
-        high = np.concatenate(
-            [
-                OBS_HIGH,
-                [math.radians(MAX_SLOPE_DEG)] * 2 if self._observe_slope else [],
-                [PRIVILEGED_BOUND] * PRIVILEGED_DIM if self._observe_rand else [],
-            ]
-        )
-        low = -high
-        low[C.OBS_LOAD_CELLS] = 0.0
-        self._obs_low, self._obs_high = low, high
-        observation_space = spaces.Box(low, high, dtype=np.float64)
+        self.observer = SensorObservation(self._observe_slope, self._observe_rand)  # envs.observation
+        observation_space = self.observer.space()
         MujocoEnv.__init__(
             self,
             C.SCENE_XML,
@@ -335,17 +324,13 @@ class BipedSlopeEnv(MujocoEnv, utils.EzPickle):
         key = mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_KEY, C.KEYFRAME_HOME)
         self._home_qpos = self.model.key_qpos[key].copy()
         self._ctrl = np.zeros(self.model.nu)
-        self._ctrl_low, self._ctrl_high = np.full(self.model.nu, -1.0), np.full(self.model.nu, 1.0)
         self._dt = self.dt  # read again at every reset (self.dt costs an MjOption wrapper per call)
-        self._obs_buf_dim = len(high)
         self.floor = floor_mod.Floor(
             RampFloor(self.model) if self._ramps else None
         )  # the episode's (envs.floor)
         self._set_slope(0.0, 0.0)
-        self._com0 = np.zeros(3)
         self._com0_list = [0.0, 0.0, 0.0]
         self._distance = 0.0
-        self._warnings = 0
         drive_sim.apply_drive(self.model, self.drive)  # the MJCF's actuators are the default drive
         self._bind_views()
         # Winding temperatures (motor.WindingThermalModel): current = actuator force / (N eta k_t), the
@@ -361,14 +346,13 @@ class BipedSlopeEnv(MujocoEnv, utils.EzPickle):
         self.perturbations = Perturbations(
             self.model, self.index, floor_geoms, self.world.randomization, self._dt
         )
-        self._extra_obs = self._observe_slope or self._observe_rand or self.perturbations.sensors.active
+        self.observer.attach(self.perturbations.sensors.active)
         # The reward's terms, looked up once (envs.reward); what they read of a step: the distance before
         # it, the action the motors got, the termination.
         self._reward_groups = compile_terms(self, world)
         self._d_prev = 0.0
         self._ctrl_list = [0.0] * self.model.nu
         self._taken: tuple | None = None  # a step result handed over by the vector engine (take_step)
-        self.row_episode: tuple | None = None  # the episode's constants of the rows (_reset_on_slope)
         self._termination_reason: str | None = None
 
     # --- properties -------------------------------------------------------------------------------
@@ -433,7 +417,10 @@ class BipedSlopeEnv(MujocoEnv, utils.EzPickle):
             obs = self._place_ramps(profile, cross)
         if self.render_mode == "human":
             self.render()
-        info = self._get_info(self._views.cop(self.floor.frame_list), self._thermal.winding, reset=True)
+        cop = self._views.cop(self.floor.frame_list)
+        info = step_info(
+            self.floor, self.perturbations, self._distance, cop, self._thermal.winding, reset=True
+        )
         return obs, info
 
     def step(self, action):
@@ -449,11 +436,6 @@ class BipedSlopeEnv(MujocoEnv, utils.EzPickle):
         self.physics()
         return self.after_physics()
 
-    def take_step(self, result: tuple) -> None:
-        """The result of this step's phases, run by the vector engine: the next :meth:`step` returns it
-        (the action it gets is the one the phases ran on)."""
-        self._taken = result
-
     def before_physics(self, action) -> None:
         """The first phase of :meth:`step`: the checked, clipped action into ``MjData.ctrl``, and the
         randomisation's action latency and push if on."""
@@ -465,9 +447,9 @@ class BipedSlopeEnv(MujocoEnv, utils.EzPickle):
         if type(action) is np.ndarray and action.shape == (C.N_ACTUATORS,) and action.dtype.kind == "f":
             if not all(map(math.isfinite, action.tolist())):
                 raise ValueError(f"action must be finite (no NaN or inf), got {action}")
-            ctrl = _clip(action, self._ctrl_low, self._ctrl_high, out=views.ctrl)  # into MjData.ctrl
+            ctrl = fast_clip(action, _CTRL_LOW, _CTRL_HIGH, out=views.ctrl)  # into MjData.ctrl
         else:
-            ctrl = self._checked_action(action)
+            ctrl = checked_action(action, self._ctrl)
         # The action for the control cost before the step: MuJoCo zeroes ctrl when it resets MjData on a
         # bad state.
         self._ctrl_list = ctrl.tolist()
@@ -496,8 +478,12 @@ class BipedSlopeEnv(MujocoEnv, utils.EzPickle):
             [f * c for f, c in zip(views.actuator_force.tolist(), self._amps_per_force, strict=True)]
         )
         if self._ramps and self.floor.track(views.ankles_of(xpos)):
-            self._observe_floor()
-        termination_reason, truncation_reason = self._check(sensors, xpos)
+            self.observer.floor(self.floor.slope, self.floor.cross)
+        distance, termination_reason, truncation_reason = self.checks(
+            views, sensors, xpos, self.floor, self._com0_list
+        )
+        if distance is not None:
+            self._distance = distance
         if (
             self.world.truncate_on_overheat
             and truncation_reason is None
@@ -512,10 +498,19 @@ class BipedSlopeEnv(MujocoEnv, utils.EzPickle):
             views.ankles_of(xpos),
             self.floor.frame_list,
         )
-        info = self._get_info(cop, windings, terms, termination_reason, truncation_reason)
+        info = step_info(
+            self.floor,
+            self.perturbations,
+            self._distance,
+            cop,
+            windings,
+            terms,
+            termination_reason,
+            truncation_reason,
+        )
         if self.render_mode == "human":
             self.render()
-        obs = self._safe_obs() if truncation_reason is not None else self._get_obs()
+        obs = self._get_obs(safe=truncation_reason is not None)
         return obs, reward, termination_reason is not None, truncation_reason is not None, info
 
     def _get_rew(self) -> tuple[float, dict[str, float]]:
@@ -531,97 +526,6 @@ class BipedSlopeEnv(MujocoEnv, utils.EzPickle):
                 acc = acc + v if gain else acc - v
             reward = acc if reward is None else reward + acc
         return reward, terms
-
-    def _get_info(
-        self,
-        cop: tuple[float, float] | list[float],
-        windings: list[float] | tuple[float, ...],
-        terms: Mapping[str, float] | None = None,
-        termination_reason: str | None = None,
-        truncation_reason: str | None = None,
-        reset: bool = False,
-    ) -> dict[str, Any]:
-        """The info of a step (``terms``: the reward's) or of a reset (``reset=True``: the episode's draw)."""
-        cop_valid = cop[0] == cop[0]  # NaN (no load on the cells) is the one value unequal to itself
-        info = {
-            "slope_deg": self.floor.slope_deg,
-            "cross_slope_deg": self.floor.cross_deg,
-            "cop": np.array(cop) if cop_valid else np.zeros(2),
-            "cop_valid": cop_valid,
-            "distance": self._distance,
-            **(terms or {}),
-            "termination_reason": termination_reason,
-            "truncation_reason": truncation_reason,
-            "push_active": self.perturbations.push_left > 0,
-            "winding_temp_c": np.array(windings),
-        }
-        if reset:
-            sample = self.perturbations.sample
-            info["randomization"] = None if sample is None else sample.as_info()
-            info["friction_insufficient"] = self.perturbations.friction_insufficient
-        if self._ramps:
-            info["profile"] = [p[:] for p in self.floor.profile_info]  # a copy: no env state through an info
-            info["segment"] = self.floor.segment
-        return info
-
-    # --- the batched step's reads and writes (envs.rows.BaseRows) ------------------------------------
-    @property
-    def views(self):
-        """The per-step views of ``self.data`` (:class:`~biped_slope_env.sim.accessors.BipedViews`)."""
-        return self._views
-
-    @property
-    def thermal(self) -> motor.WindingThermalModel:
-        """The six windings' thermal model (its ``winding`` and ``housing`` lists are the state)."""
-        return self._thermal
-
-    def rows_ready(self) -> bool:
-        """Whether this step's after-physics phase can run as a row of :class:`~biped_slope_env.envs.rows
-        .BaseRows`: the plane, a nominal episode (no randomisation draw, push or latency), no appended
-        observation, no human rendering. The exact class only: a subclass extends the phase."""
-        return not (
-            self._ramps
-            or self.perturbations.active
-            or self.perturbations.sample is not None
-            or self._observe_slope
-            or self._observe_rand
-            or self.render_mode == "human"
-        )
-
-    def row_constants(self) -> tuple:
-        """What the rows' math reads that is fixed for the env's life: fall thresholds, reward weights
-        (compiled at ``__init__``), winding limit, the drive's amperes per unit of force, the ambient
-        temperature. Envs stepped as rows of one :class:`~biped_slope_env.envs.rows.BaseRows` share it.
-        (The control period is the episode's, ``row_episode``; the overheat switch is read at each step.)"""
-        w = self.world
-        return (
-            self._cos_max_tilt,
-            self._min_height,
-            float(w.forward_reward_weight),
-            float(w.healthy_reward),
-            float(w.ctrl_cost_weight),
-            self._t_max_winding,
-            tuple(self._amps_per_force),
-            float(w.ambient_temp_c),
-        )
-
-    def row_state(self) -> tuple[float, int]:
-        """The distance [m] and MuJoCo's warning count: the step's state the rows read (with the windings,
-        :attr:`thermal`)."""
-        return self._distance, self._warnings
-
-    def set_row_state(self, ctrl: list[float], distance: float, termination_reason: str | None) -> None:
-        """A step run as a row: its clipped action, the new distance and the termination, as
-        :meth:`before_physics` and :meth:`after_physics` leave them (the rows write the windings into
-        :attr:`thermal`)."""
-        self._ctrl_list, self._d_prev = ctrl, self._distance
-        self._distance, self._termination_reason = distance, termination_reason
-
-    def resume_step(self, ctrl: list[float]):
-        """:meth:`after_physics` of a step whose action (clipped, ``ctrl``) the rows put into ``ctrl``:
-        the scalar phase, where the rows leave a row to it (a MuJoCo warning, a diverged state)."""
-        self._ctrl_list, self._d_prev = ctrl, self._distance
-        return self.after_physics()
 
     # --- reward terms -----------------------------------------------------------------------------
     def reward_forward(self, w: float) -> float:
@@ -657,12 +561,7 @@ class BipedSlopeEnv(MujocoEnv, utils.EzPickle):
     def _set_slope(self, slope: float, cross: float) -> None:
         """The episode's start floor (envs.floor) and the observation's buffer with its slope part."""
         self.floor.set(slope, cross)
-        self._obs_buf = np.empty(self._obs_buf_dim)
-        self._observe_floor()
-
-    def _observe_floor(self) -> None:
-        if self._observe_slope:
-            self._obs_buf[C.OBS_SLOPE] = (self.floor.slope, self.floor.cross)
+        self.observer.start(slope, cross)
 
     def _reset_on_slope(self, slope: float, cross: float) -> np.ndarray:
         """Tilt the floor and stand the robot on it, feet flat and legs vertical."""
@@ -676,48 +575,27 @@ class BipedSlopeEnv(MujocoEnv, utils.EzPickle):
         if s > 0:
             qvel[0:6] = self.np_random.uniform(-s, s, size=6)
         self.set_state(qpos, qvel)
-        self._com0 = self.data.subtree_com[self.index.torso].copy()
-        self._com0_list = self._com0.tolist()
+        self._com0_list = self.data.subtree_com[self.index.torso].tolist()
         self._dt = self.dt
         self._distance = 0.0
-        self._warnings = 0
-        # What the rows' math (envs.rows) reads that is fixed for the episode on the plane, a new tuple
-        # at every reset: the CoM at reset, the walking direction, the floor normal, the slope frame
-        # (flat, row-major), the slope and cross slope [deg], the control period [s].
-        self.row_episode = (
-            self._com0_list,
-            f.walk_dir_list,
-            f.normal_list,
-            f.frame_list,
-            f.slope_deg,
-            f.cross_deg,
-            self._dt,
-        )
+        self.checks.start()
+        self.start_row_episode()
         return self._get_obs()
+
+    def _get_obs(self, safe: bool = False) -> np.ndarray:
+        """The observation of the current state (MujocoEnv's hook; envs.observation.SensorObservation);
+        ``safe``: NaN and inf as 0 (a step that ends the episode on a bad state)."""
+        observe = self.observer.safe if safe else self.observer
+        return observe(self._views.obs, self.perturbations, self.floor)
 
     def _place_ramps(self, profile: tuple[tuple[float, float], ...], cross: float) -> np.ndarray:
         """After the robot stands on the first segment: lay the ramps from its ankles' midpoint on."""
         ankles = self.data.xpos[self.index.feet]
         self.floor.lay(self.model, self.data, profile, cross, x0=0.5 * float(ankles[0, 0] + ankles[1, 0]))
         if self.floor.track(self._views.ankles_of(self._views.xpos.tolist())):
-            self._observe_floor()
-        self.floor.s0 = self.floor.terrain.arc_length(float(self._com0[0]))
+            self.observer.floor(self.floor.slope, self.floor.cross)
+        self.floor.s0 = self.floor.terrain.arc_length(self._com0_list[0])
         return self._get_obs()
-
-    def _checked_action(self, action) -> np.ndarray:
-        if type(action) is not np.ndarray or action.dtype.kind != "f":
-            try:
-                action = np.asarray(action, dtype=np.float64)
-            except (TypeError, ValueError):
-                raise ValueError(f"action must be numeric, got {type(action).__name__}") from None
-        if action.shape != (C.N_ACTUATORS,):
-            raise ValueError(
-                f"Action dimension mismatch. Expected {(C.N_ACTUATORS,)}, found {action.shape}: "
-                f"the action must have shape ({C.N_ACTUATORS},)"
-            )
-        if not all(map(math.isfinite, action.tolist())):  # six scalars: cheaper than np.isfinite
-            raise ValueError(f"action must be finite (no NaN or inf), got {action}")
-        return _clip(action, self._ctrl_low, self._ctrl_high, out=self._ctrl)
 
     def _apply_ctrl(self, ctrl) -> None:
         # The (clipped) action into MjData.ctrl, then the randomisation's action latency and push if on.
@@ -732,50 +610,6 @@ class BipedSlopeEnv(MujocoEnv, utils.EzPickle):
         # rnePostConstraint.
         self._apply_ctrl(ctrl)
         self._advance(n_frames)
-
-    def _check(self, sensors: list[float], xpos: list[float]) -> tuple[str | None, str | None]:
-        """After a step: update the distance; return (termination_reason, truncation_reason).
-
-        ``sensors`` and ``xpos`` are this step's ``sensordata.tolist()`` and flat ``xpos.tolist()``.
-        """
-        views = self._views
-        # MuJoCo warns and resets MjData when it meets a bad qpos/qvel/qacc; other warnings (contact
-        # or constraint buffers full) also mean the step cannot be trusted.
-        number = views.warning_number.tolist()
-        n = sum(number)
-        if n > self._warnings:
-            self._warnings = n
-            names = ",".join(mujoco.mjtWarning(i).name for i, w in enumerate(number) if w)
-            return None, "mujoco_warning:" + names
-        if not all(map(math.isfinite, views.qvel.tolist())):
-            return None, "diverged"
-        # Distance of the CoM along the walking direction since reset [m], w . (c - c_0).
-        c, c0, f = views.torso_com.tolist(), self._com0_list, self.floor
-        if self._ramps:  # along the surface: the profile's arc length from the start CoM's x
-            self._distance = f.terrain.arc_length(c[0]) - f.s0
-        else:
-            self._distance = dot3(f.walk_dir_list, [c[0] - c0[0], c[1] - c0[1], c[2] - c0[2]])
-        # Falls
-        if views.torso_xmat[8] < self._cos_max_tilt:
-            return "tilt", None
-        if dot3(f.normal_list, views.torso_xpos_of(xpos)) - f.offset < self._min_height:
-            return "height", None
-        if any(sensors[C.SENSOR_FALL_CONTACTS]):  # = self.index.non_sole_contact(self.data)
-            return "contact", None
-        return None, None
-
-    def _get_obs(self) -> np.ndarray:
-        if self._extra_obs:
-            p = self.perturbations
-            obs = self._obs_buf.copy()
-            obs[: C.OBS_SENSOR_DIM] = p.sensors(self._views.obs) if p.sample is not None else self._views.obs
-            if self._observe_rand:
-                obs[-PRIVILEGED_DIM:] = p.privileged(self.floor.slope, self.floor.cross)
-            return _clip(obs, self._obs_low, self._obs_high, out=obs)
-        return _clip(self._views.obs, self._obs_low, self._obs_high)
-
-    def _safe_obs(self) -> np.ndarray:
-        return np.nan_to_num(self._get_obs(), nan=0.0, posinf=0.0, neginf=0.0)
 
 
 # The signature lists every World field as a keyword (help(), inspect, the training config's checks).

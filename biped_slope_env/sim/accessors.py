@@ -49,6 +49,25 @@ def load_sums(f, p) -> tuple:
     return f_all, x, y, z
 
 
+def swing_share(sensordata, left_swings: bool) -> float:
+    """The swing foot's share of the load, F_swing / (F_L + F_R) (0 with no load), F each sole's four
+    load cells (``C.OBS_LOAD_CELLS``: the left sole's first), each sum at least 0."""
+    cells = C.OBS_LOAD_CELLS
+    left = max(float(sensordata[cells.start : cells.start + 4].sum()), 0.0)
+    right = max(float(sensordata[cells.start + 4 : cells.stop].sum()), 0.0)
+    total = left + right
+    swing = left if left_swings else right
+    return swing / total if total > 0.0 else 0.0
+
+
+def heading_cos(xmat) -> float:
+    """cos psi of a body's yaw psi off the world's +x: x_x / sqrt(x_x^2 + x_y^2), x its x axis in the world
+    frame (``xmat`` row-major: R[0, 0], R[1, 0]); 0 when that axis is vertical."""
+    xx, xy = float(xmat[0]), float(xmat[3])
+    norm = math.hypot(xx, xy)
+    return xx / norm if norm > 0.0 else 0.0
+
+
 def cop_of_sums(f_all, x, y, z, ankles, r_slope) -> tuple:
     """The CoP ``P = (x, y, z) / f_all`` minus the ankle midpoint, on the slope frame's x and y axes:
     ``(x_forward, y_left)`` [m]; ``f_all`` must be > 0 (the caller guards the unloaded cells)."""

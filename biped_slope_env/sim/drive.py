@@ -51,6 +51,15 @@ def step(model: mujoco.MjModel, data: mujoco.MjData, drive: motor.Drive, n: int)
     data.ctrl[:] = u
 
 
+def at_force_limit(model: mujoco.MjModel, data: mujoco.MjData) -> int:
+    """How many actuators the last physics step clipped at their force range (the peak torque of the
+    current limit, motor strength included)."""
+    n = 0
+    for f, lim in zip(data.actuator_force.tolist(), model.actuator_forcerange[:, 1].tolist(), strict=True):
+        n += abs(f) >= lim * (1.0 - 1e-9)
+    return n
+
+
 def no_load_rig(drive: motor.Drive | None = None) -> tuple[mujoco.MjModel, mujoco.MjData]:
     """The robot alone (``biped.xml``) with the hip structure fixed in the air: no gravity, no contacts,
     no joint limits, so that every drive can run up to its no-load speed. The couplings stay."""

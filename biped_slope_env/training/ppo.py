@@ -105,10 +105,30 @@ def zero_init_actor(model) -> None:
         model.policy.action_net.bias.zero_()
 
 
+def widened_actor(saved: dict, new: dict) -> dict:
+    """The saved policy's parameters for a new policy whose action has more entries (appended, e.g. the
+    clock's rate of ``BipedSlopeLoco-v0(clock_modulation=m)``): the actor's output rows and log-stds of
+    the saved entries as saved, the new entries' rows zero (their mean action 0, so the new run starts
+    as the saved policy acts) and their log-std the new policy's initial one. Any other difference of
+    shape is left for ``load_state_dict`` to report."""
+    out = dict(saved)
+    for k in ("action_net.weight", "action_net.bias", "log_std"):
+        a, b = saved.get(k), new.get(k)
+        if a is None or b is None or a.shape == b.shape:
+            continue
+        if a.shape[0] >= b.shape[0] or a.shape[1:] != b.shape[1:]:
+            return saved
+        w = b.clone() if k == "log_std" else b.new_zeros(b.shape)
+        w[: a.shape[0]] = a
+        out[k] = w
+    return out
+
+
 def init_from(model, venv, folder: Path) -> None:
     """Start a new run from a saved model: its policy weights (actor, critic, log-std) and its
-    VecNormalize statistics; the optimizer, the step count and the RNGs stay the new run's.
-    ConfigError if the saved policy's parameters or observation shape differ from this run's."""
+    VecNormalize statistics; the optimizer, the step count and the RNGs stay the new run's. An action
+    with entries appended to the saved one's starts them at a zero mean (:func:`widened_actor`).
+    ConfigError if the saved policy's parameters or observation shape differ from this run's otherwise."""
     import pickle
 
     from stable_baselines3 import PPO
@@ -116,7 +136,7 @@ def init_from(model, venv, folder: Path) -> None:
     key = "config key 'init_from'"
     saved = PPO.load(folder / "model.zip", device="cpu")
     try:
-        model.policy.load_state_dict(saved.policy.state_dict())
+        model.policy.load_state_dict(widened_actor(saved.policy.state_dict(), model.policy.state_dict()))
     except RuntimeError as e:
         first = str(e).strip().splitlines()[-1].strip()
         raise ConfigError(

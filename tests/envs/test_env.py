@@ -228,7 +228,7 @@ def test_render_headless(mode):
 def test_privileged_part_follows_each_episode_s_draw_and_slope(terrain):
     # The randomisation vector is made once per draw and slope (_privileged): across nominal and
     # randomised episodes and, on ramps, across segments, it must stay what the draw says at each step.
-    from biped_slope_env.envs.biped_slope_v0 import PRIVILEGED_BOUND
+    from biped_slope_env.envs.observation import PRIVILEGED_BOUND
     from biped_slope_env.sim.randomization import PRIVILEGED_DIM, Randomization, sample
 
     env = gym.make(
