@@ -3,11 +3,6 @@
 # up to 1.6 N s) with PPO seed 1, exported to s1/model/. From the checkout's root; the training first:
 #   biped-slope train --config configs/ppo_loco_push25.yaml seed=1 progress_bar=false \
 #     --run-name loco_push25_s1 --export docs/results/dynamic/push25/s1/model
-# then the benchmark's grid at the top command (0.25 m/s), the hard cells and every randomisation term on
-# (the default ranges) at 0.25 m/s, as models/dynamic's (../governor25/s1/, ../hard/).
+# then its evaluation (../finetune.sh: the grid, the hard cells, every randomisation term on, at 0.25 m/s).
 set -euo pipefail
-D=docs/results/dynamic/push25
-ev() { d=$1; name=$2; shift 2; biped-slope evaluate --seconds 20 --workers 2 --json "$d/$name.json" --md "$d/$name.md" "$@"; }
-bash docs/results/dynamic/grids.sh $D s1
-biped-slope hard --policies $D/s1/model --out $D/s1/hard
-ev $D/s1 rand_0.25 --policy $D/s1/model --slopes -5 -2.5 0 2.5 5 --episodes 8 --command-speed 0.25 --randomization default
+bash docs/results/dynamic/finetune.sh docs/results/dynamic/push25 s1
