@@ -317,7 +317,6 @@ class BipedSlopeLocoEnv(BipedSlopeEnv):
             command_ramp_s,
             clock_modulation,
         )
-        self._command_range = self.speed_command.range
         self._observe_temp = check_flag("observe_temperature", observe_temperature)
         self.previous_action_delay = check_int("previous_action_delay", previous_action_delay, 1, 2)
         self.history_steps = check_int("history_steps", history_steps, 0, MAX_HISTORY_STEPS)
@@ -338,11 +337,11 @@ class BipedSlopeLocoEnv(BipedSlopeEnv):
         self.observation_space, self._groups = task_observation(
             self.observation_space, self._observe_slope, self._observe_rand, self._observe_temp, self.history
         )
-        n_act = C.N_ACTUATORS + (self.speed_command.modulation > 0.0)  # the clock's rate: a 7th entry
-        self.action_space = spaces.Box(-1.0, 1.0, (n_act,), np.float32)
+        self._n_act = C.N_ACTUATORS + (self.speed_command.modulation > 0.0)  # the clock's rate: a 7th entry
+        self.action_space = spaces.Box(-1.0, 1.0, (self._n_act,), np.float32)
         self._sensor_obs: np.ndarray | None = None
         self._reference: ReferenceGait | None = None  # loaded on the imitation term's first use
-        self._start_episode(self._command_range[0], [0.0] * C.N_ACTUATORS)
+        self._start_episode(self.speed_command.range[0], [0.0] * C.N_ACTUATORS)
 
     def _start_episode(self, command: float, q_stand: list[float]) -> None:
         """The episode's state at its start: the command, the clock, the standing pose's targets."""
@@ -357,7 +356,9 @@ class BipedSlopeLocoEnv(BipedSlopeEnv):
         """This episode's commanded speed [m/s] (drawn at reset, or the reset option)."""
         return self.speed_command.command
 
-    command_speed_range = BipedSlopeGaitEnv.command_speed_range
+    @property
+    def command_speed_range(self) -> tuple[float, float]:
+        return self.speed_command.range
 
     @property
     def clock_phase(self) -> float:
@@ -389,7 +390,9 @@ class BipedSlopeLocoEnv(BipedSlopeEnv):
         options = dict(options or {})
         own = {k: options.pop(k) for k in RESET_OPTIONS if k in options}
         obs, info = super().reset(seed=seed, options=options)
-        command = reset_command(own, self._command_range, self.np_random)  # drawn before the temperatures
+        command = reset_command(
+            own, self.speed_command.range, self.np_random
+        )  # drawn before the temperatures
         start_temperatures(self._thermal, self.np_random, self.world.housing_temp_range_c, info)
         # The drives' own axis angles and rates (the servo's, at the physics rate): views of MjData.
         self._axes = self.data.actuator_length, self.data.actuator_velocity
@@ -405,7 +408,7 @@ class BipedSlopeLocoEnv(BipedSlopeEnv):
         runs in :meth:`physics`, on the action after the randomisation's latency)."""
         if self._sensor_obs is None:
             raise RuntimeError("call reset() before step()")
-        a = checked_vector(action, "action", self.action_space.shape[0])
+        a = checked_vector(action, "action", self._n_act)
         if len(a) > C.N_ACTUATORS:  # the clock's rate (clock_modulation)
             self.speed_command.modulate(a.pop())
         self._prev_act, self._act = self._act, a

@@ -35,7 +35,7 @@ def power_capped(v: float, power: float, weight_n: float, slope: float) -> float
 class SpeedCommand:
     """The commanded speed, its tracking and the gait clock of one env (the env's keywords of the same
     names; see ``BipedSlopeLocoEnv``'s docstring). :meth:`bind` gives it the control period and the
-    robot's nominal weight once the model exists."""
+    robot's nominal weight once the model exists; :meth:`start` begins each episode (and must come first)."""
 
     def __init__(
         self,
@@ -67,8 +67,7 @@ class SpeedCommand:
         self.tau_s = check_number("tracking_tau_s", tracking_tau_s, 0.0, 60.0, open_low=True)
         self.ramp_s = check_number("command_ramp_s", command_ramp_s, 0.0, 60.0)
         self.modulation = check_number("clock_modulation", clock_modulation, 0.0, MAX_CLOCK_MODULATION)
-        self.alpha, self.weight_n = 0.0, 1.0
-        self.start(self.range[0], 0.0)
+        self.alpha, self.weight_n = 0.0, 1.0  # bind() sets them; start() each episode's state
 
     def bind(self, dt: float, weight_n: float) -> None:
         """The low-pass of the measured speed at the control period ``dt`` [s]; the nominal weight m g
