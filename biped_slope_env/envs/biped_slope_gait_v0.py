@@ -294,7 +294,7 @@ class BipedSlopeGaitEnv(BipedSlopeEnv):
         if self._command_range is not None:
             parts.append([self._command])
         if self._observe_temp:
-            parts.append(observed_temperatures(self._thermal.winding))
+            parts.append(observed_temperatures(self.heat.thermal.winding))
         return np.concatenate(parts)
 
     def reset(self, *, seed: int | None = None, options: Mapping[str, Any] | None = None):
@@ -307,7 +307,7 @@ class BipedSlopeGaitEnv(BipedSlopeEnv):
             self._command = reset_command(own, self._command_range, self.np_random)
             info["command_speed_mps"] = self._command
             info["speed_mps"] = 0.0
-        start_temperatures(self._thermal, self.np_random, self.world.housing_temp_range_c, info)
+        start_temperatures(self.heat.thermal, self.np_random, self.world.housing_temp_range_c, info)
         self._sensor_obs = obs
         self._episode_start = True
         self._phase = [0.0, 1.0, 0.0]  # START, phase 0

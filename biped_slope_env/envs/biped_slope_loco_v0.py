@@ -380,7 +380,7 @@ class BipedSlopeLocoEnv(BipedSlopeEnv):
         command = self.speed_command.observed(self.floor.slope, self._dt)
         parts = [obs, [math.sin(angle), math.cos(angle)], seen, [command]]
         if self._observe_temp:
-            parts.append(observed_temperatures(self._thermal.winding))
+            parts.append(observed_temperatures(self.heat.thermal.winding))
         if self.history_steps:
             parts.extend(self.history.frames)
         return np.concatenate(parts)
@@ -393,7 +393,7 @@ class BipedSlopeLocoEnv(BipedSlopeEnv):
         command = reset_command(
             own, self.speed_command.range, self.np_random
         )  # drawn before the temperatures
-        start_temperatures(self._thermal, self.np_random, self.world.housing_temp_range_c, info)
+        start_temperatures(self.heat.thermal, self.np_random, self.world.housing_temp_range_c, info)
         # The drives' own axis angles and rates (the servo's, at the physics rate): views of MjData.
         self._axes = self.data.actuator_length, self.data.actuator_velocity
         self._start_episode(command, self._axes[0].tolist())

@@ -14,10 +14,12 @@ from gymnasium.envs.mujoco.mujoco_env import MujocoEnv
 
 from biped_slope_env.envs import floor as floor_mod
 from biped_slope_env.envs.falls import StepChecks
+from biped_slope_env.envs.heat import Windings
 from biped_slope_env.envs.info import step_info
 from biped_slope_env.envs.observation import SensorObservation, fast_clip
 from biped_slope_env.envs.perturbation import Perturbations
 from biped_slope_env.envs.reward import RewardTerm, compile_terms
+from biped_slope_env.envs.reward import total as reward_total
 from biped_slope_env.envs.row_access import RowAccess
 from biped_slope_env.envs.world import (
     MAX_SLOPE_DEG,
@@ -31,9 +33,9 @@ from biped_slope_env.model import constants as C
 from biped_slope_env.model import motor
 from biped_slope_env.sim import drive as drive_sim
 from biped_slope_env.sim.accessors import BipedIndex, cop_xy
-from biped_slope_env.sim.ramps import RampFloor, ramps_model
+from biped_slope_env.sim.ramps import RampFloor, ramps_simulation
 from biped_slope_env.sim.terrain import RampTerrain
-from biped_slope_env.validation import check_flag, check_int, check_number, check_positive
+from biped_slope_env.validation import check_flag, check_int, check_number
 
 MAX_RESET_NOISE = 10.0  # [m/s, rad/s]: a root velocity far past anything the robot survives
 _CTRL_LOW, _CTRL_HIGH = np.full(C.N_ACTUATORS, -1.0), np.full(C.N_ACTUATORS, 1.0)  # the action's bounds
@@ -96,27 +98,16 @@ class BipedSlopeEnv(RowAccess, MujocoEnv, utils.EzPickle):
     opposite directions and a parallel sway that keeps the legs parallel, each driven by one motor.
     The task is to walk straight ahead (+x of the slope frame) on a floor whose gradient is drawn anew
     every episode and is not observed (unless `observe_slope=True`). The floor itself tilts; gravity
-    stays vertical.
-
-    With `terrain="ramps"` the floor is a chain of planar segments along world +x whose gradient
-    changes along the walk, joined at kinks without steps or gaps (`biped_slope_env.sim.terrain`): each
-    episode draws the segments' lengths from `ramp_length_m` and their gradients from
-    `slope_range_deg`, until the floor's 24 m ahead of the start are covered (at most 64 segments; the
-    last runs to the end of the floor; behind the start the first segment continues). The cross slope
-    is one per episode: every segment has the same gradient along world y, the first segment's
-    cross slope being the episode's `cross_slope_deg`. The slope frame (CoP, height, pushes,
-    `observe_slope`) is then that of the segment under the ankles' midpoint.
+    stays vertical. With `terrain="ramps"` the floor is a chain of planar segments whose gradient
+    changes along the walk (`biped_slope_env.envs.floor`).
 
     ## Action Space
     `Box(-1, 1, (6,), float32)`: the six drives' normalised commands u (`biped_slope_env.model.motor`,
-    maxon RE25 data sheet). With the default `drive="voltage"` u is the terminal voltage over the
-    supply `supply_voltage` (24 V), and the joint torque is the data sheet's envelope
-    `clip(G u - b omega, -tau_peak, tau_peak)`: G the stall torque at full command, b the back-EMF
-    damping at the joint, tau_peak the drivers' current limit. With `drive="current"` u is the current
-    over that limit, torque `u tau_peak` as long as the supply can drive it (no back-EMF damping; the
-    motors' friction). A controller that wants the torque tau sends `tau / env.unwrapped.drive.action_scale`
-    (G, or tau_peak for the current drive). Values outside [-1, 1] are clipped; NaN, inf or a wrong shape
-    raise `ValueError`.
+    maxon RE25 data sheet). With `drive="voltage"` u is the terminal voltage over the 24 V supply and the
+    joint torque is `clip(G u - b omega, -tau_peak, tau_peak)` (G the stall torque, b the back-EMF
+    damping, tau_peak the current limit); with `drive="current"` u is the current over that limit. A
+    torque tau is the action `tau / env.unwrapped.drive.action_scale`. Values outside [-1, 1] are
+    clipped; NaN, inf or a wrong shape raise `ValueError`.
 
     | # | Actuator         | Drives                             | G, 24 V (N m) | b (N m s/rad) | Peak, N m |
     |---|------------------|------------------------------------|---------------|---------------|-----------|
@@ -133,8 +124,7 @@ class BipedSlopeEnv(RowAccess, MujocoEnv, utils.EzPickle):
 
     ## Observation Space
     What the robot senses, `Box(low, high, (30,), float64)` (32 with `observe_slope=True`), clipped to
-    the physical bounds in `envs.observation.OBS_HIGH` (+-pi rad, +-200 rad/s, 0-1000 N, +-100 rad/s,
-    +-2000 m/s^2):
+    the physical bounds `envs.observation.OBS_HIGH`:
 
     | Index  | Observation                                                      | Unit   |
     |--------|------------------------------------------------------------------|--------|
@@ -147,103 +137,63 @@ class BipedSlopeEnv(RowAccess, MujocoEnv, utils.EzPickle):
     | 26-29  | IMU orientation quaternion (w, x, y, z) in the world frame       | -      |
     | 30-31  | slope, cross slope (only with `observe_slope=True`)              | rad    |
 
-    The encoders of the two hip motors read the coupled coordinates: index 0 is -hip_pitch_L
-    (= hip_pitch_R), index 1 is hip_roll_L (= hip_roll_R). Slices are in `biped_slope_env.model.constants`
-    (`OBS_ENCODER_POS`, `OBS_LOAD_CELLS`, ...).
+    The hip encoders read the coupled coordinates: index 0 is -hip_pitch_L (= hip_pitch_R), index 1 is
+    hip_roll_L (= hip_roll_R). Slices are in `biped_slope_env.model.constants` (`OBS_LOAD_CELLS`, ...).
 
     ## Rewards
-    `reward = reward_forward + reward_healthy - reward_ctrl` with
-
-    - `reward_forward = forward_reward_weight * (d_t - d_{t-1}) / dt`, d the distance of the robot's
-      centre of mass along the slope's walking direction since reset [m];
-    - `reward_healthy = healthy_reward` each step;
-    - `reward_ctrl = ctrl_cost_weight * sum(action**2)`.
-
-    Each term is reported in `info` as `reward_forward`, `reward_healthy`, `reward_ctrl`. The terms are
-    the class's `REWARD_TERMS` (`biped_slope_env.envs.reward`: name, weight, gain or cost), each computed
-    by one method `reward_<name>(w)`; a subclass adds its own the same way.
+    `reward = reward_forward + reward_healthy - reward_ctrl`, each term in `info`: `reward_forward =
+    forward_reward_weight * (d_t - d_{t-1}) / dt` (d the CoM's distance along the slope since reset [m]),
+    `reward_healthy = healthy_reward` each step, `reward_ctrl = ctrl_cost_weight * sum(action**2)`. The
+    terms are the class's `REWARD_TERMS` (`biped_slope_env.envs.reward`), each computed by one method
+    `reward_<name>(w)`; a subclass adds its own the same way.
 
     ## Starting State
     Standing in double support with both feet flat on the slope, legs vertical (the ankles take up the
     gradient, the hip sway the cross slope), zero joint velocities, and a root velocity drawn uniformly
     from +-`reset_noise_scale` (m/s and rad/s). The slope is drawn uniformly from `slope_range_deg`, the
     cross slope from `cross_slope_range_deg`; `reset(options={"slope_deg": a, "cross_slope_deg": b})`
-    sets them exactly.
-
-    On ramps the robot stands so on the first segment, and `reset(options={"profile": [[length_m,
-    slope_deg], ...]})` sets the segments exactly: lengths along the surface, forward from the ankles'
-    midpoint at reset (each in [0.05, 24] m, 24 m in all, at most 64 segments, gradients within
-    +-30 deg; otherwise ValueError). It combines with `cross_slope_deg`; with `slope_deg` it is a
-    ValueError (`slope_deg` alone is one segment to the end of the floor); on the plane it is a
-    ValueError.
+    sets them exactly, and on ramps `options={"profile": [[length_m, slope_deg], ...]}` the segments.
 
     ## Episode End
     Terminated on a fall: the hip structure tilts more than `max_tilt_deg` from the vertical, its
     height above the floor falls below `min_height`, or anything but the sole pads touches the floor
     (`info["termination_reason"]`: "tilt", "height" or "contact"; None while alive). Truncated by the
-    `max_episode_steps` of the registration (2000 steps = 20 s), or when MuJoCo warns of an unstable
-    simulation or the state diverges (`info["truncation_reason"]`), or with
-    `truncate_on_overheat=True` when a motor winding passes the data sheet's 125 deg C ("overheated").
+    registration's `max_episode_steps` (2000 = 20 s), when MuJoCo warns of an unstable simulation or the
+    state diverges, or with `truncate_on_overheat=True` past the winding's 125 deg C ("overheated").
 
     ## Info
-    Every value is finite. `slope_deg`, `cross_slope_deg`, `cop` (measured CoP from the load cells,
-    eq. (D.2) in 2-D, `[x_forward, y_left]` in m in the slope frame at the ankle midpoint; `[0, 0]`, the
-    ankle midpoint, when the cells carry no load, e.g. in flight), `cop_valid` (False exactly then: the
-    CoP is undefined, eq. (D.3)'s total force being zero), `distance`
-    (m along the slope), the reward terms, `termination_reason`, `truncation_reason`, `push_active`,
-    `winding_temp_c` (the six motors' winding temperatures [deg C], actuator order: the maxon RE25's
-    two-node thermal model of `biped_slope_env.model.motor`, from `ambient_temp_c` at every reset, driven by
-    the drive's winding current, joint torque / (gear x efficiency x k_t), the resistance rising with
-    temperature).
-    On ramps `slope_deg` is the gradient of the segment under the ankles' midpoint at every step,
-    `distance` is along the surface (the profile's arc length between the CoM's world x at reset and
-    now), and `profile` (the episode's `[[length_m, slope_deg], ...]`) and `segment` (the index of the
-    segment under the ankles) are added.
-    At reset also `randomization` (the values sampled for the episode, or None when it is off) and
-    `friction_insufficient` (the sampled friction cannot hold the floor's steepest gradient:
-    mu < tan(gradient) + margin).
+    Every value is finite and a copy (`biped_slope_env.envs.info`, which defines each entry):
+    `slope_deg`, `cross_slope_deg`, `cop` (the measured CoP of eq. (D.2), slope frame at the ankle
+    midpoint [m]) and `cop_valid`, `distance` [m along the slope], the reward terms,
+    `termination_reason`, `truncation_reason`, `push_active` and `winding_temp_c` (the six windings
+    [deg C], the maxon RE25's two-node model of `biped_slope_env.model.motor`); on ramps also `profile`
+    and `segment`; at reset also `randomization` and `friction_insufficient`.
 
     ## Randomisation
-    `randomization=None | "default" | {term: range}` (see `biped_slope_env.sim.randomization`, every term off
-    by default): floor friction, link masses and CoM offsets, motor strength, the drives' damping, load-cell
-    noise, bias and a 5 Hz low-pass, encoder noise, action latency, observation delay and a push at a
-    random time. Sampled at every reset from the episode's seed; with `randomization_share` p < 1 an
-    episode is randomised with probability p (drawn from the same seed) and nominal otherwise
-    (`info["randomization"]` None), so that training sees both the nominal robot and the spread.
-    `observe_randomization=True` appends the sampled values (44, `Sample.vector`) to the observation,
-    for a privileged critic. `push(impulse, duration)` pushes the hip structure now (impulse in N s in
-    the slope frame). The episode's draw and push are `env.perturbations`
-    (`biped_slope_env.envs.perturbation.Perturbations`: `sample`, `active`, `push_left`), its floor
-    `env.floor` (`biped_slope_env.envs.floor.Floor`: the gradients, the slope frame, the ramps' segment).
+    `randomization=None | "default" | {term: range}`, every term off by default
+    (`biped_slope_env.sim.randomization` lists the terms, their default ranges and why), drawn at every
+    reset from the episode's seed in a share `randomization_share` of the episodes.
+    `observe_randomization=True` appends the draw (44 values) for a privileged critic;
+    `push(impulse, duration)` pushes the hip structure now (`env.perturbations`, `envs.perturbation`).
 
     ## Arguments
     The world (terrain, randomisation, reward weights, thermal, drive) is one value,
-    `world=biped_slope_env.envs.world.World(...)` (`env.world`); each of its fields is also a keyword of
-    its own (`gym.make("BipedSlope-v0", slope_range_deg=(-2, 2))`), which overrides the field of `world`.
+    `world=biped_slope_env.envs.world.World(...)` (`env.world`). Each of its fields, documented there,
+    is also a keyword of its own (`gym.make("BipedSlope-v0", slope_range_deg=(-2, 2))`) that overrides
+    the field of `world`: `terrain` ("plane"), `slope_range_deg` ((-5, 5)), `cross_slope_range_deg`
+    ((0, 0)), `ramp_length_m` ((0.3, 1.0)), `randomization` (None), `randomization_share` (1.0),
+    `forward_reward_weight` (50), `healthy_reward` (0.5), `ctrl_cost_weight` (0.01), `ambient_temp_c`
+    (25), `truncate_on_overheat` (False), `drive` ("voltage"), `supply_voltage` (24 V). The env's own:
 
     | Argument                 | Default   | Meaning                                                    |
     |--------------------------|-----------|------------------------------------------------------------|
-    | `world`                  | None      | a `World`: every world field at once (None: the defaults)  |
-    | `slope_range_deg`        | (-5, 5)   | range of the gradient along the walking direction          |
-    | `cross_slope_range_deg`  | (0, 0)    | range of the gradient across it (positive: left higher)    |
     | `observe_slope`          | False     | append (slope, cross slope) to the observation             |
     | `timestep`               | 0.001     | physics timestep [s]                                       |
     | `frame_skip`             | 10        | physics steps per control step (100 Hz control)            |
-    | `forward_reward_weight`  | 50.0      | weight of the progress term [1/(m/s)]                      |
-    | `healthy_reward`         | 0.5       | alive bonus per step                                       |
-    | `ctrl_cost_weight`       | 0.01      | weight of the squared normalised action                    |
     | `max_tilt_deg`           | 40.0      | fall threshold on the hip structure's tilt                 |
     | `min_height`             | 0.15      | fall threshold on the hip height above the floor [m]       |
-    | `reset_noise_scale`      | 0.01      | half-width of the initial root-velocity noise              |
-    | `randomization`          | None      | domain randomisation: None, "default" or a dict of ranges  |
+    | `reset_noise_scale`      | 0.01      | half-width of the initial root-velocity noise, <= 10       |
     | `observe_randomization`  | False     | append the sampled values to the observation               |
-    | `terrain`                | "plane"   | "plane" (one gradient per episode) or "ramps" (segments)   |
-    | `ramp_length_m`          | (0.3, 1.0)| range of the ramps' segment lengths along the surface [m]  |
-    | `ambient_temp_c`         | 25.0      | ambient (and start) temperature of the motors [deg C]      |
-    | `truncate_on_overheat`   | False     | truncate ("overheated") past the max winding temperature   |
-    | `drive`                  | "voltage" | "voltage" (voltage drivers, current limit) or "current"    |
-    | `supply_voltage`         | 24.0      | the drivers' supply [V], 5.69-48 (G scales with it)        |
-    | `randomization_share`    | 1.0       | share of the episodes randomised (the rest nominal), [0, 1] |
 
     ## Version History
     * v0: initial version; `terrain="ramps"` added (the plane env unchanged); the drives' torque-speed
@@ -291,31 +241,24 @@ class BipedSlopeEnv(RowAccess, MujocoEnv, utils.EzPickle):
         timestep = check_number("timestep", timestep, 1e-5, 0.005)
         frame_skip = check_int("frame_skip", frame_skip, 1)
         self.checks = StepChecks(max_tilt_deg, min_height)  # the falls (envs.falls)
-        self._reset_noise_scale = check_positive("reset_noise_scale", reset_noise_scale)
-        if self._reset_noise_scale > MAX_RESET_NOISE:
-            raise ValueError(
-                f"reset_noise_scale must be <= {MAX_RESET_NOISE} (m/s and rad/s of root velocity), got "
-                f"{self._reset_noise_scale}"
-            )
+        self._reset_noise_scale = check_number("reset_noise_scale", reset_noise_scale, 0.0, MAX_RESET_NOISE)
         self._observe_rand = check_flag("observe_randomization", observe_randomization)
         if render_mode == "human":
             require_display()
 
         self.observer = SensorObservation(self._observe_slope, self._observe_rand)  # envs.observation
-        observation_space = self.observer.space()
+        camera = DEFAULT_CAMERA_CONFIG if default_camera_config is None else default_camera_config
         MujocoEnv.__init__(
             self,
             C.SCENE_XML,
             frame_skip,
-            observation_space=observation_space,
+            observation_space=self.observer.space(),
             render_mode=render_mode,
             width=width,
             height=height,
             camera_name=camera_name,
             camera_id=camera_id,
-            default_camera_config=(
-                DEFAULT_CAMERA_CONFIG if default_camera_config is None else default_camera_config
-            ),
+            default_camera_config=camera,
         )
         self.model.opt.timestep = timestep
         self.metadata = {**self.metadata, "render_fps": int(np.round(1.0 / self.dt))}
@@ -325,27 +268,18 @@ class BipedSlopeEnv(RowAccess, MujocoEnv, utils.EzPickle):
         self._home_qpos = self.model.key_qpos[key].copy()
         self._ctrl = np.zeros(self.model.nu)
         self._dt = self.dt  # read again at every reset (self.dt costs an MjOption wrapper per call)
-        self.floor = floor_mod.Floor(
-            RampFloor(self.model) if self._ramps else None
-        )  # the episode's (envs.floor)
+        self.floor = floor_mod.Floor(RampFloor(self.model) if self._ramps else None)  # envs.floor
         self._set_slope(0.0, 0.0)
         self._com0_list = [0.0, 0.0, 0.0]
         self._distance = 0.0
         drive_sim.apply_drive(self.model, self.drive)  # the MJCF's actuators are the default drive
         self._bind_views()
-        # Winding temperatures (motor.WindingThermalModel): current = actuator force / (N eta k_t), the
-        # actuator force being the joint-side torque (gear 1; a randomised motor strength s scales the
-        # gear as it scales k_t, and the current of the force stays force / (N eta k_t)).
-        self._thermal = motor.WindingThermalModel(self.model.nu, self._dt, thermal)
-        self._amps_per_force = self.drive.amps_per_torque.tolist()
-        self._t_max_winding = thermal.t_max
+        self.heat = Windings(self.drive, self.model.nu, self._dt, thermal)  # the windings (envs.heat)
 
         # Randomisation and pushes (envs.perturbation): the model's nominal values, the sensor and
         # actuator pipelines, the episode's draw and push.
         floor_geoms = self.floor.ramp_floor.geoms if self._ramps else np.array([self.index.floor])
-        self.perturbations = Perturbations(
-            self.model, self.index, floor_geoms, self.world.randomization, self._dt
-        )
+        self.perturbations = Perturbations(self.model, self.index, floor_geoms, world.randomization, self._dt)
         self.observer.attach(self.perturbations.sensors.active)
         # The reward's terms, looked up once (envs.reward); what they read of a step: the distance before
         # it, the action the motors got, the termination.
@@ -358,12 +292,12 @@ class BipedSlopeEnv(RowAccess, MujocoEnv, utils.EzPickle):
     # --- properties -------------------------------------------------------------------------------
     @property
     def slope_deg(self) -> float:
-        """Gradient of this episode along the walking direction [deg]."""
+        """This episode's gradient along the walking direction [deg]."""
         return math.degrees(self.floor.slope)
 
     @property
     def cross_slope_deg(self) -> float:
-        """Gradient of this episode across the walking direction [deg]."""
+        """This episode's gradient across the walking direction [deg]."""
         return math.degrees(self.floor.cross)
 
     @property
@@ -376,31 +310,25 @@ class BipedSlopeEnv(RowAccess, MujocoEnv, utils.EzPickle):
         """The ``terrain`` kwarg: "plane" or "ramps"."""
         return self.world.terrain
 
-    def set_ranges(self, slope_range_deg: Any = None, cross_slope_range_deg: Any = None) -> None:
-        """New ``slope_range_deg`` / ``cross_slope_range_deg`` (None: unchanged) for the next resets; on
-        ramps the slope range is that of the segments' gradients (a curriculum widens them so). The env's
-        ``world`` is what changes: every read of a range is a read of it."""
-        changes = {}
-        if slope_range_deg is not None:
-            changes["slope_range_deg"] = check_range("slope_range_deg", slope_range_deg)
-        if cross_slope_range_deg is not None:
-            changes["cross_slope_range_deg"] = check_range("cross_slope_range_deg", cross_slope_range_deg)
-        if any(getattr(self.world, k) != v for k, v in changes.items()):
-            self.world = self.world.replace(**changes)
-
     @property
     def terrain(self) -> RampTerrain | None:
         """This episode's ramps (:class:`biped_slope_env.sim.terrain.RampTerrain`); None on the plane."""
         return self.floor.terrain
 
+    def set_ranges(self, slope_range_deg: Any = None, cross_slope_range_deg: Any = None) -> None:
+        """New ``slope_range_deg`` / ``cross_slope_range_deg`` (None: unchanged) for the next resets; on
+        ramps the slope range is that of the segments' gradients (a curriculum widens them so). The env's
+        ``world`` is what changes (checked as a World's): every read of a range is a read of it."""
+        ranges = {"slope_range_deg": slope_range_deg, "cross_slope_range_deg": cross_slope_range_deg}
+        world = self.world.replace(**{k: v for k, v in ranges.items() if v is not None})
+        if world != self.world:
+            self.world = world
+
     def _initialize_simulation(self) -> tuple[mujoco.MjModel, mujoco.MjData]:
         # MujocoEnv's hook: on ramps the scene's floor plane becomes the segment boxes (sim.ramps).
         if not self._ramps:
             return super()._initialize_simulation()
-        model = ramps_model(self.fullpath)
-        model.vis.global_.offwidth = max(model.vis.global_.offwidth, self.width)
-        model.vis.global_.offheight = max(model.vis.global_.offheight, self.height)
-        return model, mujoco.MjData(model)
+        return ramps_simulation(self.fullpath, self.width, self.height)
 
     # --- Gymnasium API ----------------------------------------------------------------------------
     def reset(self, *, seed: int | None = None, options: Mapping[str, Any] | None = None):
@@ -411,24 +339,19 @@ class BipedSlopeEnv(RowAccess, MujocoEnv, utils.EzPickle):
             self._bind_views()
         mujoco.mj_resetData(self.model, self.data)
         self.perturbations.draw(self.world, self.np_random, slope, cross, steepest, self._dt, self.model.nu)
-        self._thermal.reset()
+        self.heat.reset()
         obs = self._reset_on_slope(slope, cross)
         if self._ramps:
             obs = self._place_ramps(profile, cross)
         if self.render_mode == "human":
             self.render()
-        cop = self._views.cop(self.floor.frame_list)
-        info = step_info(
-            self.floor, self.perturbations, self._distance, cop, self._thermal.winding, reset=True
-        )
-        return obs, info
+        cop, windings = self._views.cop(self.floor.frame_list), self.heat.thermal.winding
+        return obs, step_info(self.floor, self.perturbations, self._distance, cop, windings, reset=True)
 
     def step(self, action):
-        """One control step, in three phases: :meth:`before_physics` (the action into ``ctrl``),
-        :meth:`physics` (``frame_skip`` MuJoCo steps) and :meth:`after_physics` (sensors, checks, reward,
-        info, observation). The vector engine (:mod:`biped_slope_env.vector`) runs the same phases, the
-        physics of all its envs in GIL-free blocks, then hands each env its result (:meth:`take_step`) and
-        calls its ``step`` through its wrappers: a single env and a vector env take one path."""
+        """One control step: :meth:`before_physics`, :meth:`physics` and :meth:`after_physics`. The vector
+        engine (:mod:`biped_slope_env.vector`) runs the same phases over its envs, then hands each its
+        result (:meth:`take_step`) and calls its ``step`` through its wrappers: one path for both."""
         if self._taken is not None:  # this step's phases ran in the vector engine
             result, self._taken = self._taken, None
             return result
@@ -439,10 +362,8 @@ class BipedSlopeEnv(RowAccess, MujocoEnv, utils.EzPickle):
     def before_physics(self, action) -> None:
         """The first phase of :meth:`step`: the checked, clipped action into ``MjData.ctrl``, and the
         randomisation's action latency and push if on."""
-        # The hot path of every user (measured by `biped-slope bench-speed`): the MjData views are bound
-        # once (self._views) and read once per step with tolist(), so that the small per-step arithmetic
-        # runs on Python floats. Actions that are not a float array of shape (6,) go through
-        # _checked_action.
+        # The hot path (`biped-slope bench-speed`): views bound once, read with tolist(); any other action
+        # than a float array of shape (6,) goes through checked_action.
         views = self._views
         if type(action) is np.ndarray and action.shape == (C.N_ACTUATORS,) and action.dtype.kind == "f":
             if not all(map(math.isfinite, action.tolist())):
@@ -450,8 +371,7 @@ class BipedSlopeEnv(RowAccess, MujocoEnv, utils.EzPickle):
             ctrl = fast_clip(action, _CTRL_LOW, _CTRL_HIGH, out=views.ctrl)  # into MjData.ctrl
         else:
             ctrl = checked_action(action, self._ctrl)
-        # The action for the control cost before the step: MuJoCo zeroes ctrl when it resets MjData on a
-        # bad state.
+        # the action for the control cost, before MuJoCo can zero ctrl (it resets MjData on a bad state)
         self._ctrl_list = ctrl.tolist()
         self._d_prev = self._distance
         self._apply_ctrl(ctrl)
@@ -459,73 +379,38 @@ class BipedSlopeEnv(RowAccess, MujocoEnv, utils.EzPickle):
     def physics(self) -> None:
         """The second phase of :meth:`step`: ``frame_skip`` physics steps (``mj_step`` releases the GIL;
         with ``drive="current"`` the supply's voltage limit at every physics step, sim.drive)."""
-        self._advance(self.frame_skip)
-
-    def _advance(self, n_frames: int) -> None:
-        # The one physics path of this env (step's phase and MujocoEnv.do_simulation): n_frames MuJoCo
-        # steps on the ctrl in MjData; with drive="current", the supply's voltage limit at every one.
-        if self._current_drive:
-            drive_sim.step(self.model, self.data, self.drive, n_frames)
-        else:
-            mujoco.mj_step(self.model, self.data, nstep=n_frames)
+        drive_sim.step(self.model, self.data, self.drive, self.frame_skip)
 
     def after_physics(self):
         """The last phase of :meth:`step`: sensors, heat, checks, reward, info and observation; returns
         ``step``'s ``(obs, reward, terminated, truncated, info)``."""
         views = self._views
         sensors, xpos = views.sensordata.tolist(), views.xpos.tolist()
-        windings = self._thermal.step(
-            [f * c for f, c in zip(views.actuator_force.tolist(), self._amps_per_force, strict=True)]
-        )
+        windings = self.heat.step(views.actuator_force.tolist())
         if self._ramps and self.floor.track(views.ankles_of(xpos)):
             self.observer.floor(self.floor.slope, self.floor.cross)
-        distance, termination_reason, truncation_reason = self.checks(
-            views, sensors, xpos, self.floor, self._com0_list
-        )
+        # the reasons the episode ends, None while it goes on (envs.falls)
+        distance, termination, truncation = self.checks(views, sensors, xpos, self.floor, self._com0_list)
         if distance is not None:
             self._distance = distance
-        if (
-            self.world.truncate_on_overheat
-            and truncation_reason is None
-            and max(windings) > self._t_max_winding
-        ):
-            truncation_reason = "overheated"
-        self._termination_reason = termination_reason
+        if self.world.truncate_on_overheat and truncation is None and self.heat.overheated(windings):
+            truncation = "overheated"
+        self._termination_reason = termination
         reward, terms = self._get_rew()
-        cop = cop_xy(
-            sensors[C.OBS_LOAD_CELLS],
-            views.load_cells_of(views.site_xpos.tolist()),
-            views.ankles_of(xpos),
-            self.floor.frame_list,
-        )
+        loads, cells = sensors[C.OBS_LOAD_CELLS], views.load_cells_of(views.site_xpos.tolist())
+        cop = cop_xy(loads, cells, views.ankles_of(xpos), self.floor.frame_list)
         info = step_info(
-            self.floor,
-            self.perturbations,
-            self._distance,
-            cop,
-            windings,
-            terms,
-            termination_reason,
-            truncation_reason,
+            self.floor, self.perturbations, self._distance, cop, windings, terms, termination, truncation
         )
         if self.render_mode == "human":
             self.render()
-        obs = self._get_obs(safe=truncation_reason is not None)
-        return obs, reward, termination_reason is not None, truncation_reason is not None, info
+        obs = self._get_obs(safe=truncation is not None)
+        return obs, reward, termination is not None, truncation is not None, info
 
     def _get_rew(self) -> tuple[float, dict[str, float]]:
         """This step's reward and its terms (as Gymnasium's ``walker2d_v5``), from ``REWARD_TERMS``: each
         class's gains minus its costs, added to the reward of the class it extends (envs.reward)."""
-        terms = {}
-        reward = None
-        for start, group in self._reward_groups:
-            acc = start
-            for key, gain, term, w in group:
-                v = term(self, w)
-                terms[key] = v
-                acc = acc + v if gain else acc - v
-            reward = acc if reward is None else reward + acc
-        return reward, terms
+        return reward_total(self, self._reward_groups)
 
     # --- reward terms -----------------------------------------------------------------------------
     def reward_forward(self, w: float) -> float:
@@ -545,12 +430,9 @@ class BipedSlopeEnv(RowAccess, MujocoEnv, utils.EzPickle):
 
     # --- perturbations ----------------------------------------------------------------------------
     def push(self, impulse, duration: float = 0.05) -> None:
-        """Push the hip structure from the next step on: ``impulse`` (3,) [N s] in the slope frame.
-
-        Applied as a constant force ``impulse / T`` on the hip structure's CoM for ``T = n dt``, the whole
-        control steps nearest to ``duration`` [s] (at least one), so the impulse is exact
-        (:meth:`~biped_slope_env.envs.perturbation.Perturbations.schedule_push`).
-        """
+        """Push the hip structure from the next step on: ``impulse`` (3,) [N s] in the slope frame, as a
+        constant force over the whole control steps nearest to ``duration`` [s] (``Perturbations
+        .schedule_push``: the impulse is exact)."""
         self.perturbations.schedule_push(impulse, duration, self.floor.frame, self._dt)
 
     # --- internals --------------------------------------------------------------------------------
@@ -566,9 +448,7 @@ class BipedSlopeEnv(RowAccess, MujocoEnv, utils.EzPickle):
     def _reset_on_slope(self, slope: float, cross: float) -> np.ndarray:
         """Tilt the floor and stand the robot on it, feet flat and legs vertical."""
         self._set_slope(slope, cross)
-        f = self.floor
-        mujoco.mju_mat2Quat(self.data.mocap_quat[self.index.floor_mocap], f.frame.ravel())
-
+        mujoco.mju_mat2Quat(self.data.mocap_quat[self.index.floor_mocap], self.floor.frame.ravel())
         qpos = floor_mod.stance(self.model, self.data, self._home_qpos, self.index.qpos, slope, cross)
         qvel = np.zeros(self.model.nv)
         s = self._reset_noise_scale
@@ -605,11 +485,10 @@ class BipedSlopeEnv(RowAccess, MujocoEnv, utils.EzPickle):
             self.perturbations.apply(ctrl, self._views.ctrl, self.data.xfrc_applied, self.index.torso)
 
     def _step_mujoco_simulation(self, ctrl, n_frames):
-        # MujocoEnv.do_simulation's hook: the action into ctrl (_apply_ctrl), then n_frames physics
-        # steps. The sensors (accelerometer, touch) are computed inside mj_step; no extra
-        # rnePostConstraint.
+        # MujocoEnv.do_simulation's hook: the action into ctrl (_apply_ctrl), then n_frames physics steps
+        # (the sensors are computed inside mj_step; no extra rnePostConstraint).
         self._apply_ctrl(ctrl)
-        self._advance(n_frames)
+        drive_sim.step(self.model, self.data, self.drive, n_frames)
 
 
 # The signature lists every World field as a keyword (help(), inspect, the training config's checks).

@@ -6,6 +6,21 @@ episode's floor from the reset options and the world's ranges (:func:`draw`), se
 step reads the slope frame ``R = R_y(-slope) R_x(cross)`` (x the walking direction, z the floor normal;
 ``sim.accessors.slope_rotation``) as flat lists, and on ramps :meth:`Floor.track` makes the segment under
 the ankles' midpoint the one those reads are of.
+
+On ramps (``terrain="ramps"``) the floor is a chain of planar segments along world +x whose gradient
+changes along the walk, joined at kinks without steps or gaps (``biped_slope_env.sim.terrain``): each
+episode draws the segments' lengths from ``ramp_length_m`` and their gradients from ``slope_range_deg``,
+until the floor's 24 m ahead of the start are covered (at most 64 segments; the last runs to the end of the
+floor; behind the start the first segment continues). The cross slope is one per episode: every segment
+has the same gradient along world y, the first segment's cross slope being the episode's
+``cross_slope_deg``. The slope frame (CoP, height, pushes, ``observe_slope``) is that of the segment under
+the ankles' midpoint.
+
+``reset(options={"profile": [[length_m, slope_deg], ...]})`` sets the segments exactly: lengths along the
+surface, forward from the ankles' midpoint at reset (each in [0.05, 24] m, 24 m in all, at most 64
+segments, gradients within +-30 deg; otherwise ValueError). It combines with ``cross_slope_deg``; with
+``slope_deg`` it is a ValueError (``slope_deg`` alone is one segment to the end of the floor); on the plane
+it is a ValueError (:func:`check_options`).
 """
 
 from __future__ import annotations

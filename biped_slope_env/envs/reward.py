@@ -3,9 +3,9 @@ gain or cost.
 
 An env class lists the terms it adds in ``REWARD_TERMS`` and computes each in one small method,
 ``reward_<name>(w)``, w the weight (its World field); :func:`compile_terms` looks them up once at
-``__init__`` and the env's ``_get_rew`` sums them: each class's gains minus its costs, in order, added to
-the reward of the class it extends (BipedSlope-v0's terms first). Every term computed is reported in
-``info`` as ``reward_<name>``; an ``optional`` term is computed only when its weight is not 0.
+``__init__`` and :func:`total` (the env's ``_get_rew``) sums them: each class's gains minus its costs, in
+order, added to the reward of the class it extends (BipedSlope-v0's terms first). Every term computed is
+reported in ``info`` as ``reward_<name>``; an ``optional`` term is computed only when its weight is not 0.
 """
 
 from __future__ import annotations
@@ -54,8 +54,23 @@ def compile_terms(env: Any, world: Any) -> tuple[tuple[float, tuple[tuple[str, b
     return tuple(groups)
 
 
+def total(env: Any, groups: Any) -> tuple[float, dict[str, float]]:
+    """The reward of one step and its terms by info key, from :func:`compile_terms`'s ``groups``: each
+    class's gains minus its costs, added to the reward of the class it extends."""
+    terms = {}
+    reward = None
+    for start, group in groups:
+        acc = start
+        for key, gain, term, w in group:
+            v = term(env, w)
+            terms[key] = v
+            acc = acc + v if gain else acc - v
+        reward = acc if reward is None else reward + acc
+    return reward, terms
+
+
 def _levels(cls: type) -> list[tuple[RewardTerm, ...]]:
     return [vars(c)["REWARD_TERMS"] for c in reversed(cls.__mro__) if "REWARD_TERMS" in vars(c)]
 
 
-__all__ = ["RewardTerm", "compile_terms", "reward_terms"]
+__all__ = ["RewardTerm", "compile_terms", "reward_terms", "total"]

@@ -27,7 +27,7 @@ class RowAccess:
     @property
     def thermal(self) -> motor.WindingThermalModel:
         """The six windings' thermal model (its ``winding`` and ``housing`` lists are the state)."""
-        return self._thermal
+        return self.heat.thermal
 
     def rows_ready(self) -> bool:
         """Whether this step's after-physics phase can run as a row of :class:`~biped_slope_env.envs.rows
@@ -54,8 +54,8 @@ class RowAccess:
             float(w.forward_reward_weight),
             float(w.healthy_reward),
             float(w.ctrl_cost_weight),
-            self._t_max_winding,
-            tuple(self._amps_per_force),
+            self.heat.t_max,
+            tuple(self.heat.amps_per_force),
             float(w.ambient_temp_c),
         )
 

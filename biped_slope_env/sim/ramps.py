@@ -32,6 +32,15 @@ def segment_names(n: int = MAX_SEGMENTS) -> tuple[tuple[str, str], ...]:
     )
 
 
+def ramps_simulation(xml_path: str, width: int, height: int) -> tuple[mujoco.MjModel, mujoco.MjData]:
+    """:func:`ramps_model` and its MjData, its offscreen buffer at least ``width`` x ``height`` (a
+    MujocoEnv's ``_initialize_simulation`` on ramps)."""
+    model = ramps_model(xml_path)
+    model.vis.global_.offwidth = max(model.vis.global_.offwidth, width)
+    model.vis.global_.offheight = max(model.vis.global_.offheight, height)
+    return model, mujoco.MjData(model)
+
+
 def ramps_model(xml_path: str = C.SCENE_XML) -> mujoco.MjModel:
     """Compile the scene with the floor plane turned into MAX_SEGMENTS boxes (module docstring)."""
     spec = mujoco.MjSpec.from_file(xml_path)

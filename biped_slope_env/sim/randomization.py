@@ -85,7 +85,9 @@ class Randomization:
 
     ``push_time`` is the window [s] in which the push happens at a uniformly random time;
     ``push_direction`` is "lateral", "fore_aft" or "any" (uniform heading in the slope plane);
-    ``push_duration`` [s] spreads the impulse over that time (a constant force of impulse/duration).
+    ``push_duration`` [s] spreads the impulse over that time (a constant force of impulse/duration);
+    ``mass_scale_common`` draws one ``mass_scale`` factor for all five bodies (a heavier robot, as the
+    envelope's and the hard cells' mass axis scales it) instead of one per body.
     """
 
     friction: tuple[float, float] | None = _term("range", 0.05, 3.0)
@@ -104,8 +106,13 @@ class Randomization:
     push_direction: str = "any"
     push_duration: float = _term("scalar", 0.001, 0.5, 0.05)
     friction_margin: float = _term("scalar", 0.0, 1.0, 0.05)
+    mass_scale_common: bool = False
 
     def __post_init__(self):
+        if not isinstance(self.mass_scale_common, bool):
+            raise ValueError(
+                f"randomization.mass_scale_common must be true or false, got {self.mass_scale_common!r}"
+            )
         for name in ("push_time", "push_direction", "push_duration", "friction_margin"):
             if getattr(self, name) is None:
                 raise ValueError(
@@ -220,9 +227,15 @@ def sample(
         return rng.uniform(r[0], r[1], size)
 
     friction = float(u(cfg.friction)) if cfg.friction else nominal_friction
+    if not cfg.mass_scale:
+        mass_scale = np.ones(5)
+    elif cfg.mass_scale_common:
+        mass_scale = np.full(5, u(cfg.mass_scale))
+    else:
+        mass_scale = u(cfg.mass_scale, 5)
     s = Sample(
         friction=friction,
-        mass_scale=u(cfg.mass_scale, 5) if cfg.mass_scale else np.ones(5),
+        mass_scale=mass_scale,
         com_offset=rng.uniform(-cfg.com_offset, cfg.com_offset, (5, 3))
         if cfg.com_offset
         else np.zeros((5, 3)),

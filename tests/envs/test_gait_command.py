@@ -135,7 +135,7 @@ def test_temperatures_start_in_the_drawn_range_and_are_observed():
     start = info["winding_temp_c"]
     assert np.all((start >= 40.0) & (start <= 70.0)) and len(set(start.tolist())) == 6
     assert np.array_equal(obs[lo:hi], start)
-    assert env.unwrapped._thermal.housing == start.tolist()
+    assert env.unwrapped.thermal.housing == start.tolist()
     obs, _, _, _, info = env.step(np.zeros(ACTION_DIM))
     assert np.array_equal(obs[lo:hi], info["winding_temp_c"])
     cold = gym.make("BipedSlopeGait-v0")

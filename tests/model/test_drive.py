@@ -163,7 +163,7 @@ def test_thermal_current_is_the_drives():
     for _ in range(20):
         env.step(np.ones(6))
         want = model.step((env.data.actuator_force * env.drive.amps_per_torque).tolist())
-    np.testing.assert_allclose(env._thermal.winding, want, rtol=1e-12)
+    np.testing.assert_allclose(env.thermal.winding, want, rtol=1e-12)
     i_peak = motor.PEAK_FACTOR * motor.T_CONTINUOUS / motor.K_T
     at_limit = np.abs(env.data.actuator_force) >= env.drive.torque_limits * (1 - 1e-9)
     np.testing.assert_allclose(np.abs(env.data.actuator_force * env.drive.amps_per_torque)[at_limit], i_peak)

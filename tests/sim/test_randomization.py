@@ -73,6 +73,19 @@ def test_sample_is_seeded_and_in_range():
     assert 2.0 <= a.push_time <= 10.0 and 0 <= np.linalg.norm(a.push_impulse) <= 0.4
 
 
+def test_mass_scale_common_scales_every_body_by_one_draw():
+    per_body = sample(Randomization(mass_scale=(0.8, 1.8)), np.random.default_rng(4), 0.9, 0.0, 0.0)
+    common = sample(
+        Randomization(mass_scale=(0.8, 1.8), mass_scale_common=True), np.random.default_rng(4), 0.9, 0.0, 0.0
+    )
+    assert np.ptp(per_body.mass_scale) > 0.0  # five draws
+    np.testing.assert_array_equal(common.mass_scale, np.full(5, common.mass_scale[0]))
+    assert 0.8 <= common.mass_scale[0] <= 1.8
+    assert common.vector().shape == (PRIVILEGED_DIM,)
+    with pytest.raises(ValueError, match="mass_scale_common must be true or false"):
+        Randomization(mass_scale=(0.8, 1.8), mass_scale_common="yes")
+
+
 def test_friction_flag():
     cfg = Randomization(friction=(0.2, 0.2))
     assert sample(cfg, np.random.default_rng(0), 0.9, math.radians(15), 0.0).friction_insufficient

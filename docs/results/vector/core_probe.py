@@ -53,10 +53,10 @@ class Rows:
         self.force = np.zeros((self.n, nu))
         self.qvel = np.zeros((self.n, e0.model.nv))
         self.zz = np.zeros(self.n)  # the hip structure's R[2, 2] (its tilt)
-        self.thermal = e0._thermal  # its advance(): the env's heat formula, on rows
-        self.amps = np.array(e0._amps_per_force)
-        self.winding = np.array([e._thermal.winding for e in envs])
-        self.housing = np.array([e._thermal.housing for e in envs])
+        self.thermal = e0.thermal  # its advance(): the env's heat formula, on rows
+        self.amps = np.array(e0.heat.amps_per_force)
+        self.winding = np.array([e.thermal.winding for e in envs])
+        self.housing = np.array([e.thermal.housing for e in envs])
         self.com0 = np.array([e._com0 for e in envs])
         self.walk = np.array([e._walk_dir for e in envs])
         self.r = np.array([e._r_slope for e in envs])
