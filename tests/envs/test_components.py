@@ -1,5 +1,6 @@
 """The env's components on their own: the loco task's command and clock (envs.command), the observation
-history (envs.observation.History), the step checks (envs.falls) and the info (envs.info)."""
+history (envs.observation.History), the step checks (envs.falls), the info (envs.info) and the windings'
+heat (envs.heat)."""
 
 from __future__ import annotations
 
@@ -13,9 +14,11 @@ from gymnasium.utils.env_checker import check_env
 import biped_slope_env  # noqa: F401
 from biped_slope_env.envs.command import SpeedCommand, power_capped
 from biped_slope_env.envs.falls import StepChecks
+from biped_slope_env.envs.heat import Windings
 from biped_slope_env.envs.info import step_info
 from biped_slope_env.envs.observation import History
 from biped_slope_env.model import constants as C
+from biped_slope_env.model import motor
 
 WEIGHT = 4.12 * 9.81  # [N]
 
@@ -118,6 +121,20 @@ def test_step_checks_and_info_of_a_fall():
     info = step_info(env.floor, env.perturbations, 0.0, [math.nan, math.nan], [25.0] * 6, reset=True)
     assert info["cop_valid"] is False and info["cop"].tolist() == [0.0, 0.0]  # unloaded cells: finite
     assert info["randomization"] is None and info["slope_deg"] == env.floor.slope_deg
+
+
+def test_windings_heat_by_the_drive_current_and_flag_the_maximum():
+    drive, params = motor.Drive(), motor.ThermalParameters(ambient=30.0)
+    heat = Windings(drive, C.N_ACTUATORS, 0.01, params)
+    ref = motor.WindingThermalModel(C.N_ACTUATORS, 0.01, params)
+    forces = [4.0, -2.0, 1.0, 0.5, -1.2, 0.0]  # [N m] at the joints
+    for _ in range(100):
+        got = heat.step(forces)
+        want = ref.step([f * a for f, a in zip(forces, drive.amps_per_torque.tolist(), strict=True)])
+    assert got == want and got[0] > got[5] == pytest.approx(30.0, abs=1e-9)  # no current, no heat
+    assert not heat.overheated(got) and heat.overheated([params.t_max + 0.1] + got[1:])
+    heat.reset()
+    assert heat.thermal.winding == [30.0] * C.N_ACTUATORS
 
 
 def test_clock_modulation_sets_the_clock_rate_from_a_seventh_action():
