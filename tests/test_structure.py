@@ -1,5 +1,6 @@
 """The package's layering, read from its source: no import cycle, no job importing a job, no private
-access across modules, and a command line derived from the jobs (no hand-declared options)."""
+access across modules, a command line derived from the jobs (no hand-declared options), and no class over
+MAX_CLASS_LINES lines."""
 
 from __future__ import annotations
 
@@ -160,6 +161,19 @@ def test_no_private_access_across_modules(graph):
                 if foreign and names:
                     bad.append(f"{name}:{node.lineno} {node.name}() reads {names[:3]} by name")
     assert bad == []
+
+
+MAX_CLASS_LINES = 400  # the env redesign's bound: a class that grows past it wants a component
+
+
+def test_no_class_is_over_max_class_lines():
+    long = [
+        f"{name}.{node.name}: {node.end_lineno - node.lineno + 1} lines"
+        for name, tree in modules().items()
+        for node in ast.walk(tree)
+        if isinstance(node, ast.ClassDef) and node.end_lineno - node.lineno + 1 > MAX_CLASS_LINES
+    ]
+    assert not long, long
 
 
 def test_cli_is_derived_from_the_jobs():

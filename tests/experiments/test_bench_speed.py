@@ -104,8 +104,11 @@ def test_bench_speed_smoke(tmp_path):
         "ppo_env_steps_per_s",
         "vector_zero_action_fraction_of_limit",
         "vector_cop_gait_fraction_of_limit",
+        "vector_thread_scaling_2_over_1",
         "ppo_residual_over_walker2d",
     }
+    scaling = res["targets"]["vector_thread_scaling_2_over_1"]
+    assert scaling["value"] == vec["thread_scaling"] and scaling["target"] == 1.6
     text = re.sub(r" +", " ", md.read_text())  # the tables' cells without their padding
     assert "| zero_action | 100 |" in text and "walker2d_v5" in text and "| subproc |" in text
     assert "| zero_action | BipedSlope-v0 | zero |" in text and "| Walker2d-v5 | 8 envs DummyVecEnv |" in text

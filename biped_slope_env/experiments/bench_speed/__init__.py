@@ -78,6 +78,7 @@ TARGETS = {
     "ppo_env_steps_per_s": 3000.0,
     "vector_zero_action_fraction_of_limit": 0.75,
     "vector_cop_gait_fraction_of_limit": 0.6,
+    "vector_thread_scaling_2_over_1": 1.6,
     "ppo_residual_over_walker2d": 1.2,
 }
 
@@ -172,6 +173,9 @@ def _targets(res: dict[str, Any]) -> dict[str, Any]:
         ),
         "vector_cop_gait_fraction_of_limit": fraction(
             res["vector"]["cop_gait_in_env"], "fraction_of_limit", "vector_cop_gait_fraction_of_limit"
+        ),
+        "vector_thread_scaling_2_over_1": _target(
+            res["vector"].get("thread_scaling"), TARGETS["vector_thread_scaling_2_over_1"]
         ),
         "ppo_residual_over_walker2d": _target(
             ppo["env_steps_per_s"] / peer["env_steps_per_s"] if _ran(ppo, peer) else None,
