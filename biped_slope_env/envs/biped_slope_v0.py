@@ -288,6 +288,7 @@ class BipedSlopeEnv(RowAccess, MujocoEnv, utils.EzPickle):
         self._ctrl_list = [0.0] * self.model.nu
         self._taken: tuple | None = None  # a step result handed over by the vector engine (take_step)
         self._termination_reason: str | None = None
+        self.elapsed_steps = 0  # the episode's steps so far (a vector env's time limit reads it)
 
     # --- properties -------------------------------------------------------------------------------
     @property
@@ -384,7 +385,7 @@ class BipedSlopeEnv(RowAccess, MujocoEnv, utils.EzPickle):
     def after_physics(self):
         """The last phase of :meth:`step`: sensors, heat, checks, reward, info and observation; returns
         ``step``'s ``(obs, reward, terminated, truncated, info)``."""
-        views = self._views
+        views, self.elapsed_steps = self._views, self.elapsed_steps + 1
         sensors, xpos = views.sensordata.tolist(), views.xpos.tolist()
         windings = self.heat.step(views.actuator_force.tolist())
         if self._ramps and self.floor.track(views.ankles_of(xpos)):
@@ -430,9 +431,8 @@ class BipedSlopeEnv(RowAccess, MujocoEnv, utils.EzPickle):
 
     # --- perturbations ----------------------------------------------------------------------------
     def push(self, impulse, duration: float = 0.05) -> None:
-        """Push the hip structure from the next step on: ``impulse`` (3,) [N s] in the slope frame, as a
-        constant force over the whole control steps nearest to ``duration`` [s] (``Perturbations
-        .schedule_push``: the impulse is exact)."""
+        """Push the hip structure from the next step on: ``impulse`` (3,) [N s] in the slope frame, over the
+        whole control steps nearest to ``duration`` [s] (``Perturbations.schedule_push``)."""
         self.perturbations.schedule_push(impulse, duration, self.floor.frame, self._dt)
 
     # --- internals --------------------------------------------------------------------------------
@@ -457,7 +457,7 @@ class BipedSlopeEnv(RowAccess, MujocoEnv, utils.EzPickle):
         self.set_state(qpos, qvel)
         self._com0_list = self.data.subtree_com[self.index.torso].tolist()
         self._dt = self.dt
-        self._distance = 0.0
+        self._distance, self.elapsed_steps = 0.0, 0
         self.checks.start()
         self.start_row_episode()
         return self._get_obs()
@@ -485,8 +485,7 @@ class BipedSlopeEnv(RowAccess, MujocoEnv, utils.EzPickle):
             self.perturbations.apply(ctrl, self._views.ctrl, self.data.xfrc_applied, self.index.torso)
 
     def _step_mujoco_simulation(self, ctrl, n_frames):
-        # MujocoEnv.do_simulation's hook: the action into ctrl (_apply_ctrl), then n_frames physics steps
-        # (the sensors are computed inside mj_step; no extra rnePostConstraint).
+        # MujocoEnv.do_simulation's hook: the action into ctrl, then n_frames physics steps
         self._apply_ctrl(ctrl)
         drive_sim.step(self.model, self.data, self.drive, n_frames)
 

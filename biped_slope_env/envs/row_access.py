@@ -70,6 +70,7 @@ class RowAccess:
         :attr:`thermal`)."""
         self._ctrl_list, self._d_prev = ctrl, self._distance
         self._distance, self._termination_reason = distance, termination_reason
+        self.elapsed_steps += 1
 
     def resume_step(self, ctrl: list[float]):
         """:meth:`after_physics` of a step whose action (clipped, ``ctrl``) the rows put into ``ctrl``:

@@ -6,8 +6,11 @@ several cores at once, without the pickling and process wake-ups of a process pe
 data, nstep=frame_skip)``; ``after_physics``: sensors, checks, reward, info, observation), and the engine
 runs them apart (:class:`EnvSteps`, the one step loop of every N-env path): each thread takes its
 contiguous block of envs, runs every env's first phase, then the physics of the whole block with no
-env Python between the ``mj_step`` calls, then every env's last phase, whose result the env's own
-``step`` returns through its wrappers (time limit, statistics, curricula). Envs under a wrapper that
+env Python between the ``mj_step`` calls, then every env's last phase. The envs of
+:class:`BipedSlopeVecEnv` and :func:`make_vector_env` have no wrapper: the result is the step's, and the
+vector env keeps their time limit over the rows (:class:`RowTimeLimit`, from each env's
+``elapsed_steps``) and their autoreset. An env with wrappers of its own (a training env's curriculum and
+statistics) has its own ``step`` return the result through them. Envs under a wrapper that
 changes the action (:func:`phased`) are stepped whole instead, each block's ``env.step`` calls in its
 thread. Either way every env is the ordinary single env, stepped exactly as it would be alone, so env
 ``i`` seeded ``s`` gives bit-identical observations and rewards to a single env seeded ``s`` with the
@@ -151,8 +154,9 @@ class EnvSteps:
     Each thread takes its block of envs. By phases (where :func:`phased` allows it and ``phases`` is
     true): every env's ``before_physics``, then the physics of the whole block with no env Python between
     the ``mj_step`` calls (``mj_step`` releases the GIL, so the other threads run meanwhile), then every
-    env's ``after_physics``, whose result its core hands to the env's own ``step`` (``take_step``),
-    called through its wrappers as usual (time limit, statistics, curriculum). Otherwise each env's whole
+    env's ``after_physics``, whose result is the step's where the env has no wrapper, and is otherwise
+    handed by its core to the env's own ``step`` (``take_step``), called through its wrappers as usual
+    (time limit, statistics, curriculum). Otherwise each env's whole
     ``step`` in its thread. Each env runs exactly the code of its own ``step``, in the same order, so env
     ``i`` is bit-identical to the single env either way (``tests/vector``). What a done env does next
     (autoreset, a new episode) is the caller's.
@@ -168,6 +172,8 @@ class EnvSteps:
     def __init__(self, envs: Sequence[gym.Env], threads: EnvThreads, phases: bool = True, rows: bool = True):
         self.envs, self.threads = list(envs), threads
         self.cores = phased(self.envs) if phases else None
+        # an env that is its core (no wrapper: the vector env keeps the time limit) takes its result as is
+        self.bare = [e is c for e, c in zip(self.envs, self.cores, strict=True)] if self.cores else []
         # BipedSlope-v0's after-physics over the rows (envs.rows), where every core is that env
         self.rows = BaseRows(self.cores) if rows and self.cores and BaseRows.supports(self.cores) else None
         self.row_steps = 0  # env steps whose after-physics ran as rows (the rest: each env's own)
@@ -211,8 +217,7 @@ class EnvSteps:
                     result = cores[i].resume_step(ctrl[i].tolist())
                 else:
                     self.row_steps += 1
-                cores[i].take_step(result)
-                out[i] = envs[i].step(actions[i])
+                out[i] = self._through_wrappers(i, result, actions[i])
 
         def phases(indices: range) -> None:  # this thread's block of envs, by phases
             mine = [i for i in indices if active is None or active[i]]
@@ -227,13 +232,42 @@ class EnvSteps:
                 if not fast[i]:
                     if rows is not None:
                         rows.stale[i] = True  # the env's own step: its state is read again
-                    cores[i].take_step(cores[i].after_physics())
-                    out[i] = envs[i].step(actions[i])  # through the wrappers, to the result taken
+                    out[i] = self._through_wrappers(i, cores[i].after_physics(), actions[i])
 
         self.threads.run_blocks(phases)
         if ctrl is not None:  # after every thread's physics (measured: faster than a block's rows each)
             after_rows([i for i, f in enumerate(fast) if f])
         return out
+
+    def _through_wrappers(self, i: int, result: tuple, action: Any) -> tuple:
+        """Env ``i``'s step result as its wrappers return it: the core's result where the env has none,
+        else the env's own ``step``, through its wrappers, to the result its core was handed."""
+        if self.bare[i]:
+            return result
+        self.cores[i].take_step(result)
+        return self.envs[i].step(action)
+
+
+class RowTimeLimit:
+    """A vector env's time limit over its rows: row ``i`` is truncated once its core has stepped
+    ``max_episode_steps`` times since its reset (the core's ``elapsed_steps``), as Gymnasium's
+    ``TimeLimit`` truncates one env; None: no limit (the envs keep their own). With a limit, a step
+    before the vector env's first reset raises ``ResetNeeded``, as the envs' ``OrderEnforcing`` would."""
+
+    def __init__(self, cores: Sequence[Any], max_episode_steps: int | None):
+        self.cores = list(cores)
+        limit = max_episode_steps
+        self.max_episode_steps = None if limit is None else check_int("max_episode_steps", limit, 1)
+        self.reset_done = False
+
+    def check_reset(self) -> None:
+        if self.max_episode_steps is not None and not self.reset_done:
+            raise gym.error.ResetNeeded("reset the vector env before its first step")
+
+    def truncated(self, i: int, truncated: bool) -> bool:
+        """Row ``i``'s truncation after a step: the env's own, or the limit's."""
+        limit = self.max_episode_steps
+        return truncated or (limit is not None and self.cores[i].elapsed_steps >= limit)
 
 
 class ThreadedVecEnv(DummyVecEnv):
@@ -241,6 +275,8 @@ class ThreadedVecEnv(DummyVecEnv):
 
     ``ThreadedVecEnv(env_fns, n_threads=None)``: ``env_fns`` as for ``DummyVecEnv``; every env must be
     independent of the others (its own MjData), which holds for any env made by ``gym.make``.
+    ``max_episode_steps``: the time limit of envs that have none of their own (the bare envs of
+    :class:`BipedSlopeVecEnv`; :class:`RowTimeLimit`); None: the envs' own.
     """
 
     def __init__(
@@ -249,6 +285,7 @@ class ThreadedVecEnv(DummyVecEnv):
         n_threads: int | None = None,
         phases: bool = True,
         rows: bool = True,
+        max_episode_steps: int | None = None,
     ):
         env_fns = list(env_fns)
         self.threads = EnvThreads(len(env_fns), n_threads)
@@ -257,6 +294,7 @@ class ThreadedVecEnv(DummyVecEnv):
         # them to float32): a run on it is the same run as on SubprocVecEnv.
         self.buf_rews = np.zeros(self.num_envs, dtype=np.float64)
         self.steps = EnvSteps(self.envs, self.threads, phases, rows)
+        self.time_limit = RowTimeLimit(self.envs, max_episode_steps)
 
     @property
     def n_threads(self) -> int:
@@ -274,12 +312,20 @@ class ThreadedVecEnv(DummyVecEnv):
                 f"got {n} actions for {self.num_envs} envs: step needs one action per env, shape "
                 f"({self.num_envs}, *{self.action_space.shape})"
             )
+        self.time_limit.check_reset()
         self.actions = actions
+
+    def reset(self):
+        obs = super().reset()
+        self.time_limit.reset_done = True
+        return obs
 
     def step_wait(self) -> VecEnvStepReturn:
         envs, infos = self.envs, [{}] * self.num_envs
         rews, dones = self.buf_rews, self.buf_dones
+        limit = self.time_limit
         for i, (obs, rews[i], terminated, truncated, info) in enumerate(self.steps.step(self.actions)):
+            truncated = limit.truncated(i, truncated)
             dones[i] = done = terminated or truncated  # DummyVecEnv.step_wait's loop body, env i
             info["TimeLimit.truncated"] = truncated and not terminated
             if done:
@@ -301,16 +347,17 @@ def _check_env_id(env_id: Any) -> str:
     return env_id
 
 
+def _bare_env(env_id: str, env_kwargs: dict[str, Any]) -> gym.Env:
+    # The id's env with no wrapper: the vector env keeps its time limit (RowTimeLimit). Without
+    # Gymnasium's passive env checker: every id passes the full checkers (tests/envs/test_gym_api.py).
+    return gym.make(env_id, disable_env_checker=True, **env_kwargs).unwrapped
+
+
 def _env_fns(env_id: str, num_envs: int, max_episode_steps: int | None, env_kwargs: dict[str, Any]):
-    # Without Gymnasium's passive env checker: both ids pass the full checkers (tests/envs/test_gym_api.py).
-    fn = functools.partial(
-        gym.make,
-        _check_env_id(env_id),
-        max_episode_steps=max_episode_steps,
-        disable_env_checker=True,
-        **env_kwargs,
-    )
-    return [fn] * check_int("num_envs", num_envs, 1)
+    """The envs' makers and their time limit (``max_episode_steps``, else the id's registered one)."""
+    fn = functools.partial(_bare_env, _check_env_id(env_id), env_kwargs)
+    limit = gym.spec(env_id).max_episode_steps if max_episode_steps is None else max_episode_steps
+    return [fn] * check_int("num_envs", num_envs, 1), limit
 
 
 class BipedSlopeVecEnv(ThreadedVecEnv):
@@ -341,8 +388,8 @@ class BipedSlopeVecEnv(ThreadedVecEnv):
             check_int("max_episode_steps", max_episode_steps, 1)
         if seed is not None:
             check_int("seed", seed, 0)
-        fns = _env_fns(env_id, num_envs, max_episode_steps, env_kwargs)
-        super().__init__(fns, n_threads=n_threads, phases=phases, rows=rows)
+        fns, limit = _env_fns(env_id, num_envs, max_episode_steps, env_kwargs)
+        super().__init__(fns, n_threads=n_threads, phases=phases, rows=rows, max_episode_steps=limit)
         self.env_id = env_id
         if seed is not None:
             self.seed(seed)
@@ -351,7 +398,8 @@ class BipedSlopeVecEnv(ThreadedVecEnv):
 class ThreadedSyncVectorEnv(SyncVectorEnv):
     """Gymnasium's ``SyncVectorEnv`` with ``step`` run by :class:`EnvThreads`, every autoreset mode.
 
-    ``ThreadedSyncVectorEnv(env_fns, n_threads=None, **sync_vector_env_kwargs)``.
+    ``ThreadedSyncVectorEnv(env_fns, n_threads=None, **sync_vector_env_kwargs)``; ``max_episode_steps``
+    as for :class:`ThreadedVecEnv`.
     """
 
     def __init__(
@@ -360,14 +408,22 @@ class ThreadedSyncVectorEnv(SyncVectorEnv):
         n_threads: int | None = None,
         phases: bool = True,
         rows: bool = True,
+        max_episode_steps: int | None = None,
         **kwargs: Any,
     ):
         env_fns = list(env_fns)
         self.threads = EnvThreads(len(env_fns), n_threads)
         super().__init__(env_fns, **kwargs)
         self.steps = EnvSteps(self.envs, self.threads, phases, rows)
+        self.time_limit = RowTimeLimit(self.envs, max_episode_steps)
+
+    def reset(self, *, seed: Any = None, options: dict[str, Any] | None = None):
+        out = super().reset(seed=seed, options=options)
+        self.time_limit.reset_done = True
+        return out
 
     def step(self, actions):
+        self.time_limit.check_reset()
         mode = self.autoreset_mode
         try:
             actions = list(iterate(self.action_space, actions))
@@ -401,6 +457,7 @@ class ThreadedSyncVectorEnv(SyncVectorEnv):
                 rews[i], terms[i], truncs[i] = 0.0, False, False
                 continue
             obs[i], rews[i], terms[i], truncs[i], env_infos[i] = results[i]
+            truncs[i] = self.time_limit.truncated(i, truncs[i])
             if mode == AutoresetMode.SAME_STEP and (terms[i] or truncs[i]):
                 final[i] = (obs[i], env_infos[i])
                 obs[i], env_infos[i] = self.envs[i].reset()
@@ -433,13 +490,15 @@ def make_vector_env(
     **env_kwargs: Any,
 ) -> ThreadedSyncVectorEnv:
     """``num_envs`` envs of ``env_id`` as a Gymnasium ``VectorEnv`` (:class:`ThreadedSyncVectorEnv`)."""
-    fns = _env_fns(env_id, num_envs, max_episode_steps, env_kwargs)
+    fns, limit = _env_fns(env_id, num_envs, max_episode_steps, env_kwargs)
     try:
         autoreset_mode = AutoresetMode(autoreset_mode)
     except ValueError:
         allowed = [m.value for m in AutoresetMode]
         raise ValueError(f"autoreset_mode must be one of {allowed}, got {autoreset_mode!r}") from None
-    return ThreadedSyncVectorEnv(fns, n_threads=n_threads, autoreset_mode=autoreset_mode)
+    return ThreadedSyncVectorEnv(
+        fns, n_threads=n_threads, autoreset_mode=autoreset_mode, max_episode_steps=limit
+    )
 
 
 # The vector entry points of the ids (biped_slope_env/__init__.py registers them).

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import ast
+import importlib.util
 import inspect
 import os
 import re
@@ -87,7 +88,10 @@ def test_zero_init_actor_policy_starts_at_the_base_action():
 
 
 def test_zoo_trains_the_residual_a_few_hundred_steps(tmp_path):
-    pytest.importorskip("rl_zoo3", reason="rl_zoo3 is in the dev extra: pip install -e '.[dev]'")
+    # Looked up, not imported: importing rl_zoo3 patches Gymnasium's TimeLimit in this process (its
+    # gym_patches add info["TimeLimit.truncated"]), which every later test's gym.make would carry.
+    if importlib.util.find_spec("rl_zoo3") is None:
+        pytest.skip("rl_zoo3 is in the dev extra: pip install -e '.[dev]'")
     cmd = [
         sys.executable, "-m", "rl_zoo3.train", "--algo", "ppo", "--env", "BipedSlopeResidual-v0",
         "--gym-packages", "biped_slope_env", "--conf-file", str(ZOO_FILE), "-n", "512",

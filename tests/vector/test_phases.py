@@ -75,14 +75,33 @@ def test_training_envs_step_by_phases_the_same_run():
         assert x == y if isinstance(x, list) else np.array_equal(x, y)
 
 
-def test_the_time_limit_is_the_wrappers():
-    venv = BipedSlopeVecEnv(2, seed=0, max_episode_steps=7, n_threads=2)
+@pytest.mark.parametrize("rows", [True, False])
+def test_the_time_limit_is_the_vector_envs_over_its_bare_envs(rows):
+    venv = BipedSlopeVecEnv(2, seed=0, max_episode_steps=7, n_threads=2, rows=rows)
+    assert all(e is e.unwrapped for e in venv.envs)  # no wrapper: the result is the step's
+    with pytest.raises(gym.error.ResetNeeded):
+        venv.step(np.zeros((2, 6)))
+    venv.reset()
+    for k in range(1, 15):
+        _, _, done, infos = venv.step(np.zeros((2, 6)))
+        assert list(done) == [k % 7 == 0] * 2 and venv.get_attr("elapsed_steps") == [k % 7] * 2
+        if k % 7 == 0:
+            assert all(i["TimeLimit.truncated"] for i in infos)
+    assert venv.steps.row_steps == (28 if rows else 0)  # the rows' steps count as the env's own
+    venv.env_method("reset", indices=[1])  # an env's own reset restarts its count
+    for _ in range(3):
+        _, _, done, _ = venv.step(np.zeros((2, 6)))
+    assert venv.get_attr("elapsed_steps") == [3, 3] and not done.any()
+    venv.close()
+
+
+def test_the_time_limit_is_the_wrappers_where_the_envs_have_their_own():
+    fn = functools.partial(gym.make, "BipedSlope-v0", max_episode_steps=7)
+    venv = ThreadedVecEnv([fn] * 2, n_threads=2)
     venv.reset()
     for k in range(1, 15):
         _, _, done, infos = venv.step(np.zeros((2, 6)))
         assert list(done) == [k % 7 == 0] * 2
-        if k % 7 == 0:
-            assert all(i["TimeLimit.truncated"] for i in infos)
     venv.close()
 
 
