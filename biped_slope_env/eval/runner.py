@@ -31,7 +31,7 @@ from biped_slope_env.model import motor
 from biped_slope_env.policies.registry import NAMED_POLICIES, make_policy, policy_key, resolve
 from biped_slope_env.sim import fixed_order
 from biped_slope_env.validation import check_int
-from biped_slope_env.vector.engine import EnvSteps, EnvThreads, usable_cores
+from biped_slope_env.vector.engine import EnvSteps, EnvThreads, stepped_bare, usable_cores
 
 
 def run_episode(
@@ -260,7 +260,9 @@ def run_episodes(
     for i in range(len(rows)):
         next_job(i)
     threads = EnvThreads(len(rows), min(n_threads, len(rows)))
-    loop = EnvSteps(envs, threads)
+    # Stepped without the wrappers that only keep books (the episodes' length is this loop's); reset
+    # through them (rows[i].env).
+    loop = EnvSteps([stepped_bare(env, steps + 1) for env in envs], threads)
     actions = np.zeros((len(rows), *envs[0].action_space.shape))
 
     try:

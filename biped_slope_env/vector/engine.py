@@ -125,6 +125,23 @@ class EnvThreads:
 PHASE_WRAPPERS = (TimeLimit, OrderEnforcing, PassiveEnvChecker, RecordEpisodeStatistics)
 
 
+def stepped_bare(env: gym.Env, max_steps: int) -> gym.Env:
+    """The env to step where only bookkeeping wraps it (``OrderEnforcing``, ``PassiveEnvChecker`` and a
+    ``TimeLimit`` of at least ``max_steps`` steps, by its spec, which the caller's episodes never
+    reach): its core, whose step is the wrapped env's step; else ``env`` itself. The caller keeps
+    resetting ``env``."""
+    layer = env
+    while isinstance(layer, gym.Wrapper):
+        if isinstance(layer, TimeLimit):
+            spec = layer.spec  # TimeLimit's spec carries its limit
+            if spec is None or spec.max_episode_steps is None or spec.max_episode_steps < max_steps:
+                return env
+        elif not isinstance(layer, OrderEnforcing | PassiveEnvChecker):
+            return env
+        layer = layer.env
+    return layer
+
+
 def phased(envs: Sequence[gym.Env]) -> list[Any] | None:
     """The envs' cores (``env.unwrapped``) when every env can be stepped by phases, else None.
 

@@ -14,7 +14,7 @@ from gymnasium.wrappers import ClipAction
 import biped_slope_env  # noqa: F401
 from biped_slope_env.training.ppo import build_env
 from biped_slope_env.vector import BipedSlopeVecEnv, ThreadedSyncVectorEnv, ThreadedVecEnv, make_vector_env
-from biped_slope_env.vector.engine import phased
+from biped_slope_env.vector.engine import phased, stepped_bare
 
 IDS = ["BipedSlope-v0", "BipedSlopeResidual-v0", "BipedSlopeGait-v0"]
 DIM = {"BipedSlope-v0": 6, "BipedSlopeResidual-v0": 6, "BipedSlopeGait-v0": 11}
@@ -129,3 +129,11 @@ def test_gymnasium_engine_resets_through_a_mask():
         runs.append(np.array(out))
         venv.close()
     assert np.array_equal(*runs) and runs[0][:, 1].any()  # the same time limits, which were reached
+
+
+def test_only_bookkeeping_wrappers_are_stepped_past():
+    long = gym.make("BipedSlope-v0", max_episode_steps=1000)
+    assert stepped_bare(long, 1000) is long.unwrapped  # the limit is never reached: the core steps
+    assert stepped_bare(long, 1001) is long  # the limit would act: the env itself
+    clipped = ClipAction(long)
+    assert stepped_bare(clipped, 10) is clipped  # a wrapper that changes the action stays
