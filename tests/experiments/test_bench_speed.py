@@ -93,9 +93,16 @@ def test_bench_speed_smoke(tmp_path):
     assert set(res["phase_profile"]) == {"BipedSlope-v0", "BipedSlopeLoco-v0"}
     cop = res["cop_predict"]
     assert all(cop[str(n)]["vectorised_us"] > 0 and cop[str(n)]["per_row_us"] > 0 for n in (8, 16, 48, 128))
-    for ppo, env_id in ((res["ppo"], "BipedSlopeResidual-v0"), (res["ppo_walker2d"], "Walker2d-v5")):
-        assert ppo["env_id"] == env_id and ppo["env_steps"] == 32 * ppo["n_envs"]
+    runs = {"ppo": "env", "ppo_walker2d": "walker2d", "ppo_physics_only": "physics_only", "ppo_null": "null"}
+    for name, peer in runs.items():
+        ppo = res[name]
+        env_id = "Walker2d-v5" if peer == "walker2d" else "BipedSlopeResidual-v0"
+        assert ppo["peer"] == peer and ppo["env_id"] == env_id and ppo["env_steps"] == 32 * ppo["n_envs"]
         assert ppo["env_steps_per_s"] > 0 and ppo["wall_s"] > 0 and ppo["collect_env_steps_per_s"] > 0
+    ceiling = res["targets"]["ppo_physics_only_over_walker2d"]
+    assert ceiling["value"] == pytest.approx(
+        res["ppo_physics_only"]["env_steps_per_s"] / res["ppo_walker2d"]["env_steps_per_s"]
+    )
     assert res["memory"]["rss_mb_per_env"] > 0
     assert set(res["targets"]) == {
         "fraction_in_physics_with_cop_walking",
@@ -106,6 +113,7 @@ def test_bench_speed_smoke(tmp_path):
         "vector_cop_gait_fraction_of_limit",
         "vector_thread_scaling_2_over_1",
         "ppo_residual_over_walker2d",
+        "ppo_physics_only_over_walker2d",
     }
     scaling = res["targets"]["vector_thread_scaling_2_over_1"]
     assert scaling["value"] == vec["thread_scaling"] and scaling["target"] == 1.6
@@ -114,6 +122,7 @@ def test_bench_speed_smoke(tmp_path):
     assert "| zero_action | BipedSlope-v0 | zero |" in text and "| Walker2d-v5 | 8 envs DummyVecEnv |" in text
     assert "| cop_walking_ramps |" in text and "Terrain cost" in text
     assert "| BipedSlopeLoco-v0 |" in text and "by phase" in text
+    assert "| BipedSlopeResidual-v0, physics only |" in text and "| null env |" in text
 
 
 @pytest.mark.parametrize(
@@ -128,3 +137,32 @@ def test_bench_speed_smoke(tmp_path):
 def test_bench_speed_bad_arguments(kwargs, match):
     with pytest.raises(ValueError, match=match):
         bench_speed(**kwargs)
+
+
+def test_replay_physics_env_steps_the_recorded_states():
+    """The PPO ceiling's env: the config env's spaces, zero observations, the time limit, and the
+    physics of the states a walk visited (a step from recorded state k lands on state k + 1)."""
+    import mujoco
+    import numpy as np
+
+    from biped_slope_env.experiments.bench_speed.measure import NullEnv, ReplayPhysicsEnv, walking_states
+    from biped_slope_env.training.config import TrainConfig
+
+    cfg = TrainConfig.load(ROOT / "configs" / "ppo_residual.yaml", ["max_episode_steps=5"])
+    rec = walking_states(cfg, steps=20)
+    assert rec["states"].shape[0] == 20 and rec["max_episode_steps"] == 5
+    env = ReplayPhysicsEnv(rec, offset=3)
+    assert env.observation_space.shape == (33,) and env.action_space.shape == (6,)
+    obs, _ = env.reset(seed=0)
+    assert not obs.any() and env.observation_space.contains(obs)
+    for t in range(5):
+        obs, reward, terminated, truncated, info = env.step(env.action_space.sample())
+        assert not obs.any() and reward == 0.0 and not terminated and truncated == (t == 4) and info == {}
+    # the last step ran from recorded state 8 (offset 3, five steps) and landed on state 9
+    after = np.empty(rec["states"].shape[1])
+    mujoco.mj_getState(env.model, env.data, after, rec["spec"])
+    qpos = slice(1, 1 + env.model.nq)  # the state's time, then qpos
+    np.testing.assert_allclose(after[qpos], rec["states"][9][qpos], rtol=0, atol=1e-9)
+    null = NullEnv(rec)
+    null.reset()
+    assert null.step(null.action_space.sample())[3] is False and null.data.time == 0.0

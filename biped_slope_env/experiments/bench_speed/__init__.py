@@ -32,10 +32,15 @@ markdown: :mod:`.report`):
   walking observations, vectorised over the rows against one ``WalkingGait`` per row.
 - **Workers** (``workers``): total env steps/s of SB3's ``SubprocVecEnv`` and Gymnasium's
   ``AsyncVectorEnv`` with 1 and 2 worker processes (one env each, zero actions, autoreset), the ratios.
-- **PPO** (``ppo``, ``ppo_walker2d``): env steps/s of ``model.learn`` for the residual config
-  (``configs/ppo_residual.yaml``, built by ``biped-slope train``'s own functions, on its ``vec_env``)
-  over ``ppo_rollouts`` rollouts, the time split into collection and update; and the same PPO (the same
-  config and hyperparameters, built the same way) on ``Walker2d-v5`` in SB3's ``DummyVecEnv``, as the peer.
+- **PPO** (``ppo``, ``ppo_walker2d``, ``ppo_physics_only``, ``ppo_null``): env steps/s of
+  ``model.learn`` for the residual config (``configs/ppo_residual.yaml``, built by ``biped-slope
+  train``'s own functions, on its ``vec_env``) over ``ppo_rollouts`` rollouts, the time split into
+  collection and update; and the same PPO (the same config and hyperparameters, built the same way) on
+  ``Walker2d-v5`` in SB3's ``DummyVecEnv``, as the peer. Beside them the two ceilings of any engine
+  (``measure.measure_ppo``): the config env's physics alone, ``mj_step`` on states a walk of the env
+  visited with no env Python (``ReplayPhysicsEnv``, on the config's threaded vec env), and an env that
+  does nothing (PPO's own cost per step). The target ``ppo_physics_only_over_walker2d`` tells whether
+  ``ppo_residual_over_walker2d``'s goal is within the physics' reach at all.
 - **Memory** (``memory``): RSS growth per env created in this process, and the RSS of each worker.
 
 A part that cannot run is reported as ``"not available: <why>"`` rather than failing the run.
@@ -71,6 +76,8 @@ VECTOR_CASES: dict[str, dict[str, Any]] = {
     "zero_action_whole_steps": {"phases": False},
     "zero_action_env_after_physics": {"rows": False},
 }
+# The PPO runs (result key: measure_ppo's peer): the config's env, the peer, and the two ceilings.
+PPO_RUNS = {"ppo": "env", "ppo_walker2d": "walker2d", "ppo_physics_only": "physics_only", "ppo_null": "null"}
 TARGETS = {
     "fraction_in_physics_with_cop_walking": 0.85,
     "overhead_above_walker2d_us": 15.0,
@@ -145,6 +152,7 @@ def _targets(res: dict[str, Any]) -> dict[str, Any]:
     """The issue's targets against this run."""
     cop, walker = res["loops"]["cop_walking"], res["loops"]["walker2d_v5"]
     sub, ppo, peer = res["workers"].get("subproc"), res["ppo"], res["ppo_walker2d"]
+    physics = res["ppo_physics_only"]
 
     def fraction(part: Any, key: str, name: str) -> dict[str, Any]:
         goal = TARGETS[name]
@@ -183,6 +191,11 @@ def _targets(res: dict[str, Any]) -> dict[str, Any]:
         ),
         "ppo_env_steps_per_s": _target(
             ppo["env_steps_per_s"] if _ran(ppo) else None, TARGETS["ppo_env_steps_per_s"]
+        ),
+        # The ceiling: the same PPO on the config env's physics alone, against the same goal.
+        "ppo_physics_only_over_walker2d": _target(
+            physics["env_steps_per_s"] / peer["env_steps_per_s"] if _ran(physics, peer) else None,
+            TARGETS["ppo_residual_over_walker2d"],
         ),
     }
 
@@ -251,8 +264,8 @@ def bench_speed(
     res["terrain_cost"] = speed.terrain_cost(walk, res["loops"]["cop_walking_ramps"])
     res["workers"] = speed.measure_worker_scaling(seconds, start_method)
     ppo_args = (config, list(ppo_overrides), ppo_rollouts)
-    res["ppo"] = speed.or_not_available(speed.measure_ppo, *ppo_args)
-    res["ppo_walker2d"] = speed.or_not_available(speed.measure_ppo, *ppo_args, walker2d=True)
+    for name, peer in PPO_RUNS.items():
+        res[name] = speed.or_not_available(speed.measure_ppo, *ppo_args, peer=peer)
     res["targets"] = _targets(res)
     res["load_average_at_end"] = speed.load_average()
 

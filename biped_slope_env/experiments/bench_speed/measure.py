@@ -37,7 +37,7 @@ from biped_slope_env.policies.cop_walking import VECTORIZE_FROM
 from biped_slope_env.policies.registry import make_policy
 from biped_slope_env.training.config import TrainConfig, as_kwargs
 from biped_slope_env.training.ppo import activation, build_model, make_vec_env
-from biped_slope_env.vector.engine import BipedSlopeVecEnv, usable_cores
+from biped_slope_env.vector.engine import BipedSlopeVecEnv, ThreadedVecEnv, usable_cores
 
 BLOCK = 50  # control steps per timed block (each followed by the raw replay of its states)
 MIN_BLOCKS = 3  # timed blocks per measurement at the least (after one untimed warm-up block)
@@ -530,16 +530,100 @@ def measure_cop_predict(sizes: tuple[int, ...] = COP_BATCH_SIZES, steps: int = 2
 
 
 # --- PPO -------------------------------------------------------------------------------------------
+class ReplayPhysicsEnv(gym.Env):
+    """The config env's physics and nothing else: the PPO ceiling of any engine for that env.
+
+    Each ``step`` sets the MjData to the next of ``states`` (``mjSTATE_INTEGRATION`` without the
+    control) and ``ctrls``, states a real episode visited (:func:`walking_states`), and runs
+    ``mj_step(nstep=frame_skip)``, as the env's own physics phase does; it returns a zero observation of
+    the env's space, reward 0, and truncates after ``max_episode_steps``. No sensor read, reward or
+    check: what the env's Python costs beyond this is its overhead. ``offset`` staggers the envs of a
+    vector env over the recording.
+    """
+
+    def __init__(self, recording: dict[str, Any], offset: int = 0):
+        self.model = recording["model"]
+        self.data = mujoco.MjData(self.model)
+        self.observation_space, self.action_space = recording["spaces"]
+        self.states, self.ctrls = recording["states"], recording["ctrls"]
+        self.frame_skip, self.spec = recording["frame_skip"], recording["spec"]
+        self.max_episode_steps = recording["max_episode_steps"]
+        self._zero = np.zeros(self.observation_space.shape, self.observation_space.dtype)
+        self._k = offset % len(self.states)
+        self._t = 0
+
+    def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None):
+        super().reset(seed=seed)
+        self._t = 0
+        return self._zero.copy(), {}
+
+    def step(self, action):
+        k = self._k = (self._k + 1) % len(self.states)
+        mujoco.mj_setState(self.model, self.data, self.states[k], self.spec)
+        self.data.ctrl[:] = self.ctrls[k]
+        mujoco.mj_step(self.model, self.data, nstep=self.frame_skip)
+        self._t += 1
+        return self._zero.copy(), 0.0, False, self._t >= self.max_episode_steps, {}
+
+
+class NullEnv(ReplayPhysicsEnv):
+    """:class:`ReplayPhysicsEnv` without the physics: an env that costs nothing, PPO's own ceiling."""
+
+    def step(self, action):
+        self._t += 1
+        return self._zero.copy(), 0.0, False, self._t >= self.max_episode_steps, {}
+
+
+def walking_states(cfg: TrainConfig, steps: int = 1000) -> dict[str, Any]:
+    """``steps`` control steps of the config's env at a zero action (for the residual env: its base
+    gait walking), seeded :data:`SEED`: every state before a step and the control the step applied, with
+    what :class:`ReplayPhysicsEnv` needs of the env (its model, spaces, frame skip, time limit)."""
+    env = gym.make(cfg.env_id, max_episode_steps=cfg.max_episode_steps, **cfg.env_kwargs)
+    try:
+        base = env.unwrapped
+        model, data = base.model, base.data
+        spec = int(mujoco.mjtState.mjSTATE_INTEGRATION) & ~int(mujoco.mjtState.mjSTATE_CTRL)
+        states = np.empty((steps, mujoco.mj_stateSize(model, spec)))
+        ctrls = np.empty((steps, model.nu))
+        env.reset(seed=SEED)
+        zero = np.zeros(env.action_space.shape, env.action_space.dtype)
+        for i in range(steps):
+            mujoco.mj_getState(model, data, states[i], spec)
+            _, _, terminated, truncated, _ = env.step(zero)
+            ctrls[i] = data.ctrl
+            if terminated or truncated:
+                env.reset()
+        return {
+            "model": model,
+            "spaces": (env.observation_space, env.action_space),
+            "states": states,
+            "ctrls": ctrls,
+            "frame_skip": int(base.frame_skip),
+            "spec": spec,
+            "max_episode_steps": cfg.max_episode_steps or env.spec.max_episode_steps,
+        }
+    finally:
+        env.close()
+
+
+PPO_PEERS = ("env", "walker2d", "physics_only", "null")
+
+
 def measure_ppo(
-    config: str | Path, overrides: list[str], rollouts: int, walker2d: bool = False
+    config: str | Path, overrides: list[str], rollouts: int, peer: str = "env"
 ) -> dict[str, Any]:
     """Env steps/s of ``model.learn`` for the config, over ``rollouts`` whole rollouts, with the time
     split into collection and update; the model and envs are built by ``biped-slope train``'s own
     functions (:mod:`biped_slope_env.training.ppo`).
 
-    ``walker2d``: the same PPO (config, hyperparameters, normalisation, seed) on Gymnasium's Walker2d-v5
-    in SB3's DummyVecEnv of the config's ``n_envs`` instead of the config's env.
+    ``peer`` (:data:`PPO_PEERS`): the same PPO (config, hyperparameters, normalisation, seed) on
+    ``"env"``, the config's env; ``"walker2d"``, Gymnasium's Walker2d-v5 in SB3's DummyVecEnv of the
+    config's ``n_envs``; ``"physics_only"``, :class:`ReplayPhysicsEnv` of the config's env on the
+    config's vec env (the ceiling of any engine with that physics); ``"null"``, an env of the config
+    env's spaces that does nothing (PPO's own cost per step).
     """
+    if peer not in PPO_PEERS:
+        raise ValueError(f"peer must be one of {PPO_PEERS}, got {peer!r}")
     import torch
     from stable_baselines3.common.callbacks import BaseCallback
     from stable_baselines3.common.vec_env import DummyVecEnv
@@ -562,10 +646,20 @@ def measure_ppo(
     cfg = TrainConfig.load(config, overrides)
     hp = cfg.hyperparameters
     torch.set_num_threads(cfg.torch_threads)
-    if walker2d:
+    if peer == "walker2d":
         venv = DummyVecEnv([functools.partial(gym.make, "Walker2d-v5")] * cfg.n_envs)
-    else:
+    elif peer == "env":
         venv = make_vec_env(cfg)
+    else:
+        rec = walking_states(cfg)
+        if peer == "null":
+            venv = DummyVecEnv([functools.partial(NullEnv, rec)] * cfg.n_envs)
+        else:  # the config's vec env, threaded by default: the physics of the envs on every core
+            fns = [functools.partial(ReplayPhysicsEnv, rec, 97 * k) for k in range(cfg.n_envs)]
+            if cfg.vec_env == "threaded" and cfg.n_envs > 1:
+                venv = ThreadedVecEnv(fns, n_threads=min(cfg.n_envs, usable_cores()))
+            else:
+                venv = DummyVecEnv(fns)
     try:
         with tempfile.TemporaryDirectory() as run_dir:
             model, venv = build_model(cfg, Path(run_dir), venv)
@@ -580,10 +674,11 @@ def measure_ppo(
     return {
         "config": str(config),
         "overrides": list(overrides),
-        "env_id": "Walker2d-v5" if walker2d else cfg.env_id,
-        "env_kwargs": {} if walker2d else cfg.env_kwargs,
+        "peer": peer,
+        "env_id": "Walker2d-v5" if peer == "walker2d" else cfg.env_id,
+        "env_kwargs": {} if peer == "walker2d" else cfg.env_kwargs,
         "n_envs": cfg.n_envs,
-        "vec_env": "DummyVecEnv" if walker2d else cfg.vec_env,
+        "vec_env": "DummyVecEnv" if peer in ("walker2d", "null") else cfg.vec_env,
         "n_steps": hp.n_steps,
         "n_epochs": hp.n_epochs,
         "batch_size": hp.batch_size,

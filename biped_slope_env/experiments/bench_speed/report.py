@@ -58,6 +58,7 @@ PROFILE_COLUMNS = (
     ("Python us", "python_us", 1),
     ("Python share", "python_share", 3),
 )
+PPO_RESULTS = ("ppo", "ppo_walker2d", "ppo_physics_only", "ppo_null")  # the result keys, in order
 PPO_COLUMNS = (
     ("vec env", "vec", 0),
     ("env steps", "env_steps", 0),
@@ -91,6 +92,13 @@ def _goal(name: str, goal: float | None, met: bool | None) -> list[str]:
         "-" if goal is None else sign + _fmt(goal, 3),
         "not available" if met is None else ("yes" if met else "no"),
     ]
+
+
+def _ppo_label(name: str, p: Any) -> str:
+    """A PPO run's row: its env id, and for the ceilings what of the env ran."""
+    if not _ran(p):
+        return name
+    return {"physics_only": f"{p['env_id']}, physics only", "null": "null env"}.get(p.get("peer"), p["env_id"])
 
 
 def to_markdown(res: dict[str, Any], ramps_slope_deg: tuple[float, float]) -> str:
@@ -198,10 +206,15 @@ def to_markdown(res: dict[str, Any], ramps_slope_deg: tuple[float, float]) -> st
             f"({_fmt(rp['rows_over_env'], 2)}x).",
         ]
     ppo_rows = {  # by env id, the vec env and its size in the column "vec"
-        p["env_id"] if _ran(p) else name: {**p, "vec": f"{p['n_envs']} envs {p['vec_env']}"} if _ran(p) else p
-        for name, p in (("ppo", ppo), ("ppo_walker2d", res["ppo_walker2d"]))
+        _ppo_label(name, p): {**p, "vec": f"{p['n_envs']} envs {p['vec_env']}"} if _ran(p) else p
+        for name, p in ((n, res[n]) for n in PPO_RESULTS if n in res)  # results before 0.6.0: two
     }
-    lines += ["", "PPO training throughput (the same config and hyperparameters on both envs):", ""]
+    lines += [
+        "",
+        "PPO training throughput (the same config and hyperparameters on every env; physics only: the "
+        "config env's `mj_step` on the states of a walk, no env Python; null: an env that does nothing):",
+        "",
+    ]
     lines += _table("env", PPO_COLUMNS, ppo_rows)
     if _ran(ppo):
         overrides = f"; overrides {', '.join(ppo['overrides'])}" if ppo["overrides"] else ""
