@@ -98,7 +98,8 @@ def _ppo_label(name: str, p: Any) -> str:
     """A PPO run's row: its env id, and for the ceilings what of the env ran."""
     if not _ran(p):
         return name
-    return {"physics_only": f"{p['env_id']}, physics only", "null": "null env"}.get(p.get("peer"), p["env_id"])
+    labels = {"physics_only": f"{p['env_id']}, physics only", "null": "null env"}
+    return labels.get(p.get("peer"), p["env_id"])
 
 
 def to_markdown(res: dict[str, Any], ramps_slope_deg: tuple[float, float]) -> str:
