@@ -609,9 +609,7 @@ def walking_states(cfg: TrainConfig, steps: int = 1000) -> dict[str, Any]:
 PPO_PEERS = ("env", "walker2d", "physics_only", "null")
 
 
-def measure_ppo(
-    config: str | Path, overrides: list[str], rollouts: int, peer: str = "env"
-) -> dict[str, Any]:
+def measure_ppo(config: str | Path, overrides: list[str], rollouts: int, peer: str = "env") -> dict[str, Any]:
     """Env steps/s of ``model.learn`` for the config, over ``rollouts`` whole rollouts, with the time
     split into collection and update; the model and envs are built by ``biped-slope train``'s own
     functions (:mod:`biped_slope_env.training.ppo`).
