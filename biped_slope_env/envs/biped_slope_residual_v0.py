@@ -87,9 +87,9 @@ class BipedSlopeResidualEnv(ResidualComposition, BipedSlopeEnv):
 
     def before_physics(self, action) -> None:
         """:meth:`BipedSlopeEnv.step`'s first phase on the composed action ``a_base + scale r``."""
-        self._pending = self.core.before(action)
-        super().before_physics(self._pending[2])
+        self.core.pending = self.core.before(action)
+        super().before_physics(self.core.pending[2])
 
     def after_physics(self):
         """:meth:`BipedSlopeEnv.step`'s last phase, then the base sees the observation."""
-        return self.core.after(super().after_physics(), self._pending)
+        return self.core.after(super().after_physics(), self.core.pending)

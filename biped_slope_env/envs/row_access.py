@@ -32,7 +32,9 @@ class RowAccess:
     def rows_ready(self) -> bool:
         """Whether this step's after-physics phase can run as a row of :class:`~biped_slope_env.envs.rows
         .BaseRows`: the plane, a nominal episode (no randomisation draw, push or latency), no appended
-        observation, no human rendering. The exact class only: a subclass extends the phase."""
+        observation, no human rendering. The rows take the exact classes they know only
+        (``BaseRows.ENV``: ``BipedSlope-v0``'s, and ``BipedSlopeResidual-v0``'s for ``ResidualRows``): another
+        subclass extends the phase."""
         return not (
             self._ramps
             or self.perturbations.active

@@ -1,4 +1,5 @@
-"""BipedSlope-v0's after-physics phase as array code over the rows of N envs (a batched step).
+"""BipedSlope-v0's after-physics phase as array code over the rows of N envs (a batched step), and
+BipedSlopeResidual-v0's (:class:`ResidualRows`: the residual composition over the rows around it).
 
 :meth:`BipedSlopeEnv.after_physics <biped_slope_env.envs.biped_slope_v0.BipedSlopeEnv.after_physics>`
 reads one MjData into Python floats and does a step's small arithmetic on them: heat, distance, falls,
@@ -29,6 +30,7 @@ from typing import Any
 
 import numpy as np
 
+from biped_slope_env.envs.biped_slope_residual_v0 import BipedSlopeResidualEnv
 from biped_slope_env.envs.biped_slope_v0 import BipedSlopeEnv
 from biped_slope_env.model import constants as C
 from biped_slope_env.sim.accessors import dot3
@@ -52,8 +54,9 @@ class BaseRows:
     def __init__(self, envs: Sequence[BipedSlopeEnv]):
         if not self.supports(envs):
             raise ValueError(
-                "BaseRows needs envs of the class BipedSlopeEnv itself (BipedSlope-v0) that share their "
+                f"{type(self).__name__} needs envs of the class {self.ENV.__name__} itself that share their "
                 "row_constants(): the same fall thresholds, reward weights, drive and ambient"
+                + (" (and one residual_scale)" if self.ENV is not BipedSlopeEnv else "")
             )
         self.envs = list(envs)
         e0 = self.envs[0]
@@ -73,8 +76,9 @@ class BaseRows:
         self.torso = int(index.torso)
         self.feet = [int(f) for f in index.feet]
         self.cells = np.array([3 * int(s) + j for s in index.load_cell_sites for j in range(3)])
-        self.obs_low = e0.observation_space.low
-        self.obs_high = e0.observation_space.high
+        # the sensors' bounds (a row observes the sensors alone: rows_ready)
+        self.obs_low = e0.observer.low[: C.OBS_SENSOR_DIM]
+        self.obs_high = e0.observer.high[: C.OBS_SENSOR_DIM]
         n = len(self.envs)
         # Each row's state between the steps the rows run (the env holds the same, written back at every
         # step): read again from the env where ``stale`` (it ran a step of its own) or it has reset (a
@@ -93,14 +97,22 @@ class BaseRows:
         sizes = [d.sensordata.size, d.xpos.size, d.site_xpos.size, 3, d.ctrl.size, 9, d.qvel.size]
         self.columns = np.cumsum([0, *sizes, len(d.warning)])
 
-    @staticmethod
-    def supports(envs: Sequence[Any]) -> bool:
-        """Whether these envs can be rows of one :class:`BaseRows` (each ``BipedSlopeEnv`` itself, one
+    ENV: type = BipedSlopeEnv  # the exact class of the rows' envs
+
+    @classmethod
+    def supports(cls, envs: Sequence[Any]) -> bool:
+        """Whether these envs can be rows of one :class:`BaseRows` (each an :attr:`ENV` itself, one
         ``row_constants()``)."""
-        if not envs or any(type(e) is not BipedSlopeEnv for e in envs):
+        if not envs or any(type(e) is not cls.ENV for e in envs):
             return False
         first = envs[0].row_constants()
         return all(e.row_constants() == first for e in envs[1:])
+
+    def controls(self, actions: np.ndarray) -> np.ndarray:
+        """The controls of every env's step from the vector env's ``actions`` (``(n, 6)``, finite): the
+        env's own clip of its action (elementwise, the same bits), as ``before_physics`` puts it into
+        ``MjData.ctrl``."""
+        return np.clip(actions.astype(np.float64), -1.0, 1.0)
 
     def _read_rows(self, idx: Sequence[int]) -> None:
         # The state of the rows that ran a step of their own or reset since their last step here, and
@@ -219,4 +231,71 @@ class BaseRows:
         return out
 
 
-__all__ = ["BaseRows", "running_sums"]
+class ResidualRows(BaseRows):
+    """``BipedSlopeResidual-v0``'s step over rows: :class:`BaseRows` with the residual composition.
+
+    - :meth:`controls`: ``a = clip(a_base + residual_scale * clip(r, -1, 1), -1, 1)`` as one expression
+      over the rows (``ResidualCore.compose`` on each env's floats, elementwise: the same bits), each
+      env's ``a_base`` its core's last base action.
+    - :meth:`step`: ``BipedSlope-v0``'s after-physics phase over the rows (:class:`BaseRows`), then each
+      env's base controller sees its row's observation (``ResidualCore.observe``: the env's own
+      controller, one per env; the vectorised gait costs more than one ``WalkingGait`` per row below
+      ``policies.cop_walking.VECTORIZE_FROM`` rows, ``bench-speed``'s ``cop_predict``), and each result
+      is the composed env's: the phase features appended, ``base_action``, ``residual``, ``action`` and
+      ``phase_features`` in the info, as ``ResidualCore.after`` makes them.
+
+    Envs share one ``residual_scale`` (:meth:`supports`). A row left to its env (``None`` from
+    :class:`BaseRows`) gets its step's composition as ``core.pending``, which its own
+    ``after_physics`` (``resume_step``) reads.
+    """
+
+    ENV = BipedSlopeResidualEnv
+
+    def __init__(self, envs: Sequence[BipedSlopeResidualEnv]):
+        super().__init__(envs)
+        self.scale = self.envs[0].core.residual_scale
+        self.pending: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None  # base, residual, action
+
+    @classmethod
+    def supports(cls, envs: Sequence[Any]) -> bool:
+        """:meth:`BaseRows.supports`, and one ``residual_scale``."""
+        return super().supports(envs) and len({e.core.residual_scale for e in envs}) == 1
+
+    def controls(self, actions: np.ndarray) -> np.ndarray:
+        """The composed actions of every env (the residuals ``actions``, ``(n, 6)``, finite)."""
+        r = np.clip(actions.astype(np.float64), -1.0, 1.0)
+        base = np.array([e.core.base_action for e in self.envs])
+        a = np.clip(r * self.scale + base, -1.0, 1.0)
+        self.pending = (base, r, a)
+        return a
+
+    def step(self, idx: Sequence[int], ctrl: np.ndarray) -> list[tuple | None]:
+        """The composed envs' results of envs ``idx`` (their controls, ``ctrl``, from this step's
+        :meth:`controls`); ``None`` for a row left to its env, as :meth:`BaseRows.step`."""
+        inner = super().step(idx, ctrl)
+        base, r, a = self.pending
+        out: list[tuple | None] = [None] * len(idx)
+        for k, i in enumerate(idx):
+            core = self.envs[i].core
+            if inner[k] is None:  # the env's own after_physics composes it (resume_step)
+                core.pending = (base[i].tolist(), r[i].tolist(), a[i].copy())
+                continue
+            obs, reward, terminated, truncated, info = inner[k]
+            core.observe(obs)  # the base sees the observation once, in order
+            phase = np.array(core.phase)
+            info["base_action"], info["residual"], info["action"] = base[i], r[i], a[i]
+            info["phase_features"] = phase
+            out[k] = (np.concatenate([obs, phase]), reward, terminated, truncated, info)
+        return out
+
+
+def rows_of(envs: Sequence[Any]) -> BaseRows | None:
+    """The batched after-physics step of these envs: :class:`BaseRows` (``BipedSlope-v0``) or
+    :class:`ResidualRows` (``BipedSlopeResidual-v0``) where one supports them all, else None."""
+    for kind in (BaseRows, ResidualRows):
+        if kind.supports(envs):
+            return kind(envs)
+    return None
+
+
+__all__ = ["BaseRows", "ResidualRows", "rows_of", "running_sums"]

@@ -138,6 +138,8 @@ class ResidualCore:
         self.residual_scale = check_residual_scale(residual_scale)
         self.base_action = [0.0] * C.N_ACTUATORS  # Python floats (see compose)
         self.phase = [0.0] * N_PHASE_FEATURES
+        # An env's step between its phases: before()'s (base action, residual, composed action)
+        self.pending: tuple | None = None
 
     @classmethod
     def of(

@@ -14,9 +14,11 @@ statistics) has its own ``step`` return the result through them. Envs under a wr
 changes the action (:func:`phased`) are stepped whole instead, each block's ``env.step`` calls in its
 thread. Either way every env is the ordinary single env, stepped exactly as it would be alone, so env
 ``i`` seeded ``s`` gives bit-identical observations and rewards to a single env seeded ``s`` with the
-same actions (``tests/vector/``). Where every env is ``BipedSlope-v0`` (``rows``, the default), the
-last phase of the envs in a nominal episode on the plane runs as one array step over their rows
-(:class:`~biped_slope_env.envs.rows.BaseRows`, the same bits), after all the threads' physics.
+same actions (``tests/vector/``). Where every env is ``BipedSlope-v0``, or every env
+``BipedSlopeResidual-v0`` with one ``residual_scale`` (``rows``, the default), the last phase of the
+envs in a nominal episode on the plane runs as one array step over their rows
+(:func:`~biped_slope_env.envs.rows.rows_of`: ``BaseRows``, ``ResidualRows``; the same bits), after all
+the threads' physics.
 
 - :class:`ThreadedVecEnv`: SB3's ``DummyVecEnv`` (auto-reset with ``terminal_observation`` and
   ``TimeLimit.truncated`` in the info, seeding ``seed(s)`` -> env ``i`` gets ``s + i``, options,
@@ -52,7 +54,7 @@ from gymnasium.wrappers import OrderEnforcing, PassiveEnvChecker, RecordEpisodeS
 from stable_baselines3.common.vec_env import DummyVecEnv
 from stable_baselines3.common.vec_env.base_vec_env import VecEnvStepReturn
 
-from biped_slope_env.envs.rows import BaseRows
+from biped_slope_env.envs.rows import rows_of
 from biped_slope_env.model import constants as C
 from biped_slope_env.validation import check_int
 
@@ -178,10 +180,12 @@ class EnvSteps:
     ``i`` is bit-identical to the single env either way (``tests/vector``). What a done env does next
     (autoreset, a new episode) is the caller's.
 
-    With ``rows`` (the default) and every env ``BipedSlope-v0``, the envs that are ``rows_ready()`` at a
-    step (the plane, a nominal episode, the base observation) take their clipped action straight into
-    ``ctrl``, and their after-physics phase runs after all the threads' physics as one
-    :class:`~biped_slope_env.envs.rows.BaseRows` step over their rows; each env's ``step`` then returns
+    With ``rows`` (the default) and every env ``BipedSlope-v0`` (or every env ``BipedSlopeResidual-v0``
+    with one ``residual_scale``), the envs that are ``rows_ready()`` at a step (the plane, a nominal
+    episode, the base observation) take their control (the clipped action, or the composed residual:
+    the rows' ``controls``) straight into ``ctrl``, and their after-physics phase runs after all the
+    threads' physics as one :class:`~biped_slope_env.envs.rows.BaseRows`
+    (:class:`~biped_slope_env.envs.rows.ResidualRows`) step over their rows; each env's ``step`` then returns
     its row's result through its wrappers, as above (``tests/envs/test_rows.py``). ``row_steps`` counts
     the env steps that ran so.
     """
@@ -192,7 +196,7 @@ class EnvSteps:
         # an env that is its core (no wrapper: the vector env keeps the time limit) takes its result as is
         self.bare = [e is c for e, c in zip(self.envs, self.cores, strict=True)] if self.cores else []
         # BipedSlope-v0's after-physics over the rows (envs.rows), where every core is that env
-        self.rows = BaseRows(self.cores) if rows and self.cores and BaseRows.supports(self.cores) else None
+        self.rows = rows_of(self.cores) if rows and self.cores else None
         self.row_steps = 0  # env steps whose after-physics ran as rows (the rest: each env's own)
 
     @property
@@ -226,7 +230,7 @@ class EnvSteps:
         if rows is not None and a.shape == (len(envs), C.N_ACTUATORS) and a.dtype.kind in "fiu":
             fast = [(active is None or active[i]) and c.rows_ready() for i, c in enumerate(cores)]
             if any(fast):
-                ctrl = np.clip(a.astype(np.float64), -1.0, 1.0)
+                ctrl = rows.controls(a)
 
         def after_rows(idx: list[int]) -> None:  # the after-physics of these envs as rows
             for i, result in zip(idx, rows.step(idx, ctrl[idx]), strict=True):

@@ -82,7 +82,7 @@ def test_bench_speed_smoke(tmp_path):
     assert vec["zero_action"]["rows"] is True and vec["zero_action"]["row_steps"] > 0
     assert vec["zero_action_env_after_physics"]["rows"] is False
     assert vec["zero_action_env_after_physics"]["row_steps"] == 0
-    assert vec["cop_gait_in_env"]["row_steps"] == 0  # the residual env: its own phase
+    assert vec["cop_gait_in_env"]["row_steps"] > 0  # the residual env over rows too (ResidualRows)
     rows = res["rows_profile"]
     assert rows["n_envs"] == 16 and rows["rows_us"] > 0 and rows["env_after_physics_us"] > 0
     assert rows["rows_over_env"] > 0 and "over 16 rows" in md.read_text()

@@ -90,13 +90,14 @@ def test_env_i_is_the_single_env_seeded_s_plus_i(env_id, kwargs):
 
 
 @pytest.mark.parametrize(
-    "env_id, randomization", [("BipedSlopeResidual-v0", "default"), ("BipedSlope-v0", None)]
-)  # the second: the rows' after-physics (envs.rows)
+    "env_id, randomization",
+    [("BipedSlopeResidual-v0", "default"), ("BipedSlopeResidual-v0", None), ("BipedSlope-v0", None)],
+)  # the nominal ones: the rows' after-physics (envs.rows: ResidualRows, BaseRows)
 def test_same_run_as_dummy_vec_env(env_id, randomization):
     fn = functools.partial(gym.make, env_id, max_episode_steps=EPISODE, randomization=randomization)
     runs = []
     threaded = ThreadedVecEnv([fn] * 4, n_threads=2)
-    assert (threaded.steps.rows is not None) is (env_id == "BipedSlope-v0")
+    assert threaded.steps.rows is not None  # both ids have rows; a randomised episode runs as its env's
     for venv in (DummyVecEnv([fn] * 4), threaded):
         venv.seed(5)
         out = [venv.reset()]
@@ -110,6 +111,7 @@ def test_same_run_as_dummy_vec_env(env_id, randomization):
         venv.close()
         runs.append(out)
     assert _same(*runs)
+    assert (threaded.steps.row_steps > 0) is (randomization is None)
 
 
 def test_attr_and_method_access_with_indices():
