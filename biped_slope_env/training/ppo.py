@@ -13,8 +13,8 @@ from typing import Any
 from biped_slope_env.training.asymmetric import AsymmetricActorCriticPolicy, critic_only_indices
 from biped_slope_env.training.checkpoint import set_rng_state
 from biped_slope_env.training.config import ConfigError, TrainConfig, as_kwargs, typed
-from biped_slope_env.vector.engine import ThreadedVecEnv, usable_cores
-from biped_slope_env.wrappers.curriculum import CommandCurriculum, SlopeCurriculum
+from biped_slope_env.vector.engine import ThreadedVecEnv, bare_env, usable_cores
+from biped_slope_env.wrappers.curriculum import CommandCurriculum, CommandRows, SlopeCurriculum, SlopeRows
 
 PER_ENV_CURRICULUM_KEYS = (
     "levels",
@@ -79,20 +79,40 @@ def per_env_curriculum(cfg: TrainConfig | dict[str, Any]) -> dict[str, Any] | No
     return {k: getattr(cur, k) for k in PER_ENV_CURRICULUM_KEYS}
 
 
+def row_curriculum(cfg: TrainConfig | dict[str, Any], n: int, curriculum_ranges=None):
+    """A config's curriculum over ``n`` envs' rows (``CommandRows`` per env, ``SlopeRows`` on the global
+    schedule's ``curriculum_ranges``), or None: the vector env's form of :func:`build_env`'s wrapper."""
+    per_env = per_env_curriculum(cfg)
+    if per_env is not None:
+        return CommandRows(n, **per_env)
+    return SlopeRows(n, *curriculum_ranges) if curriculum_ranges is not None else None
+
+
 def make_vec_env(cfg: TrainConfig | dict[str, Any], curriculum_ranges=None):
-    """The ``n_envs`` training envs of a config on its ``vec_env`` (threaded, subproc or dummy)."""
+    """The ``n_envs`` training envs of a config on its ``vec_env`` (threaded, subproc or dummy).
+
+    Threaded: one process, the physics of the envs in one thread per core; its envs have no wrapper, and
+    the vector env keeps the time limit, the curriculum and the episode statistics over the rows
+    (``ThreadedVecEnv``'s books): the same run as the other two, whose every env is :func:`build_env`'s
+    (``tests/training/test_train.py``)."""
+    import gymnasium as gym
     from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv
 
     cfg = typed(cfg)
-    per_env = per_env_curriculum(cfg)
-    steps = cfg.max_episode_steps
-    fn = functools.partial(build_env, cfg.env_id, cfg.env_kwargs, steps, curriculum_ranges, per_env)
-    fns = [fn] * cfg.n_envs
-    if cfg.vec_env == "subproc" and cfg.n_envs > 1:
+    n = cfg.n_envs
+    if cfg.vec_env == "threaded" and n > 1:
+        limit = cfg.max_episode_steps or gym.spec(cfg.env_id).max_episode_steps
+        return ThreadedVecEnv(
+            [functools.partial(bare_env, cfg.env_id, cfg.env_kwargs)] * n,
+            n_threads=min(n, usable_cores()),
+            max_episode_steps=limit,
+            curriculum=row_curriculum(cfg, n, curriculum_ranges),
+            episode_statistics=True,
+        )
+    steps, per_env = cfg.max_episode_steps, per_env_curriculum(cfg)
+    fns = [functools.partial(build_env, cfg.env_id, cfg.env_kwargs, steps, curriculum_ranges, per_env)] * n
+    if cfg.vec_env == "subproc" and n > 1:
         return SubprocVecEnv(fns, start_method="forkserver")
-    if cfg.vec_env == "threaded" and cfg.n_envs > 1:
-        # One process, the physics of the envs in one thread per core (the same run as subproc).
-        return ThreadedVecEnv(fns, n_threads=min(cfg.n_envs, usable_cores()))
     return DummyVecEnv(fns)
 
 

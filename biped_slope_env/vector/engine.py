@@ -7,10 +7,11 @@ data, nstep=frame_skip)``; ``after_physics``: sensors, checks, reward, info, obs
 runs them apart (:class:`EnvSteps`, the one step loop of every N-env path): each thread takes its
 contiguous block of envs, runs every env's first phase, then the physics of the whole block with no
 env Python between the ``mj_step`` calls, then every env's last phase. The envs of
-:class:`BipedSlopeVecEnv` and :func:`make_vector_env` have no wrapper: the result is the step's, and the
-vector env keeps their time limit over the rows (:class:`RowTimeLimit`, from each env's
-``elapsed_steps``) and their autoreset. An env with wrappers of its own (a training env's curriculum and
-statistics) has its own ``step`` return the result through them. Envs under a wrapper that
+:class:`BipedSlopeVecEnv`, :func:`make_vector_env` and training's threaded vec env have no wrapper: the
+result is the step's, and the vector env keeps their time limit over the rows (:class:`RowTimeLimit`,
+from each env's ``elapsed_steps``), their autoreset, and a training run's curriculum and episode
+statistics (:class:`ThreadedVecEnv`'s books). An env with wrappers of its own (a user's ``gym.make``
+env under ``TimeLimit``) has its own ``step`` return the result through them. Envs under a wrapper that
 changes the action (:func:`phased`) are stepped whole instead, each block's ``env.step`` calls in its
 thread. Either way every env is the ordinary single env, stepped exactly as it would be alone, so env
 ``i`` seeded ``s`` gives bit-identical observations and rewards to a single env seeded ``s`` with the
@@ -42,6 +43,7 @@ from __future__ import annotations
 import copy
 import functools
 import os
+import time
 from collections.abc import Callable, Sequence
 from concurrent.futures import ThreadPoolExecutor
 from typing import Any
@@ -175,7 +177,7 @@ class EnvSteps:
     the ``mj_step`` calls (``mj_step`` releases the GIL, so the other threads run meanwhile), then every
     env's ``after_physics``, whose result is the step's where the env has no wrapper, and is otherwise
     handed by its core to the env's own ``step`` (``take_step``), called through its wrappers as usual
-    (time limit, statistics, curriculum). Otherwise each env's whole
+    (a user's time limit, statistics or curriculum wrappers). Otherwise each env's whole
     ``step`` in its thread. Each env runs exactly the code of its own ``step``, in the same order, so env
     ``i`` is bit-identical to the single env either way (``tests/vector``). What a done env does next
     (autoreset, a new episode) is the caller's.
@@ -291,6 +293,29 @@ class RowTimeLimit:
         return truncated or (limit is not None and self.cores[i].elapsed_steps >= limit)
 
 
+class RowEpisodeStatistics:
+    """Each row's episode return and length, written into the info of the step that ends its episode as
+    ``info["episode"] = {"r", "l", "t"}``, as Gymnasium's ``RecordEpisodeStatistics`` writes it for one
+    env (the same sum of the rewards as the env returns them, in order; ``t`` the episode's wall time
+    [s]), which SB3 reads for ``rollout/ep_rew_mean``."""
+
+    def __init__(self, n: int):
+        self.returns, self.lengths, self.starts = [0.0] * n, [0] * n, [-1.0] * n
+
+    def after_reset(self, i: int) -> None:
+        self.returns[i], self.lengths[i], self.starts[i] = 0.0, 0, time.perf_counter()
+
+    def after_step(self, i: int, reward: float, done: bool, info: dict[str, Any]) -> None:
+        self.returns[i] += reward
+        self.lengths[i] += 1
+        if done:
+            if "episode" in info:
+                raise ValueError(f"env {i}'s info already has an 'episode' entry (its own statistics)")
+            t = round(time.perf_counter() - self.starts[i], 6)
+            info["episode"] = {"r": self.returns[i], "l": self.lengths[i], "t": t}
+            self.starts[i] = time.perf_counter()
+
+
 class ThreadedVecEnv(DummyVecEnv):
     """SB3's ``DummyVecEnv`` with ``step`` run by :class:`EnvThreads` (see the module docstring).
 
@@ -298,6 +323,18 @@ class ThreadedVecEnv(DummyVecEnv):
     independent of the others (its own MjData), which holds for any env made by ``gym.make``.
     ``max_episode_steps``: the time limit of envs that have none of their own (the bare envs of
     :class:`BipedSlopeVecEnv`; :class:`RowTimeLimit`); None: the envs' own.
+
+    The books a training run keeps, over the rows rather than per-env wrappers (training's threaded vec
+    env, ``training.ppo.make_vec_env``): ``curriculum``, a curriculum of
+    :mod:`biped_slope_env.wrappers.curriculum` over the ``num_envs`` rows (``SlopeRows``,
+    ``CommandRows``: each env's reset options and level), and ``episode_statistics``
+    (:class:`RowEpisodeStatistics`). Each is the same run as its wrapper on every env
+    (``SlopeCurriculum``, ``CommandCurriculum``; ``RecordEpisodeStatistics``) would be, in the same
+    order after the time limit. ``env_method`` and ``get_attr`` reach the curriculum as they would reach
+    its wrappers: ``env_method`` of a name in its ``ROW_METHODS`` calls it for each index (and
+    ``env_method("reset", ...)`` resets as the vector env does, with the curriculum's draw); ``get_attr``
+    of a name in its ``ROW_ATTRS`` reads each index's entry, and of one in its ``SHARED_ATTRS``
+    (``levels``) its value.
     """
 
     def __init__(
@@ -307,6 +344,8 @@ class ThreadedVecEnv(DummyVecEnv):
         phases: bool = True,
         rows: bool = True,
         max_episode_steps: int | None = None,
+        curriculum: Any = None,
+        episode_statistics: bool = False,
     ):
         env_fns = list(env_fns)
         self.threads = EnvThreads(len(env_fns), n_threads)
@@ -316,6 +355,47 @@ class ThreadedVecEnv(DummyVecEnv):
         self.buf_rews = np.zeros(self.num_envs, dtype=np.float64)
         self.steps = EnvSteps(self.envs, self.threads, phases, rows)
         self.time_limit = RowTimeLimit(self.envs, max_episode_steps)
+        if curriculum is not None:
+            if getattr(curriculum, "n", None) != self.num_envs:
+                raise ValueError(
+                    f"curriculum must have one row per env ({self.num_envs}), got "
+                    f"{getattr(curriculum, 'n', None)} rows"
+                )
+            check = getattr(curriculum, "check_env", None)
+            for env in self.envs if check is not None else ():
+                check(env)
+        self.curriculum = curriculum
+        self.statistics = RowEpisodeStatistics(self.num_envs) if episode_statistics else None
+
+    def _reset_row(self, i: int, seed: int | None = None, options: dict[str, Any] | None = None):
+        """Env ``i``'s reset, with the curriculum's options and the statistics' books around it."""
+        env, cur = self.envs[i], self.curriculum
+        if cur is not None:
+            options = cur.reset_options(i, env.unwrapped, seed, options)
+        obs, info = env.reset(seed=seed, options=options) if options else env.reset(seed=seed)
+        if cur is not None:
+            cur.after_reset(i, info)
+        if self.statistics is not None:
+            self.statistics.after_reset(i)
+        return obs, info
+
+    def env_method(self, method_name: str, *method_args, indices=None, **method_kwargs) -> list[Any]:
+        cur = getattr(self, "curriculum", None)  # None while DummyVecEnv's __init__ runs
+        if cur is not None and method_name in cur.ROW_METHODS:
+            method = getattr(cur, method_name)
+            return [method(i, *method_args, **method_kwargs) for i in self._get_indices(indices)]
+        if cur is not None and method_name == "reset":
+            return [self._reset_row(i, *method_args, **method_kwargs) for i in self._get_indices(indices)]
+        return super().env_method(method_name, *method_args, indices=indices, **method_kwargs)
+
+    def get_attr(self, attr_name: str, indices=None) -> list[Any]:
+        cur = getattr(self, "curriculum", None)  # None while DummyVecEnv's __init__ runs
+        if cur is not None and attr_name in cur.ROW_ATTRS:
+            values = getattr(cur, attr_name)
+            return [values[i].item() for i in self._get_indices(indices)]
+        if cur is not None and attr_name in cur.SHARED_ATTRS:
+            return [getattr(cur, attr_name)] * len(list(self._get_indices(indices)))
+        return super().get_attr(attr_name, indices)
 
     @property
     def n_threads(self) -> int:
@@ -337,21 +417,31 @@ class ThreadedVecEnv(DummyVecEnv):
         self.actions = actions
 
     def reset(self):
-        obs = super().reset()
+        for i in range(self.num_envs):  # DummyVecEnv.reset, each env's reset through the books
+            obs, self.reset_infos[i] = self._reset_row(i, self._seeds[i], self._options[i] or None)
+            self._save_obs(i, obs)
+        self._reset_seeds()  # seeds and options are used once
+        self._reset_options()
         self.time_limit.reset_done = True
-        return obs
+        return self._obs_from_buf()
 
     def step_wait(self) -> VecEnvStepReturn:
         envs, infos = self.envs, [{}] * self.num_envs
         rews, dones = self.buf_rews, self.buf_dones
-        limit = self.time_limit
-        for i, (obs, rews[i], terminated, truncated, info) in enumerate(self.steps.step(self.actions)):
+        limit, cur, stats = self.time_limit, self.curriculum, self.statistics
+        for i, (obs, reward, terminated, truncated, info) in enumerate(self.steps.step(self.actions)):
+            rews[i] = reward
             truncated = limit.truncated(i, truncated)
-            dones[i] = done = terminated or truncated  # DummyVecEnv.step_wait's loop body, env i
+            done = terminated or truncated
+            if cur is not None:  # after the time limit, as the wrappers sit above the TimeLimit
+                cur.after_step(i, envs[i].unwrapped, terminated, truncated, info)
+            if stats is not None:
+                stats.after_step(i, reward, done, info)
+            dones[i] = done  # DummyVecEnv.step_wait's loop body, env i
             info["TimeLimit.truncated"] = truncated and not terminated
             if done:
                 info["terminal_observation"] = obs
-                obs, self.reset_infos[i] = envs[i].reset()
+                obs, self.reset_infos[i] = self._reset_row(i)
             self._save_obs(i, obs)
             infos[i] = info
         self.buf_infos = infos  # a new list of the envs' new dicts each step: no copy needed
@@ -368,15 +458,16 @@ def _check_env_id(env_id: Any) -> str:
     return env_id
 
 
-def _bare_env(env_id: str, env_kwargs: dict[str, Any]) -> gym.Env:
-    # The id's env with no wrapper: the vector env keeps its time limit (RowTimeLimit). Without
-    # Gymnasium's passive env checker: every id passes the full checkers (tests/envs/test_gym_api.py).
+def bare_env(env_id: str, env_kwargs: dict[str, Any]) -> gym.Env:
+    """The id's env with no wrapper, for a vector env that keeps its time limit (:class:`RowTimeLimit`)
+    and its books. Without Gymnasium's passive env checker: every id passes the full checkers
+    (``tests/envs/test_gym_api.py``)."""
     return gym.make(env_id, disable_env_checker=True, **env_kwargs).unwrapped
 
 
 def _env_fns(env_id: str, num_envs: int, max_episode_steps: int | None, env_kwargs: dict[str, Any]):
     """The envs' makers and their time limit (``max_episode_steps``, else the id's registered one)."""
-    fn = functools.partial(_bare_env, _check_env_id(env_id), env_kwargs)
+    fn = functools.partial(bare_env, _check_env_id(env_id), env_kwargs)
     limit = gym.spec(env_id).max_episode_steps if max_episode_steps is None else max_episode_steps
     return [fn] * check_int("num_envs", num_envs, 1), limit
 

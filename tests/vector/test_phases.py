@@ -4,6 +4,7 @@ blocks; on for the engine's own envs, off (whole env.step per thread) for any ot
 from __future__ import annotations
 
 import functools
+from pathlib import Path
 
 import gymnasium as gym
 import numpy as np
@@ -16,8 +17,20 @@ from biped_slope_env.training.ppo import build_env
 from biped_slope_env.vector import BipedSlopeVecEnv, ThreadedSyncVectorEnv, ThreadedVecEnv, make_vector_env
 from biped_slope_env.vector.engine import phased, stepped_bare
 
+ROOT = Path(__file__).resolve().parents[2]
 IDS = ["BipedSlope-v0", "BipedSlopeResidual-v0", "BipedSlopeGait-v0"]
 DIM = {"BipedSlope-v0": 6, "BipedSlopeResidual-v0": 6, "BipedSlopeGait-v0": 11}
+
+
+def _same(x, y) -> bool:
+    """Equal bit for bit (NaN equal to NaN), through tuples, lists and dicts, of the same types."""
+    if isinstance(x, dict):
+        return isinstance(y, dict) and list(x) == list(y) and all(_same(x[k], y[k]) for k in x)
+    if isinstance(x, list | tuple):
+        return type(x) is type(y) and len(x) == len(y) and all(map(_same, x, y))
+    if isinstance(x, np.ndarray):
+        return isinstance(y, np.ndarray) and x.dtype == y.dtype and np.array_equal(x, y, equal_nan=True)
+    return type(x) is type(y) and (x == y or (x != x and y != y))
 
 
 def _run(venv, actions):
@@ -73,6 +86,66 @@ def test_training_envs_step_by_phases_the_same_run():
     assert any(x[1] is not None for step in runs[0][4::4] for x in step)  # episodes ended
     for x, y in zip(*runs, strict=True):
         assert x == y if isinstance(x, list) else np.array_equal(x, y)
+
+
+BOOKS = {  # config overrides: the per-env curriculum on the loco task, the slope schedule on ramps
+    "per_env": [
+        "env_id=BipedSlopeLoco-v0", "env_kwargs={}", "curriculum.enabled=true", "curriculum.mode=per_env",
+        "curriculum.levels=3", "curriculum.random_share=0.3", "max_episode_steps=15",
+    ],
+    "slope_ramps": [
+        "env_id=BipedSlopeResidual-v0", "env_kwargs={terrain: ramps}", "curriculum.enabled=true",
+        "max_episode_steps=20",
+    ],
+    "none": ["env_id=BipedSlope-v0", "env_kwargs={}", "max_episode_steps=12"],
+}  # fmt: skip
+
+
+@pytest.mark.parametrize("case", list(BOOKS))
+def test_the_threaded_vec_envs_books_are_the_wrappers_run(case):
+    """Training's threaded vec env (bare envs; the time limit, the curriculum and the episode statistics
+    over the rows) against build_env's wrappers on every env in a DummyVecEnv: the same observations,
+    rewards, dones, infos (but each episode's wall time) and levels, bit for bit; env_method and get_attr
+    reach the curriculum as they reach the wrappers."""
+    from biped_slope_env.training.config import TrainConfig
+    from biped_slope_env.training.ppo import make_vec_env
+
+    ranges = ((-4.0, 4.0), (-1.0, 1.0)) if case == "slope_ramps" else None
+    dim = 6
+    actions = np.random.default_rng(4).uniform(-1, 1, (70, 3, dim)).astype(np.float32)
+    runs, levels, step_infos = [], [], []
+    for vec in ("threaded", "dummy"):
+        cfg = TrainConfig.load(ROOT / "configs" / "smoke.yaml", ["n_envs=3", f"vec_env={vec}", *BOOKS[case]])
+        venv = make_vec_env(cfg, ranges)
+        assert isinstance(venv, ThreadedVecEnv) is (vec == "threaded")
+        if vec == "threaded":
+            assert all(e is e.unwrapped for e in venv.envs)  # no wrapper: the books are the vector env's
+        if case == "per_env":
+            venv.env_method("set_curriculum_level", 2, indices=[1])
+        if case == "slope_ramps":
+            venv.env_method("set_slope_ranges", (-6.0, 6.0), (0.0, 2.0), indices=[0])
+        venv.seed(7)
+        out = [venv.reset(), list(venv.reset_infos)]
+        for k, a in enumerate(actions):
+            o, r, d, infos = venv.step(a)
+            for i in infos:
+                i.get("episode", {}).pop("t", None)  # its wall time
+            out += [o, r.astype(np.float32), d, infos]  # DummyVecEnv rounds rewards to float32
+            step_infos += infos if vec == "threaded" else []
+            if case == "per_env" and k == 30:
+                out.append(venv.get_attr("curriculum_level") + venv.get_attr("levels", indices=0))
+        if case == "slope_ramps":
+            out.append(venv.env_method("get_slope_ranges"))
+        levels.append(venv.get_attr("curriculum_level") if case == "per_env" else None)
+        venv.close()
+        runs.append(out)
+    assert _same(*runs)
+    ended = [i for i in step_infos if "episode" in i]
+    assert ended and all(set(i["episode"]) == {"r", "l"} for i in ended)
+    if case == "per_env":
+        assert all("curriculum_level" in i for i in step_infos)
+        assert levels[0] == levels[1]
+        assert {i["curriculum_level"] for i in step_infos} >= {0, 2}  # row 1 set to 2, demoted on falls
 
 
 @pytest.mark.parametrize("rows", [True, False])
