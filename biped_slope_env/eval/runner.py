@@ -10,6 +10,7 @@ shards the groups over processes or Ray (:mod:`biped_slope_env.eval.distributed`
 
 from __future__ import annotations
 
+import inspect
 import json
 import math
 import sys
@@ -327,6 +328,11 @@ def build_policy_envs(spec: str, env_kwargs: dict[str, Any] | None, n: int) -> t
     for name in WORLD_KWARGS:
         if name in policy.env_kwargs:
             env_kwargs.setdefault(name, _ENV_DEFAULTS[name])
+    # So is the physics a model was trained on (a cheaper training physics: timestep, frame_skip): every
+    # figure comes from the default physics unless the job sets one.
+    for name, default in PHYSICS_DEFAULTS.items():
+        if name in policy.env_kwargs:
+            env_kwargs.setdefault(name, default)
     # A model trained at a commanded speed runs at one command: the job's (``command_speed_mps``), else
     # the top of its training range, the command its README documents.
     command = env_kwargs.pop("command_speed_mps", None)
@@ -346,6 +352,12 @@ _ENV_DEFAULTS = {
 WORLD_KWARGS = tuple(_ENV_DEFAULTS)
 """The env arguments that describe the world rather than the policy's env (its spaces, base controller
 and rates), the fields of the envs' World dataclasses: an evaluation runs every policy in the same world."""
+PHYSICS_DEFAULTS = {
+    name: inspect.signature(BipedSlopeEnv.__init__).parameters[name].default
+    for name in ("timestep", "frame_skip")
+}
+"""The physics' env arguments and their defaults (1 ms, 10 steps per control step): an evaluation runs a
+model trained on another physics (``configs/ppo_loco_governor25_2ms.yaml``) on the default one."""
 
 
 # (envs, policy) of this process, by (spec, env kwargs, number of envs); the few most recent are kept,

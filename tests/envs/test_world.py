@@ -142,3 +142,27 @@ def test_keywords_are_derived_from_the_signatures_and_the_world():
 def test_the_evaluation_world_is_every_world_field():
     assert WORLD_KWARGS == GaitWorld.field_names()
     assert set(WORLD_KWARGS) >= {"randomization", "terrain", "forward_reward_weight", "housing_temp_range_c"}
+
+
+def test_a_model_trained_on_another_physics_is_evaluated_on_the_default(tmp_path):
+    """A saved model whose env had a cheaper physics (timestep, frame_skip) runs on the default physics in
+    an evaluation, unless the job sets one (eval.runner.PHYSICS_DEFAULTS)."""
+    import json
+    import shutil
+
+    from biped_slope_env.eval.runner import PHYSICS_DEFAULTS, build_policy_envs
+
+    assert PHYSICS_DEFAULTS == {"timestep": 0.001, "frame_skip": 10}
+    root = __import__("pathlib").Path(__file__).resolve().parents[2]
+    model = tmp_path / "model"
+    shutil.copytree(root / "models" / "residual", model)
+    meta = json.loads((model / "meta.json").read_text())
+    meta["env_kwargs"].update(timestep=0.002, frame_skip=5)
+    (model / "meta.json").write_text(json.dumps(meta))
+    envs, policy = build_policy_envs(str(model), None, 1)
+    assert policy.env_kwargs["timestep"] == 0.002  # what it was trained on
+    base = envs[0].unwrapped
+    assert base.model.opt.timestep == 0.001 and base.frame_skip == 10 and base.dt == 0.01
+    envs, _ = build_policy_envs(str(model), {"timestep": 0.002, "frame_skip": 5}, 1)
+    base = envs[0].unwrapped
+    assert base.model.opt.timestep == 0.002 and base.frame_skip == 5 and base.dt == 0.01

@@ -39,7 +39,18 @@ def test_bench_speed_smoke(tmp_path):
     out, md = tmp_path / "bench.json", tmp_path / "bench.md"
     cmd = [sys.executable, "-m", "biped_slope_env.cli", "bench-speed", "--seconds", "0.02"]
     # fork: the workers start in a fraction of a second; a DummyVecEnv for PPO, for the same reason.
-    cmd += ["--json", str(out), "--md", str(md), "--ppo-rollouts", "1", "--start-method", "fork"]
+    cmd += [
+        "--json",
+        str(out),
+        "--md",
+        str(md),
+        "--ppo-rollouts",
+        "1",
+        "--ppo-rounds",
+        "2",
+        "--start-method",
+        "fork",
+    ]
     for o in ("hyperparameters.n_steps=32", "hyperparameters.batch_size=32", "hyperparameters.n_epochs=1"):
         cmd += ["--ppo-override", o]
     cmd += ["--ppo-override", "vec_env=dummy"]
@@ -99,6 +110,9 @@ def test_bench_speed_smoke(tmp_path):
         env_id = "Walker2d-v5" if peer == "walker2d" else "BipedSlopeResidual-v0"
         assert ppo["peer"] == peer and ppo["env_id"] == env_id and ppo["env_steps"] == 32 * ppo["n_envs"]
         assert ppo["env_steps_per_s"] > 0 and ppo["wall_s"] > 0 and ppo["collect_env_steps_per_s"] > 0
+        assert len(ppo["rounds_env_steps_per_s"]) == 2 and ppo["env_steps_per_s"] == max(
+            ppo["rounds_env_steps_per_s"]
+        )
     ceiling = res["targets"]["ppo_physics_only_over_walker2d"]
     assert ceiling["value"] == pytest.approx(
         res["ppo_physics_only"]["env_steps_per_s"] / res["ppo_walker2d"]["env_steps_per_s"]
@@ -131,6 +145,7 @@ def test_bench_speed_smoke(tmp_path):
         ({"seconds": 0}, "seconds"),
         ({"seconds": float("nan")}, "seconds"),
         ({"ppo_rollouts": 0}, "ppo_rollouts"),
+        ({"ppo_rounds": 0}, "ppo_rounds"),
         ({"start_method": "thread"}, "start_method"),
     ],
 )

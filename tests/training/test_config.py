@@ -36,12 +36,21 @@ def _write(tmp_path, text: str) -> Path:
         "ppo_loco_wide.yaml",
         "ppo_loco_cross.yaml",
         "ppo_loco_governor25.yaml",
+        "ppo_loco_governor25_2ms.yaml",
     ],
 )
 def test_shipped_configs_load(name):
     cfg = load_config(CONFIGS / name)
     assert set(cfg) - {"init_from"} == set(DEFAULTS)
     assert cfg["n_envs"] >= 1 and cfg["n_timesteps"] >= 1
+
+
+def test_the_2ms_config_is_governor25_on_the_cheaper_physics():
+    """configs/ppo_loco_governor25_2ms.yaml changes the physics alone (2 ms x 5, the same 10 ms control)."""
+    base = yaml.safe_load((CONFIGS / "ppo_loco_governor25.yaml").read_text())
+    fast = yaml.safe_load((CONFIGS / "ppo_loco_governor25_2ms.yaml").read_text())
+    assert fast["env_kwargs"].pop("timestep") == 0.002 and fast["env_kwargs"].pop("frame_skip") == 5
+    assert fast == base
 
 
 def test_residual_and_scratch_share_budget_and_ppo_settings():

@@ -1,7 +1,8 @@
 """``biped-slope bench-speed``: how close env.step comes to the raw MuJoCo limit, side by side.
 
     biped-slope bench-speed [--json FILE] [--md FILE] [--seconds S] [--config YAML]
-                            [--ppo-override KEY=VALUE ...] [--ppo-rollouts N] [--start-method M]
+                            [--ppo-override KEY=VALUE ...] [--ppo-rollouts N] [--ppo-rounds N]
+                            [--start-method M]
 
 One run measures, on this machine and in this process (the measurements: :mod:`.measure`, their
 markdown: :mod:`.report`):
@@ -36,11 +37,12 @@ markdown: :mod:`.report`):
   ``model.learn`` for the residual config (``configs/ppo_residual.yaml``, built by ``biped-slope
   train``'s own functions, on its ``vec_env``) over ``ppo_rollouts`` rollouts, the time split into
   collection and update; and the same PPO (the same config and hyperparameters, built the same way) on
-  ``Walker2d-v5`` in SB3's ``DummyVecEnv``, as the peer. Beside them the two ceilings of any engine
-  (``measure.measure_ppo``): the config env's physics alone, ``mj_step`` on states a walk of the env
-  visited with no env Python (``ReplayPhysicsEnv``, on the config's threaded vec env), and an env that
-  does nothing (PPO's own cost per step). The target ``ppo_physics_only_over_walker2d`` tells whether
-  ``ppo_residual_over_walker2d``'s goal is within the physics' reach at all.
+  ``Walker2d-v5`` in SB3's ``DummyVecEnv``, as the peer; ``ppo_rounds`` rounds of every run in turn, the
+  fastest round of each (``rounds_env_steps_per_s``: every round's rate). Beside them the two ceilings
+  of any engine (``measure.measure_ppo``): the config env's physics alone, ``mj_step`` on states a walk
+  of the env visited with no env Python (``ReplayPhysicsEnv``, on the config's threaded vec env), and an
+  env that does nothing (PPO's own cost per step). The target ``ppo_physics_only_over_walker2d`` tells
+  whether ``ppo_residual_over_walker2d``'s goal is within the physics' reach at all.
 - **Memory** (``memory``): RSS growth per env created in this process, and the RSS of each worker.
 
 A part that cannot run is reported as ``"not available: <why>"`` rather than failing the run.
@@ -130,6 +132,24 @@ def _vector(seconds: float) -> dict[str, Any]:
     return out
 
 
+def _ppo_rounds(ppo_args: tuple, rounds: int) -> dict[str, Any]:
+    """Every PPO run of :data:`PPO_RUNS`, ``rounds`` rounds of all of them in turn (the machine's load
+    drifts between runs a few seconds apart): each run's fastest round, with every round's rate."""
+    runs: dict[str, list[Any]] = {name: [] for name in PPO_RUNS}
+    for _ in range(rounds):
+        for name, peer in PPO_RUNS.items():
+            runs[name].append(speed.or_not_available(speed.measure_ppo, *ppo_args, peer=peer))
+    out: dict[str, Any] = {}
+    for name, rs in runs.items():
+        ran = [r for r in rs if _ran(r)]
+        if not ran:  # "not available: <why>"
+            out[name] = rs[0]
+            continue
+        rates = [r["env_steps_per_s"] if _ran(r) else None for r in rs]
+        out[name] = {**max(ran, key=lambda r: r["env_steps_per_s"]), "rounds_env_steps_per_s": rates}
+    return out
+
+
 def _ran(*parts: Any) -> bool:
     """Whether the parts ran (a part that ran is a dict, one that did not a "not available" string)."""
     return all(isinstance(p, dict) for p in parts)
@@ -213,6 +233,7 @@ def bench_speed(
         tyro.conf.UseAppendAction[tuple[str, ...]], tyro.conf.arg(name="ppo-override")
     ] = (),
     ppo_rollouts: int = 2,
+    ppo_rounds: int = 3,
     start_method: Literal["fork", "forkserver", "spawn"] | None = None,
     argv: opt.Argv = None,
 ) -> dict[str, Any]:
@@ -225,12 +246,14 @@ def bench_speed(
         config: PPO config of the residual runs.
         ppo_overrides: overrides of the PPO config, ``KEY=VALUE``.
         ppo_rollouts: PPO rollouts to time.
+        ppo_rounds: rounds of the PPO runs (each round runs every env in turn; the fastest round of each).
         start_method: start method of the worker processes (default: each vec env's own).
         argv: the command line to record (default: ``sys.argv``).
     """
     if not (isinstance(seconds, int | float) and math.isfinite(seconds) and seconds > 0):
         raise ValueError(f"seconds must be a finite number > 0, got {seconds!r}")
     check_int("ppo_rollouts", ppo_rollouts, 1)
+    check_int("ppo_rounds", ppo_rounds, 1)
     if start_method is not None and start_method not in START_METHODS:
         raise ValueError(f"start_method must be one of {START_METHODS} or None, got {start_method!r}")
     torch.set_num_threads(1)
@@ -264,8 +287,7 @@ def bench_speed(
     res["terrain_cost"] = speed.terrain_cost(walk, res["loops"]["cop_walking_ramps"])
     res["workers"] = speed.measure_worker_scaling(seconds, start_method)
     ppo_args = (config, list(ppo_overrides), ppo_rollouts)
-    for name, peer in PPO_RUNS.items():
-        res[name] = speed.or_not_available(speed.measure_ppo, *ppo_args, peer=peer)
+    res.update(_ppo_rounds(ppo_args, ppo_rounds))
     res["targets"] = _targets(res)
     res["load_average_at_end"] = speed.load_average()
 

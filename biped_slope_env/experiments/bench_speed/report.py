@@ -217,6 +217,23 @@ def to_markdown(res: dict[str, Any], ramps_slope_deg: tuple[float, float]) -> st
         "",
     ]
     lines += _table("env", PPO_COLUMNS, ppo_rows)
+    rounds = [
+        res[n]["rounds_env_steps_per_s"]
+        for n in PPO_RESULTS
+        if _ran(res.get(n)) and "rounds_env_steps_per_s" in res[n]
+    ]
+    if rounds:
+        lines += [
+            "",
+            f"Each the fastest of {len(rounds[0])} rounds, every env in turn in each round; the rounds' env "
+            "steps/s: "
+            + "; ".join(
+                f"{_ppo_label(n, res[n])} " + ", ".join(_fmt(v, 0) for v in res[n]["rounds_env_steps_per_s"])
+                for n in PPO_RESULTS
+                if _ran(res.get(n))
+            )
+            + ".",
+        ]
     if _ran(ppo):
         overrides = f"; overrides {', '.join(ppo['overrides'])}" if ppo["overrides"] else ""
         lines += [
