@@ -137,6 +137,7 @@ def test_bench_speed_smoke(tmp_path):
     assert "| cop_walking_ramps |" in text and "Terrain cost" in text
     assert "| BipedSlopeLoco-v0 |" in text and "by phase" in text
     assert "| BipedSlopeResidual-v0, physics only |" in text and "| null env |" in text
+    assert "over that best fraction" in text and "zero_action " in text.split("over that best fraction")[1]
 
 
 @pytest.mark.parametrize(

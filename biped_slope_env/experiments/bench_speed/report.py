@@ -181,6 +181,20 @@ def to_markdown(res: dict[str, Any], ramps_slope_deg: tuple[float, float]) -> st
             f"{bare['threads']} (scaling {_fmt(bare['scaling'], 2)}; a fraction of the limit of "
             f"{_fmt(bare['scaling'] / bare['threads'], 2)} at best).",
         ]
+        best = bare["scaling"] / bare["threads"]  # the fraction of the limit bare mj_step reaches
+        over = {
+            name: vec[name]["fraction_of_limit"] / best
+            for name in ("zero_action", "cop_gait_in_env", "cop_gait_batched_predict")
+            if _ran(vec.get(name))
+        }
+        if over:
+            lines += [
+                "",
+                "Each case's fraction of the limit over that best fraction (the engine's share of what the "
+                "threads' physics alone reaches on this machine): "
+                + ", ".join(f"{n} {_fmt(v, 2)}" for n, v in over.items())
+                + ".",
+            ]
     if _ran(cop):
         lines += [
             "",
