@@ -2,9 +2,11 @@
 # a 2 ms timestep and 5 physics steps per control step (the default: 1 ms x 10), the same 10 ms control
 # period. docs/results/training_physics/validate.md measured it: the physics phase at 0.41 of the
 # default's cost per control step, and cop and models/dynamic on the quick grid with no fall and their
-# speeds within 3 % and 8 % of the default's in every cell; training 1.41x faster (train_speed.py). The model is evaluated on the default physics
-# (eval.runner sets timestep and frame_skip back to the defaults): docs/results/training_physics/README.md.
-#   biped-slope train --config configs/ppo_loco_governor25_2ms.yaml --run-name loco_governor25_2ms_s1
+# speeds within 3 % and 8 % of the default's in every cell; training 1.41x faster (train_speed.py).
+# Its models are evaluated on the default physics (eval.runner sets timestep and frame_skip back to the
+# defaults): docs/results/training_physics/README.md.
+#   biped-slope train --config configs/ppo_loco_governor25_2ms.yaml seed=K --run-name loco_governor25_2ms_sK
+#     (K = 1, 2, 3; seed 1 is the file's own)
 env_id: BipedSlopeLoco-v2
 env_kwargs:
   timestep: 0.002                  # [s] the change: 2 ms physics steps (default 0.001)

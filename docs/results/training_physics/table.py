@@ -17,9 +17,10 @@ G25 = ROOT / "docs/results/dynamic/governor25"
 RUNS = {  # label: (folder of the grid's evaluations, folder of the rest, physics)
     "governor25 s1 (`models/dynamic`)": (G25 / "s1", G25 / "s1", "1 ms x 10"),
     "governor25 s2": (G25 / "s2", HERE / "governor25_s2", "1 ms x 10"),
-    "governor25 s3": (G25 / "s3", None, "1 ms x 10"),
+    "governor25 s3": (G25 / "s3", HERE / "governor25_s3", "1 ms x 10"),
     "governor25_2ms s1": (HERE / "s1", HERE / "s1", "2 ms x 5"),
     "governor25_2ms s2": (HERE / "s2", HERE / "s2", "2 ms x 5"),
+    "governor25_2ms s3": (HERE / "s3", HERE / "s3", "2 ms x 5"),
 }
 KEY = ("slope_deg", "cross_slope_deg", "seed")
 bench = json.loads((ROOT / "docs/results/benchmark/benchmark.json").read_text())
