@@ -7,6 +7,7 @@ from __future__ import annotations
 import gymnasium as gym
 import numpy as np
 import pytest
+from bits import same
 
 import biped_slope_env  # noqa: F401
 from biped_slope_env.envs.biped_slope_v0 import BipedSlopeEnv
@@ -14,22 +15,6 @@ from biped_slope_env.envs.rows import BaseRows, ResidualRows, rows_of
 from biped_slope_env.vector.engine import EnvSteps, EnvThreads
 
 N, STEPS, EPISODE = 4, 120, 40
-
-
-def _same(x, y) -> bool:
-    """Equal bit for bit (NaN equal to NaN), through tuples, lists and dicts, of the same types."""
-    if isinstance(x, dict):
-        return isinstance(y, dict) and list(x) == list(y) and all(_same(x[k], y[k]) for k in x)
-    if isinstance(x, list | tuple):
-        return type(x) is type(y) and len(x) == len(y) and all(map(_same, x, y))
-    if isinstance(x, np.ndarray):
-        return (
-            isinstance(y, np.ndarray)
-            and x.dtype == y.dtype
-            and x.shape == y.shape
-            and np.array_equal(x.view(np.uint8), y.view(np.uint8))
-        )
-    return type(x) is type(y) and (x == y or (x != x and y != y))
 
 
 GAIT_STATE = ("t", "phase", "t_phase", "t_ss", "t_sw", "k", "steps", "P_d", "X_d", "X", "dwell", "tau_ds")
@@ -83,7 +68,7 @@ def _runs(kwargs, actions, spoil=None, env_id="BipedSlope-v0"):
 def test_rows_are_the_envs_own_steps_bit_for_bit(kwargs):
     actions = np.random.default_rng(1).uniform(-1.2, 1.2, (STEPS, N, 6)).astype(np.float32)
     (by_rows, n_rows), (alone, _) = _runs(kwargs, actions)
-    assert _same(by_rows, alone)
+    assert same(by_rows, alone)
     assert n_rows > 0  # the rows ran
     done = [r for step in alone[1:] for r in step[:N] if r[2] or r[3]]
     assert done  # episodes ended (falls, time limits, or overheating) inside the run
@@ -107,7 +92,7 @@ def test_residual_rows_are_the_envs_own_steps_bit_for_bit(kwargs):
     every value a step returns are the env's own, bit for bit."""
     actions = np.random.default_rng(3).uniform(-1.2, 1.2, (STEPS, N, 6)).astype(np.float32)
     (by_rows, n_rows), (alone, _) = _runs(kwargs, actions, env_id="BipedSlopeResidual-v0")
-    assert _same(by_rows, alone)
+    assert same(by_rows, alone)
     assert n_rows > 0
     assert {"base_action", "residual", "action", "phase_features"} <= set(alone[1][0][4])
     if "randomization" in kwargs:
@@ -121,7 +106,7 @@ def test_a_residual_row_with_a_mujoco_warning_is_left_to_its_env():
 
     actions = np.zeros((20, N, 6), np.float32)
     (by_rows, n_rows), (alone, _) = _runs({}, actions, spoil, env_id="BipedSlopeResidual-v0")
-    assert _same(by_rows, alone)
+    assert same(by_rows, alone)
     assert by_rows[11][1][4]["truncation_reason"].startswith("mujoco_warning")
     assert n_rows == N * 20 - 1
 
@@ -133,7 +118,7 @@ def test_a_row_with_a_mujoco_warning_is_left_to_its_env():
 
     actions = np.zeros((20, N, 6))
     (by_rows, n_rows), (alone, _) = _runs({}, actions, spoil)
-    assert _same(by_rows, alone)
+    assert same(by_rows, alone)
     assert by_rows[11][2][4]["truncation_reason"].startswith("mujoco_warning")
     assert n_rows == N * 20 - 1
 
@@ -171,6 +156,6 @@ def test_the_overheat_switch_and_the_control_period_are_read_as_the_env_reads_th
 
     actions = np.random.default_rng(2).uniform(-1.2, 1.2, (60, N, 6))
     (by_rows, n_rows), (alone, _) = _runs({"ambient_temp_c": 124.0}, actions, spoil)
-    assert _same(by_rows, alone) and n_rows > 0
+    assert same(by_rows, alone) and n_rows > 0
     done = [r for step in alone[1:] for r in step[:N] if r[2] or r[3]]
     assert any(r[4]["truncation_reason"] == "overheated" for r in done)

@@ -9,6 +9,7 @@ from pathlib import Path
 import gymnasium as gym
 import numpy as np
 import pytest
+from bits import same
 from gymnasium.vector import SyncVectorEnv
 from gymnasium.wrappers import ClipAction
 
@@ -20,17 +21,6 @@ from biped_slope_env.vector.engine import phased, stepped_bare
 ROOT = Path(__file__).resolve().parents[2]
 IDS = ["BipedSlope-v0", "BipedSlopeResidual-v0", "BipedSlopeGait-v0"]
 DIM = {"BipedSlope-v0": 6, "BipedSlopeResidual-v0": 6, "BipedSlopeGait-v0": 11}
-
-
-def _same(x, y) -> bool:
-    """Equal bit for bit (NaN equal to NaN), through tuples, lists and dicts, of the same types."""
-    if isinstance(x, dict):
-        return isinstance(y, dict) and list(x) == list(y) and all(_same(x[k], y[k]) for k in x)
-    if isinstance(x, list | tuple):
-        return type(x) is type(y) and len(x) == len(y) and all(map(_same, x, y))
-    if isinstance(x, np.ndarray):
-        return isinstance(y, np.ndarray) and x.dtype == y.dtype and np.array_equal(x, y, equal_nan=True)
-    return type(x) is type(y) and (x == y or (x != x and y != y))
 
 
 def _run(venv, actions):
@@ -139,7 +129,7 @@ def test_the_threaded_vec_envs_books_are_the_wrappers_run(case):
         levels.append(venv.get_attr("curriculum_level") if case == "per_env" else None)
         venv.close()
         runs.append(out)
-    assert _same(*runs)
+    assert same(*runs)
     ended = [i for i in step_infos if "episode" in i]
     assert ended and all(set(i["episode"]) == {"r", "l"} for i in ended)
     if case == "per_env":
