@@ -37,6 +37,7 @@ def _write(tmp_path, text: str) -> Path:
         "ppo_loco_cross.yaml",
         "ppo_loco_governor25.yaml",
         "ppo_loco_governor25_2ms.yaml",
+        "ppo_loco_governor25_gamma.yaml",
     ],
 )
 def test_shipped_configs_load(name):
@@ -51,6 +52,14 @@ def test_the_2ms_config_is_governor25_on_the_cheaper_physics():
     fast = yaml.safe_load((CONFIGS / "ppo_loco_governor25_2ms.yaml").read_text())
     assert fast["env_kwargs"].pop("timestep") == 0.002 and fast["env_kwargs"].pop("frame_skip") == 5
     assert fast == base
+
+
+def test_the_gamma_config_is_governor25_with_the_longer_horizon():
+    """configs/ppo_loco_governor25_gamma.yaml changes the discount alone (0.99 -> 0.995: 1 s -> 2 s)."""
+    base = yaml.safe_load((CONFIGS / "ppo_loco_governor25.yaml").read_text())
+    long = yaml.safe_load((CONFIGS / "ppo_loco_governor25_gamma.yaml").read_text())
+    assert base["hyperparameters"].pop("gamma") == 0.99 and long["hyperparameters"].pop("gamma") == 0.995
+    assert long == base
 
 
 def test_residual_and_scratch_share_budget_and_ppo_settings():
