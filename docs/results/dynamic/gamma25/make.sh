@@ -9,15 +9,7 @@ set -euo pipefail
 D=docs/results/dynamic/gamma25
 G=docs/results/dynamic/governor25
 T=docs/results/training_physics
-ev() { d=$1; name=$2; shift 2; biped-slope evaluate --seconds 20 --workers 2 --json "$d/$name.json" --md "$d/$name.md" "$@"; }
-for s in ${SEEDS:-s1 s2 s3}; do
-  m=$D/$s/model
-  ev $D/$s grid --policy $m --slopes -15 -10 -5 0 5 10 15 --episodes 7
-  ev $D/$s grid_cross --policy $m --slopes 0 --cross-slopes -10 10 --episodes 7
-  ev $D/$s rand_0.25 --policy $m --slopes -5 -2.5 0 2.5 5 --episodes 8 --command-speed 0.25 --randomization default
-  for v in 0.03 0.12 0.25; do ev $D/$s "track_$v" --policy $m --slopes -10 0 10 --episodes 1 --command-speed "$v"; done
-  biped-slope hard --policies $m --out $D/$s/hard
-done
+for s in ${SEEDS:-s1 s2 s3}; do bash docs/results/dynamic/protocol25.sh $D/$s; done
 {
   echo "Made by \`bash docs/results/dynamic/gamma25/make.sh\` (\`python docs/results/dynamic/seed_table.py\`)."
   echo

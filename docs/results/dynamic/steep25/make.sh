@@ -8,11 +8,7 @@ set -euo pipefail
 D=docs/results/dynamic/steep25
 ev() { d=$1; name=$2; shift 2; biped-slope evaluate --seconds 20 --workers 2 --json "$d/$name.json" --md "$d/$name.md" "$@"; }
 m=$D/s1/model
-ev $D/s1 grid --policy $m --slopes -15 -10 -5 0 5 10 15 --episodes 7
-ev $D/s1 grid_cross --policy $m --slopes 0 --cross-slopes -10 10 --episodes 7
-ev $D/s1 rand_0.25 --policy $m --slopes -5 -2.5 0 2.5 5 --episodes 8 --command-speed 0.25 --randomization default
-for v in 0.03 0.12 0.25; do ev $D/s1 "track_$v" --policy $m --slopes -10 0 10 --episodes 1 --command-speed "$v"; done
-biped-slope hard --policies $m --out $D/s1/hard
+bash docs/results/dynamic/protocol25.sh $D/s1
 for k in dynamic s1; do
   p=$([ $k = s1 ] && echo $m || echo models/dynamic)
   for v in 0.25 0.1 0; do ev $D/$k "descents_$v" --policy $p --slopes -20 -25 --episodes 4 --command-speed $v; done
