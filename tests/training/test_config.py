@@ -38,6 +38,10 @@ def _write(tmp_path, text: str) -> Path:
         "ppo_loco_governor25.yaml",
         "ppo_loco_governor25_2ms.yaml",
         "ppo_loco_governor25_gamma.yaml",
+        "ppo_loco_governor25_kl.yaml",
+        "ppo_loco_steep25.yaml",
+        "ppo_loco_v2_scratch.yaml",
+        "ppo_loco_v2_wide.yaml",
     ],
 )
 def test_shipped_configs_load(name):
@@ -60,6 +64,36 @@ def test_the_gamma_config_is_governor25_with_the_longer_horizon():
     long = yaml.safe_load((CONFIGS / "ppo_loco_governor25_gamma.yaml").read_text())
     assert base["hyperparameters"].pop("gamma") == 0.99 and long["hyperparameters"].pop("gamma") == 0.995
     assert long == base
+
+
+def test_the_kl_config_is_governor25_with_a_kl_target():
+    """configs/ppo_loco_governor25_kl.yaml adds PPO's target_kl (0.02) and changes nothing else."""
+    base = yaml.safe_load((CONFIGS / "ppo_loco_governor25.yaml").read_text())
+    kl = yaml.safe_load((CONFIGS / "ppo_loco_governor25_kl.yaml").read_text())
+    assert kl["hyperparameters"].pop("target_kl") == 0.02 and "target_kl" not in base["hyperparameters"]
+    assert kl == base
+
+
+def test_the_steep_config_is_governor25_on_steeper_slopes_from_models_dynamic():
+    """configs/ppo_loco_steep25.yaml: governor25's recipe from models/dynamic, slopes to 25 deg."""
+    base = yaml.safe_load((CONFIGS / "ppo_loco_governor25.yaml").read_text())
+    steep = yaml.safe_load((CONFIGS / "ppo_loco_steep25.yaml").read_text())
+    assert (
+        steep.pop("init_from") == "models/dynamic" and base.pop("init_from") == "models/dynamic_cross/seed1"
+    )
+    assert (
+        steep["curriculum"].pop("slope_max_deg") == 25.0 and base["curriculum"].pop("slope_max_deg") == 15.0
+    )
+    assert steep == base
+
+
+def test_the_wide_config_is_the_one_stage_config_with_wider_nets():
+    """configs/ppo_loco_v2_wide.yaml is ppo_loco_v2_scratch.yaml with 256 x 256 nets (actor and critic)."""
+    one = yaml.safe_load((CONFIGS / "ppo_loco_v2_scratch.yaml").read_text())
+    wide = yaml.safe_load((CONFIGS / "ppo_loco_v2_wide.yaml").read_text())
+    assert one["policy_kwargs"].pop("net_arch") == {"pi": [64, 64], "vf": [128, 128]}
+    assert wide["policy_kwargs"].pop("net_arch") == {"pi": [256, 256], "vf": [256, 256]}
+    assert wide == one
 
 
 def test_residual_and_scratch_share_budget_and_ppo_settings():

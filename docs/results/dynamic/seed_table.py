@@ -41,9 +41,12 @@ def table(runs: dict[str, tuple[Path, Path, str]]) -> str:
         meta = json.loads((folder / "model" / "meta.json").read_text())
         grid = load(folder, "grid.json") + load(folder, "grid_cross.json")
         ratios = cell_speed_ratios([(r, cop[tuple(r[k] for k in KEY)]) for r in grid])
-        geo = math.exp(sum(map(math.log, ratios.values())) / len(ratios))
-        worst = min(ratios, key=ratios.get)
-        worst_s = f"{worst[0]:+g}°/{worst[1]:+g}° {ratios[worst]:.2f}x"
+        if ratios:
+            geo = math.exp(sum(map(math.log, ratios.values())) / len(ratios))
+            worst = min(ratios, key=ratios.get)
+            speed_s = f"{geo:.2f}x ({worst[0]:+g}°/{worst[1]:+g}° {ratios[worst]:.2f}x)"
+        else:
+            speed_s = "- (no cell without a fall)"
         rand = load(other, "rand_0.25.json")
         rand_s = f"{sum(r['success'] for r in rand)}" if rand else "-"
         track = [load(other, f"track_{v}.json") for v in ("0.03", "0.12", "0.25")]
@@ -60,7 +63,7 @@ def table(runs: dict[str, tuple[Path, Path, str]]) -> str:
         hard_s = str(sum(r["success"] for r in hard if r["policy"] != "cop")) if hard else "-"
         lines.append(
             f"| {label} | {physics} | {meta['wall_s']:.0f} ({meta['steps_per_s']:.0f}) | "
-            f"{sum(r['fell'] for r in grid)} | {geo:.2f}x ({worst_s}) | "
+            f"{sum(r['fell'] for r in grid)} | {speed_s} | "
             f"{rand_s} | {track_s} | {hard_s} |"
         )
     return "\n".join(lines)
