@@ -39,6 +39,7 @@ def _write(tmp_path, text: str) -> Path:
         "ppo_loco_governor25_2ms.yaml",
         "ppo_loco_governor25_gamma.yaml",
         "ppo_loco_governor25_kl.yaml",
+        "ppo_loco_governor25_kl_polish.yaml",
         "ppo_loco_steep25.yaml",
         "ppo_loco_v2_scratch.yaml",
         "ppo_loco_v2_wide.yaml",
@@ -72,6 +73,14 @@ def test_the_kl_config_is_governor25_with_a_kl_target():
     kl = yaml.safe_load((CONFIGS / "ppo_loco_governor25_kl.yaml").read_text())
     assert kl["hyperparameters"].pop("target_kl") == 0.02 and "target_kl" not in base["hyperparameters"]
     assert kl == base
+
+
+def test_the_polish_config_is_the_kl_config_from_models_dynamic():
+    """configs/ppo_loco_governor25_kl_polish.yaml: the kl config, started from models/dynamic itself."""
+    kl = yaml.safe_load((CONFIGS / "ppo_loco_governor25_kl.yaml").read_text())
+    polish = yaml.safe_load((CONFIGS / "ppo_loco_governor25_kl_polish.yaml").read_text())
+    assert polish.pop("init_from") == "models/dynamic" and kl.pop("init_from") == "models/dynamic_cross/seed1"
+    assert polish == kl
 
 
 def test_the_steep_config_is_governor25_on_steeper_slopes_from_models_dynamic():
