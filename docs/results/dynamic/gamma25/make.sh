@@ -6,14 +6,5 @@
 #   biped-slope train --config configs/ppo_loco_governor25_gamma.yaml seed=K --run-name loco_gamma25_sK \
 #     --export docs/results/dynamic/gamma25/sK/model        (K = 1, 2, 3)
 set -euo pipefail
-D=docs/results/dynamic/gamma25
-G=docs/results/dynamic/governor25
-T=docs/results/training_physics
-for s in ${SEEDS:-s1 s2 s3}; do bash docs/results/dynamic/protocol25.sh $D/$s; done
-{
-  echo "Made by \`bash docs/results/dynamic/gamma25/make.sh\` (\`python docs/results/dynamic/seed_table.py\`)."
-  echo
-  python docs/results/dynamic/seed_table.py "governor25 s1 (\`models/dynamic\`)=$G/s1" \
-    "governor25 s2=$G/s2,$T/governor25_s2" "governor25 s3=$G/s3,$T/governor25_s3" \
-    "gamma25 s1=$D/s1" "gamma25 s2=$D/s2" "gamma25 s3=$D/s3"
-} > $D/table.md
+bash docs/results/dynamic/beside_governor25.sh docs/results/dynamic/gamma25 gamma25
+
