@@ -7,4 +7,3 @@
 #     --export docs/results/dynamic/kl25/sK/model        (K = 1, 2, 3)
 set -euo pipefail
 bash docs/results/dynamic/beside_governor25.sh docs/results/dynamic/kl25 kl25
-
