@@ -175,7 +175,10 @@ class BipedSlopeLocoEnv(BipedSlopeEnv):
     step (which a robot reads off its feet: the IMU's attitude and the encoders, soles flat), while
     `info["command_speed_mps"]` stays the command asked for. A policy shown the full command on a steep
     climb runs the clock of a speed it cannot climb at; governed, it is asked for the speed it is paid
-    for. The measured speed v is the progress along the slope, low-passed with time constant
+    for. With `descent_governor_w` P > 0 the command is governed alike on a descent, at
+    `min(v_cmd, P / (m g sin |s|))` for s < 0: the speed at which gravity does P watts of work on the
+    robot going down, which the gait must take out at its impacts and through the drives (a command the
+    robot can brake). The measured speed v is the progress along the slope, low-passed with time constant
     `tracking_tau_s` (`info["speed_mps"]`).
 
     ## Rewards
@@ -240,6 +243,7 @@ class BipedSlopeLocoEnv(BipedSlopeEnv):
     | `tracking_sigma_floor_mps` | 0.02       | its smallest value [m/s]                                 |
     | `tracking_sigma_capped`    | False      | the width of the capped command on a climb (text above)  |
     | `command_governor_w`       | 0.0        | the command's power cap on a climb [W] (text above)      |
+    | `descent_governor_w`       | 0.0        | the command's cap on a descent [W] (text above)          |
     | `tracking_tau_s`           | 0.1        | time constant of the measured speed's low-pass [s]       |
     | `command_ramp_s`           | 1.0        | the tracked speed's ramp from 0 to v_cmd at the start [s] |
     | `observe_slope`            | True       | the slope in the observation (for the critic)            |
@@ -292,6 +296,7 @@ class BipedSlopeLocoEnv(BipedSlopeEnv):
         tracking_tau_s: float = 0.1,
         command_ramp_s: float = 1.0,
         clock_modulation: float = 0.0,
+        descent_governor_w: float = 0.0,
         observe_slope: bool = True,
         observe_randomization: bool = True,
         observe_temperature: bool = True,
@@ -316,6 +321,7 @@ class BipedSlopeLocoEnv(BipedSlopeEnv):
             tracking_tau_s,
             command_ramp_s,
             clock_modulation,
+            descent_governor_w,
         )
         self._observe_temp = check_flag("observe_temperature", observe_temperature)
         self.previous_action_delay = check_int("previous_action_delay", previous_action_delay, 1, 2)
@@ -328,9 +334,10 @@ class BipedSlopeLocoEnv(BipedSlopeEnv):
         )
         self._inv_tau_c = (1.0 / TORQUE_CONTINUOUS).tolist()  # reward_overload's (BipedSlopeGaitEnv's)
         self._physics_pd = pd_rate == "physics"
-        # The nominal weight m g [N] (before any randomisation): what the governor and the climb cap lift.
+        # The robot's nominal weight m g [N] (before any randomisation): what the governors and the climb
+        # cap lift. The robot's subtree alone: on ramps the model's total mass has the floor's boxes too.
         self.speed_command.bind(
-            self.dt, float(mujoco.mj_getTotalmass(self.model) * -self.model.opt.gravity[2])
+            self.dt, float(self.model.body_subtreemass[self.index.torso] * -self.model.opt.gravity[2])
         )
 
         self.sensor_observation_space = self.observation_space

@@ -9,8 +9,10 @@ frequency. The env starts it at reset (:meth:`SpeedCommand.start`), advances it 
 With ``clock_modulation`` m > 0 the policy sets the clock's rate each step (:meth:`SpeedCommand.modulate`):
 the phase advances at (1 + m a) times the command's frequency, a in [-1, 1] the action's last entry.
 
-The two caps share one law, :func:`power_capped`: on a climb of gradient s the speed at which lifting the
-robot's nominal weight m g up the gradient takes P watts, P / (m g sin s).
+The caps share one law, :func:`power_capped`: on a climb of gradient s the speed at which lifting the
+robot's nominal weight m g up the gradient takes P watts, P / (m g sin s). The descent governor
+(``descent_governor_w``) applies it to a descent, gradient -s: the speed at which gravity does P watts of
+work on the robot going down, which the gait has to take out (at its impacts and through the drives).
 """
 
 from __future__ import annotations
@@ -49,6 +51,7 @@ class SpeedCommand:
         tracking_tau_s: float,
         command_ramp_s: float,
         clock_modulation: float = 0.0,
+        descent_governor_w: float = 0.0,
     ):
         self.range = check_pair("command_speed_range", command_speed_range, 0.0, MAX_COMMAND_MPS)
         self.clock_hz = check_number("clock_hz", clock_hz, 0.0, MAX_CLOCK_HZ, open_low=True)
@@ -64,6 +67,7 @@ class SpeedCommand:
         )
         self.sigma_capped = check_flag("tracking_sigma_capped", tracking_sigma_capped)
         self.governor_w = check_number("command_governor_w", command_governor_w, 0.0, 100.0)
+        self.descent_w = check_number("descent_governor_w", descent_governor_w, 0.0, 100.0)
         self.tau_s = check_number("tracking_tau_s", tracking_tau_s, 0.0, 60.0, open_low=True)
         self.ramp_s = check_number("command_ramp_s", command_ramp_s, 0.0, 60.0)
         self.modulation = check_number("clock_modulation", clock_modulation, 0.0, MAX_CLOCK_MODULATION)
@@ -102,8 +106,10 @@ class SpeedCommand:
         return self.command if ramp <= 0.0 else self.command * min(1.0, n * dt / ramp)
 
     def governed(self, v: float, slope: float) -> float:
-        """The command ``v`` through the governor (``command_governor_w``)."""
-        return power_capped(v, self.governor_w, self.weight_n, slope)
+        """The command ``v`` through the governors: ``command_governor_w`` on a climb,
+        ``descent_governor_w`` on a descent (the same law on the gradient -s)."""
+        v = power_capped(v, self.governor_w, self.weight_n, slope)
+        return power_capped(v, self.descent_w, self.weight_n, -slope)
 
     def observed(self, slope: float, dt: float) -> float:
         """The command the next step's observation shows: the ramped command, governed."""
@@ -111,14 +117,14 @@ class SpeedCommand:
 
     def advance(self, v: float, slope: float, dt: float, climb_power_w: float) -> None:
         """A step's measured speed ``v`` [m/s] into the low-pass; the step's tracked speed (ramped,
-        governed, under the climb cap ``climb_power_w``); with the governor on, the clock of the
+        governed, under the climb cap ``climb_power_w``); with a governor on, the clock of the
         governed command on the gradient under the ankles now."""
         self.speed += self.alpha * (v - self.speed)
         self.steps += 1
         self.v_target = power_capped(
             self.governed(self.ramped(self.steps, dt), slope), climb_power_w, self.weight_n, slope
         )
-        if self.governor_w > 0.0:
+        if self.governor_w > 0.0 or self.descent_w > 0.0:
             self.freq = self.clock_freq(self.governed(self.command, slope))
 
     def tracking(self, w: float, slope: float, climb_power_w: float) -> float:

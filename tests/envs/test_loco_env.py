@@ -172,6 +172,36 @@ def test_command_governor_caps_the_observed_command_and_the_clock_on_a_climb(slo
         gym.make(ID, command_governor_w=-1.0)
 
 
+@pytest.mark.parametrize("slope_deg", [-12.0, -3.0, 12.0])
+def test_descent_governor_caps_the_command_on_a_descent(slope_deg):
+    # The same law on the gradient -s: 1.5 W / (m g sin 12 deg) = 0.153 m/s on -12 deg, 0.3 on -3 and +12.
+    env = gym.make(ID, descent_governor_w=1.5, command_ramp_s=0.0, clock_hz=1.0, clock_hz_per_mps=5.0)
+    c = env.unwrapped.observation_groups()["command"][0]
+    obs, info = env.reset(seed=0, options={"command_speed_mps": 0.3, "slope_deg": slope_deg})
+    cap = 1.5 / (4.12 * 9.81 * math.sin(math.radians(-slope_deg))) if slope_deg < 0 else math.inf
+    governed = min(0.3, cap)
+    assert obs[c] == pytest.approx(governed, rel=1e-3)
+    obs, _, _, _, info = env.step(np.zeros(6))
+    assert obs[c] == pytest.approx(governed, rel=1e-3)
+    assert info["target_speed_mps"] == pytest.approx(governed, rel=1e-3)
+    assert info["clock_hz"] == pytest.approx(1.0 + 5.0 * governed, rel=1e-3)
+    with pytest.raises(ValueError, match="descent_governor_w"):
+        gym.make(ID, descent_governor_w=-1.0)
+
+
+def test_governors_lift_the_robot_alone_on_ramps():
+    # On ramps the model holds the floor's boxes too (their mass is not the robot's): the governed command
+    # on a ramp of +12 deg, then -12 deg, is that of the plane, the robot's 4.12 kg lifted.
+    kw = {"command_governor_w": 1.5, "descent_governor_w": 1.5, "command_ramp_s": 0.0}
+    env = gym.make(ID, terrain="ramps", **kw)
+    c = env.unwrapped.observation_groups()["command"][0]
+    cap = 1.5 / (4.12 * 9.81 * math.sin(math.radians(12.0)))
+    for first in (12.0, -12.0):
+        options = {"command_speed_mps": 0.3, "profile": [[5.0, first], [5.0, -first]], "cross_slope_deg": 0.0}
+        obs, _ = env.reset(seed=0, options=options)
+        assert obs[c] == pytest.approx(cap, rel=1e-3)
+
+
 def test_command_drawn_from_its_range():
     env = gym.make(ID, command_speed_range=(0.05, 0.15))
     drawn = {env.reset(seed=s)[1]["command_speed_mps"] for s in range(10)}
