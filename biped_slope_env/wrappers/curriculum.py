@@ -169,9 +169,16 @@ class CommandRows:
             k, counts = int(self.curriculum_level[i]), True
         self.episode_level[i], self.counts[i] = k, counts
         s, c, (lo, hi) = self.level_ranges(k)
+        # On ramps the level's slope bound is the range of the segments' gradients, as SlopeRows': set on
+        # the env, the profile left to its draw (a slope option would make the floor one plane).
+        ramps = getattr(env, "terrain_kind", "plane") == "ramps" and "slope_deg" not in options
+        if ramps and "profile" not in options:
+            env.set_ranges(slope_range_deg=(-s, s))
         draws = (("slope_deg", -s, s), ("cross_slope_deg", -c, c), ("command_speed_mps", lo, hi))
         for key, a, b in draws:  # drawn always: the stream does not depend on the options
-            options.setdefault(key, float(rng.uniform(a, b)) if a < b else a)
+            value = float(rng.uniform(a, b)) if a < b else a
+            if not (ramps and key == "slope_deg"):
+                options.setdefault(key, value)
         self.steps[i] = 0
         return options
 
@@ -255,7 +262,9 @@ class CommandCurriculum(_OneRow):
     - the cross slope from ``+-(cross_start + f (cross_max - cross_start))`` [deg],
     - the commanded speed from ``[command_min, command_start + f (command_max - command_start)]`` [m/s],
 
-    and passes them as reset options. When an episode ends the env's level moves on its result:
+    and passes them as reset options (on ramps, ``terrain="ramps"``, the slope bound is the range of the
+    segments' gradients instead: set on the env, its profile drawn by the env). When an episode ends the
+    env's level moves on its result:
 
     - **promoted** when it did not fall and walked at least ``promote_ratio`` of the commanded distance
       (``v_cmd`` times the episode's duration);

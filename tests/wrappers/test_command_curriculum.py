@@ -180,3 +180,25 @@ def test_the_gait_config_trains_logs_its_levels_and_resumes_them(tmp_path):
     assert type(saved.model.policy).__name__ == "AsymmetricActorCriticPolicy"
     cli("train", "--resume", run, "n_timesteps=384", "progress_bar=false")
     assert json.loads((run / "meta.json").read_text())["steps"] == 384
+
+
+def test_on_ramps_the_level_bounds_the_segments_gradients():
+    # The level's slope bound is the range of the segments' gradients (not one plane at a drawn slope), as
+    # the slope curriculum's on ramps; the cross slope and the command are drawn as on the plane.
+    env = gym.make("BipedSlopeLoco-v2", terrain="ramps", max_episode_steps=5)
+    cur = CommandCurriculum(env, levels=3, slope_start_deg=4, slope_max_deg=20, random_share=0.0)
+    cur.set_curriculum_level(2)
+    plane_env = gym.make("BipedSlopeLoco-v2", max_episode_steps=5)
+    plane = CommandCurriculum(plane_env, levels=3, slope_start_deg=4, slope_max_deg=20, random_share=0.0)
+    plane.set_curriculum_level(2)
+    gradients = []
+    for seed in range(4):
+        _, info = cur.reset(seed=seed)
+        _, on_plane = plane.reset(seed=seed)
+        profile = info["profile"]
+        assert len(profile) > 1 and all(-20.0 <= g <= 20.0 for _, g in profile)
+        gradients += [g for _, g in profile]
+        # the same stream as on the plane: the cross slope and the command are the plane's draws
+        assert info["cross_slope_deg"] == pytest.approx(on_plane["cross_slope_deg"])
+        assert info["command_speed_mps"] == on_plane["command_speed_mps"]
+    assert max(gradients) - min(gradients) > 20.0  # segments of many gradients, not one plane
