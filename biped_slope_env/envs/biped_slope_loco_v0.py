@@ -22,6 +22,7 @@ from biped_slope_env.envs.biped_slope_gait_v0 import (
 )
 from biped_slope_env.envs.biped_slope_v0 import BipedSlopeEnv
 from biped_slope_env.envs.command import SpeedCommand
+from biped_slope_env.envs.floor import stance_axes
 from biped_slope_env.envs.observation import (
     History,
     extended_observation,
@@ -121,7 +122,12 @@ class BipedSlopeLocoEnv(BipedSlopeEnv):
     `q* = q_stand + action_scale * clip(a, -1, 1)` [rad]
 
     on the six motor-axis angles (the encoders' coordinates), q_stand the pose the robot stands in at
-    reset (legs vertical, feet flat on the slope). The servo (`biped_slope_env.control.servo`) turns them
+    reset (legs vertical, feet flat on the slope). On ramps q_stand follows the floor: when the segment
+    under the ankles changes, it moves by the change of that standing pose between the two segments'
+    gradients (`envs.floor.stance_axes`; the ankles' pitch by the change of gradient), the gradient the
+    governors read too. Held at the first segment's, every kink would offset the targets by the change of
+    gradient: an ankle offset of -2.7° alone fells `models/dynamic` on a plane in 8 of 8 episodes
+    (`docs/results/dynamic/crest/`). The servo (`biped_slope_env.control.servo`) turns them
     into the drive command `u = clip(servo_kp (q* - q) - servo_kd qdot, -1, 1)`, which goes through the
     drive model exactly as `BipedSlope-v0`'s action does (torque-speed envelope, current limit, heat,
     the randomisation's motor strength and latency). With `pd_rate="physics"` (the default) the servo
@@ -404,6 +410,7 @@ class BipedSlopeLocoEnv(BipedSlopeEnv):
         # The drives' own axis angles and rates (the servo's, at the physics rate): views of MjData.
         self._axes = self.data.actuator_length, self.data.actuator_velocity
         self._start_episode(command, self._axes[0].tolist())
+        self._stand_segment = self.floor.segment  # the ramps' segment q_stand is the pose of
         self._sensor_obs = obs
         self.history.push(obs, self._act, reset=True)
         info.update(self.speed_command.info())
@@ -441,6 +448,8 @@ class BipedSlopeLocoEnv(BipedSlopeEnv):
     def after_physics(self):
         """:meth:`BipedSlopeEnv.step`'s last phase, then the clock and this step's info."""
         obs, reward, terminated, truncated, info = super().after_physics()
+        if self.floor.terrain is not None and self.floor.segment != self._stand_segment:
+            self._stand_on_segment(self.floor.segment)
         info.update(self.speed_command.info())
         info["target"] = np.array(self.servo.target)
         info["action"] = self._views.ctrl.copy()
@@ -449,6 +458,15 @@ class BipedSlopeLocoEnv(BipedSlopeEnv):
         self._sensor_obs = obs
         self.history.push(obs, self._act)
         return self._observation(obs), reward, terminated, truncated, info
+
+    def _stand_on_segment(self, i: int) -> None:
+        """Ramps: q_stand moved by the standing pose's change from the segment it was the pose of to
+        segment ``i`` (the targets follow on the next step)."""
+        t, j = self.floor.terrain, self._stand_segment
+        new = stance_axes(float(t.slopes[i]), float(t.cross_slopes[i]))
+        old = stance_axes(float(t.slopes[j]), float(t.cross_slopes[j]))
+        self.servo.q_stand = [q + a - b for q, a, b in zip(self.servo.q_stand, new, old, strict=True)]
+        self._stand_segment = i
 
     # --- reward terms -----------------------------------------------------------------------------
     def _get_rew(self) -> tuple[float, dict[str, float]]:

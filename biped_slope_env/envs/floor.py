@@ -105,6 +105,14 @@ def draw(
     return slope, cross, steepest, profile
 
 
+def stance_axes(slope: float, cross: float) -> list[float]:
+    """The six motor-axis angles [rad] (actuator order) of :func:`stance` on a floor of gradient ``slope``
+    and cross gradient ``cross`` [rad]: the hip differential 0, the sway -a (tan a = tan c / cos s), each
+    ankle's pitch -slope and roll ``cross``."""
+    alpha = math.atan2(math.tan(cross), math.cos(slope))
+    return [0.0, -alpha, -slope, cross, -slope, cross]
+
+
 def stance(
     model: mujoco.MjModel,
     data: mujoco.MjData,

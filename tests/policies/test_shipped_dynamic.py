@@ -46,3 +46,29 @@ def test_walks_faster_than_the_analytic_gait_on_flat_ground():
     dynamic, cop = records
     assert not dynamic["fell"] and not cop["fell"]
     assert dynamic["distance_m"] > 3 * cop["distance_m"] > 0.05
+
+
+@shipped
+def test_on_ramps_the_standing_pose_follows_the_floor_over_a_kink():
+    # Up 4 deg for 0.3 m, then down 4 deg: once the ankles pass the kink, q_stand's ankle pitch is the
+    # descent's standing pose (+4 deg), 8 deg above the climb's, and the rest of the pose is unchanged.
+    import math
+
+    import numpy as np
+
+    from biped_slope_env.envs.floor import stance_axes
+    from biped_slope_env.eval.runner import build_policy
+
+    env, policy = build_policy(str(DYNAMIC), {"terrain": "ramps", "command_speed_mps": 0.25})
+    options = {"profile": [[0.3, 4.0], [10.0, -4.0]], "cross_slope_deg": 0.0}
+    obs, _ = env.reset(seed=0, options=options)
+    u = env.unwrapped
+    start = list(u.servo.q_stand)
+    assert start == pytest.approx(stance_axes(math.radians(4.0), 0.0), abs=1e-6)
+    for _ in range(300):
+        action, _ = policy.predict(obs, deterministic=True)
+        obs, _, terminated, _, _ = env.step(action)
+        assert not terminated
+    assert u.floor.segment == 1
+    moved = np.array(u.servo.q_stand) - np.array(start)
+    assert moved == pytest.approx([0.0, 0.0, math.radians(8.0), 0.0, math.radians(8.0), 0.0], abs=1e-12)

@@ -41,6 +41,8 @@ def _write(tmp_path, text: str) -> Path:
         "ppo_loco_governor25_kl.yaml",
         "ppo_loco_governor25_kl_polish.yaml",
         "ppo_loco_steep25.yaml",
+        "ppo_loco_ramps25.yaml",
+        "ppo_loco_ramps25_gentle.yaml",
         "ppo_loco_v2_scratch.yaml",
         "ppo_loco_v2_wide.yaml",
     ],
@@ -94,6 +96,26 @@ def test_the_steep_config_is_governor25_on_steeper_slopes_from_models_dynamic():
         steep["curriculum"].pop("slope_max_deg") == 25.0 and base["curriculum"].pop("slope_max_deg") == 15.0
     )
     assert steep == base
+
+
+def test_the_ramps_config_is_steep25_on_ramps_with_the_descent_governor_and_the_kl_target():
+    """configs/ppo_loco_ramps25.yaml: steep25 on ramps, the command governed on descents, PPO's KL target."""
+    steep = yaml.safe_load((CONFIGS / "ppo_loco_steep25.yaml").read_text())
+    ramps = yaml.safe_load((CONFIGS / "ppo_loco_ramps25.yaml").read_text())
+    kw = ramps["env_kwargs"]
+    assert kw.pop("terrain") == "ramps" and kw.pop("ramp_length_m") == [0.3, 1.0]
+    assert kw.pop("descent_governor_w") == 2.65
+    assert ramps["hyperparameters"].pop("target_kl") == 0.02
+    assert ramps == steep
+
+
+def test_the_gentle_ramps_config_is_ramps25_with_a_curriculum_from_gentle_ramps():
+    """configs/ppo_loco_ramps25_gentle.yaml: ramps25 with 8 levels from +-2.5 deg (5 from +-10)."""
+    ramps = yaml.safe_load((CONFIGS / "ppo_loco_ramps25.yaml").read_text())
+    gentle = yaml.safe_load((CONFIGS / "ppo_loco_ramps25_gentle.yaml").read_text())
+    for cfg, levels, start in ((ramps, 5, 10.0), (gentle, 8, 2.5)):
+        assert cfg["curriculum"].pop("levels") == levels and cfg["curriculum"].pop("slope_start_deg") == start
+    assert gentle == ramps
 
 
 def test_the_wide_config_is_the_one_stage_config_with_wider_nets():
