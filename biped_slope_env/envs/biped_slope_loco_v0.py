@@ -22,7 +22,7 @@ from biped_slope_env.envs.biped_slope_gait_v0 import (
 )
 from biped_slope_env.envs.biped_slope_v0 import BipedSlopeEnv
 from biped_slope_env.envs.command import SpeedCommand
-from biped_slope_env.envs.floor import stance_axes
+from biped_slope_env.envs.floor import restand
 from biped_slope_env.envs.observation import (
     History,
     extended_observation,
@@ -122,15 +122,11 @@ class BipedSlopeLocoEnv(BipedSlopeEnv):
     `q* = q_stand + action_scale * clip(a, -1, 1)` [rad]
 
     on the six motor-axis angles (the encoders' coordinates), q_stand the pose the robot stands in at
-    reset (legs vertical, feet flat on the slope). On ramps q_stand follows the floor: when the segment
-    under the ankles changes, it moves by the change of that standing pose between the two segments'
-    gradients (`envs.floor.stance_axes`; the ankles' pitch by the change of gradient), the gradient the
-    governors read too. Held at the first segment's, every kink would offset the targets by the change of
-    gradient: an ankle offset of -2.7° alone fells `models/dynamic` on a plane in 8 of 8 episodes
-    (`docs/results/dynamic/crest/`). The servo (`biped_slope_env.control.servo`) turns them
-    into the drive command `u = clip(servo_kp (q* - q) - servo_kd qdot, -1, 1)`, which goes through the
-    drive model exactly as `BipedSlope-v0`'s action does (torque-speed envelope, current limit, heat,
-    the randomisation's motor strength and latency). With `pd_rate="physics"` (the default) the servo
+    reset (legs vertical, feet flat on the slope); on ramps it follows the segment under the ankles
+    (`envs.floor.restand`). The servo (`biped_slope_env.control.servo`) turns them into the drive
+    command `u = clip(servo_kp (q* - q) - servo_kd qdot, -1, 1)`, which goes through the drive model
+    exactly as `BipedSlope-v0`'s action does (torque-speed envelope, current limit, heat, the
+    randomisation's motor strength and latency). With `pd_rate="physics"` (the default) the servo
     runs at every physics step (1 kHz) on the drive's own axis angle and rate (MuJoCo's actuator length
     and velocity of the step before: one physics step of lag), as a servo drive does; the randomisation's
     action latency delays the action (the targets). With `pd_rate="control"` it runs once per control
@@ -181,11 +177,9 @@ class BipedSlopeLocoEnv(BipedSlopeEnv):
     step (which a robot reads off its feet: the IMU's attitude and the encoders, soles flat), while
     `info["command_speed_mps"]` stays the command asked for. A policy shown the full command on a steep
     climb runs the clock of a speed it cannot climb at; governed, it is asked for the speed it is paid
-    for. With `descent_governor_w` P > 0 the command is governed alike on a descent, at
-    `min(v_cmd, P / (m g sin |s|))` for s < 0: the speed at which gravity does P watts of work on the
-    robot going down, which the gait must take out at its impacts and through the drives (a command the
-    robot can brake). The measured speed v is the progress along the slope, low-passed with time constant
-    `tracking_tau_s` (`info["speed_mps"]`).
+    for. `descent_governor_w` P > 0 governs it alike on a descent, `min(v_cmd, P / (m g sin |s|))`: the
+    speed at which gravity does P watts of work on the robot. The measured speed v is the progress along
+    the slope, low-passed with time constant `tracking_tau_s` (`info["speed_mps"]`).
 
     ## Rewards
     `BipedSlope-v0`'s terms (`reward_forward`, `reward_healthy`, `reward_ctrl`; by default only the alive
@@ -448,8 +442,10 @@ class BipedSlopeLocoEnv(BipedSlopeEnv):
     def after_physics(self):
         """:meth:`BipedSlopeEnv.step`'s last phase, then the clock and this step's info."""
         obs, reward, terminated, truncated, info = super().after_physics()
-        if self.floor.terrain is not None and self.floor.segment != self._stand_segment:
-            self._stand_on_segment(self.floor.segment)
+        f = self.floor
+        if f.terrain is not None and f.segment != self._stand_segment:  # ramps: q_stand follows the floor
+            self.servo.q_stand = restand(self.servo.q_stand, f.terrain, self._stand_segment, f.segment)
+            self._stand_segment = f.segment
         info.update(self.speed_command.info())
         info["target"] = np.array(self.servo.target)
         info["action"] = self._views.ctrl.copy()
@@ -458,15 +454,6 @@ class BipedSlopeLocoEnv(BipedSlopeEnv):
         self._sensor_obs = obs
         self.history.push(obs, self._act)
         return self._observation(obs), reward, terminated, truncated, info
-
-    def _stand_on_segment(self, i: int) -> None:
-        """Ramps: q_stand moved by the standing pose's change from the segment it was the pose of to
-        segment ``i`` (the targets follow on the next step)."""
-        t, j = self.floor.terrain, self._stand_segment
-        new = stance_axes(float(t.slopes[i]), float(t.cross_slopes[i]))
-        old = stance_axes(float(t.slopes[j]), float(t.cross_slopes[j]))
-        self.servo.q_stand = [q + a - b for q, a, b in zip(self.servo.q_stand, new, old, strict=True)]
-        self._stand_segment = i
 
     # --- reward terms -----------------------------------------------------------------------------
     def _get_rew(self) -> tuple[float, dict[str, float]]:

@@ -113,6 +113,16 @@ def stance_axes(slope: float, cross: float) -> list[float]:
     return [0.0, -alpha, -slope, cross, -slope, cross]
 
 
+def restand(q_stand: list[float], terrain: RampTerrain, old: int, new: int) -> list[float]:
+    """Ramps: the standing pose ``q_stand`` (motor-axis angles [rad]) moved by :func:`stance_axes`' change
+    from segment ``old`` of ``terrain`` to segment ``new``. Held at the first segment's, every kink would
+    offset the locomotion task's targets by the change of gradient: an ankle offset of -2.7 deg alone fells
+    ``models/dynamic`` on a plane in 8 of 8 episodes (docs/results/dynamic/crest/)."""
+    a = stance_axes(float(terrain.slopes[new]), float(terrain.cross_slopes[new]))
+    b = stance_axes(float(terrain.slopes[old]), float(terrain.cross_slopes[old]))
+    return [q + x - y for q, x, y in zip(q_stand, a, b, strict=True)]
+
+
 def stance(
     model: mujoco.MjModel,
     data: mujoco.MjData,
