@@ -15,7 +15,7 @@ of the governors' weight on ramps, and what happens there.
    env, as the evaluation's world (the governor is not part of the policy).
 4. The standing pose on ramps: `models/dynamic` on a plane of -1.1 deg (8 seeds x 20 s) with q_stand's ankle
    pitch offset by 0 and by -/+2.69 deg, the offset a kink from +1.59 to -1.1 deg gave every target while
-   q_stand was held at the first segment's (the env now moves it with the floor, `envs.floor.stance_axes`).
+   q_stand was held at the first segment's (the env now moves it with the floor, `envs.floor.restand`).
 """
 
 from __future__ import annotations
